@@ -1,0 +1,27 @@
+"""The `oceanplan` console script: `oceanplan solve ...` and the other subcommands."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+
+
+def _solve(argv: list[str]) -> int:
+    from oceanplan.solve import main
+
+    return main(argv)
+
+
+COMMANDS: dict[str, Callable[[list[str]], int]] = {"solve": _solve}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv or argv[0] not in COMMANDS:
+        print(f"usage: oceanplan {{{','.join(COMMANDS)}}} ...", file=sys.stderr)
+        return 0 if argv and argv[0] in ("-h", "--help") else 2
+    return COMMANDS[argv[0]](argv[1:])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,96 @@
+"""The configuration file: TOML, one frozen dataclass per section, unknown keys and bad values rejected.
+
+    [planner]
+    engine = "pyperplan"     # a name from oceanplan.task.engines.ENGINES
+    htn = false
+
+Later layers add their sections (llm, vlm, motion, sim, replan) as fields of `Config`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, get_type_hints
+
+from oceanplan.errors import InputError
+
+
+def _engine_names() -> tuple[str, ...]:
+    from oceanplan.task.engines import ENGINES
+
+    return tuple(ENGINES)
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """The task planner."""
+
+    engine: str = field(default="pyperplan", metadata={"choices": _engine_names})
+    """Engine name: pyperplan (default), pyperplan-opt, fast-downward, fast-downward-opt, aries."""
+    htn: bool = False
+    """Plan through the HTN methods (encoded to STRIPS, or solved natively by aries) instead of flat."""
+    domain: str = ""
+    """PDDL domain file; empty means the shipped AUV domain."""
+
+
+@dataclass(frozen=True)
+class Config:
+    """The whole configuration; every section has working offline defaults."""
+
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+
+    def digest(self) -> str:
+        """A short stable hash of the effective configuration, recorded with every result."""
+        text = json.dumps(dataclasses.asdict(self), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def _check_value(where: str, key: str, value: Any, kind: type, spec: dataclasses.Field) -> Any:
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if kind is tuple and isinstance(value, list):
+        value = tuple(value)
+    if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
+        raise InputError(f"{key} must be a {kind.__name__}, got {value!r}", where=where)
+    choices = spec.metadata.get("choices")
+    if choices is not None:
+        allowed = choices()
+        if value not in allowed:
+            raise InputError(f"{key} = {value!r} is not one of: {', '.join(allowed)}", where=where)
+    return value
+
+
+def _section(cls: type, data: Any, where: str) -> Any:
+    if not isinstance(data, dict):
+        raise InputError(f"expected a table of keys, got {data!r}", where=where)
+    hints = get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    values = {}
+    for key, value in data.items():
+        if key not in fields:
+            raise InputError(f"unknown key {key!r}; expected one of: {', '.join(fields)}", where=where)
+        kind = hints[key]
+        if dataclasses.is_dataclass(kind):
+            values[key] = _section(kind, value, f"{where} [{key}]")
+        else:
+            values[key] = _check_value(where, key, value, kind, fields[key])
+    return cls(**values)
+
+
+def load_config(path: Path | str | None) -> Config:
+    """Read a TOML config; `None` gives the defaults. Errors name the file, section and key."""
+    if path is None:
+        return Config()
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise InputError("no such config file", where=str(path)) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"not valid TOML: {exc}", where=str(path)) from None
+    return _section(Config, data, str(path))

@@ -1,0 +1,62 @@
+"""The engine registry: a config word → the unified-planning engine that solves, and what it needs."""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import dataclass
+
+from unified_planning.engines import Engine
+from unified_planning.model import AbstractProblem
+from unified_planning.shortcuts import OneshotPlanner
+
+from oceanplan.errors import EngineUnavailable, InputError
+from oceanplan.task.up_env import quiet_environment
+
+
+@dataclass(frozen=True)
+class EngineSpec:
+    """How to reach one planner through unified-planning.
+
+    `module` is the integration package that must be importable, `extra` the pip extra of
+    oceanplan that installs it, `hierarchical` whether it solves HTN problems natively.
+    """
+
+    up_name: str
+    module: str
+    extra: str
+    hierarchical: bool = False
+    summary: str = ""
+
+    def available(self) -> bool:
+        return importlib.util.find_spec(self.module) is not None
+
+
+ENGINES: dict[str, EngineSpec] = {
+    "pyperplan": EngineSpec("pyperplan", "up_pyperplan", "", summary="greedy best-first, in process (default)"),
+    "pyperplan-opt": EngineSpec("pyperplan-opt", "up_pyperplan", "", summary="A* with an admissible heuristic"),
+    "fast-downward": EngineSpec("fast-downward", "up_fast_downward", "fast-downward", summary="LAMA-style, subprocess"),
+    "fast-downward-opt": EngineSpec("fast-downward-opt", "up_fast_downward", "fast-downward", summary="optimal FD"),
+    "aries": EngineSpec("aries", "up_aries", "aries", hierarchical=True, summary="CP-based, solves HTNs natively"),
+}
+
+
+def spec(name: str) -> EngineSpec:
+    """The spec registered under `name`; an unknown or uninstalled engine is an InputError."""
+    try:
+        found = ENGINES[name]
+    except KeyError:
+        raise InputError(f"unknown planner {name!r}; expected one of: {', '.join(ENGINES)}", where="planner") from None
+    if not found.available():
+        install = f"pip install 'oceanplan[{found.extra}]'" if found.extra else f"pip install {found.module}"
+        raise EngineUnavailable(f"planner {name!r} needs the {found.module} package: {install}", where="planner")
+    return found
+
+
+def open_engine(name: str) -> Engine:
+    """A ready OneshotPlanner for `name` (kept open by the caller and reused for every re-solve)."""
+    quiet_environment()
+    return OneshotPlanner(name=spec(name).up_name)
+
+
+def supports(engine: Engine, problem: AbstractProblem) -> bool:
+    return type(engine).supports(problem.kind)

@@ -1,0 +1,77 @@
+"""Reading PDDL files into unified-planning problems, with errors that name the file and line."""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+from pyparsing.exceptions import ParseBaseException
+from unified_planning.io import PDDLReader, PDDLWriter
+from unified_planning.model import Problem
+
+from oceanplan.errors import InputError
+from oceanplan.task.up_env import quiet_environment
+
+_LINE = re.compile(r"line:? ?(\d+)(?:, col:? ?(\d+))?")
+
+
+def data_dir() -> Path:
+    """The shipped `pddl/` folder: `oceanplan/pddl` in an installed wheel, `pddl/` beside it in a checkout."""
+    package = Path(str(resources.files("oceanplan")))
+    for candidate in (package / "pddl", package.parent / "pddl"):
+        if (candidate / "auv_domain.pddl").is_file():
+            return candidate
+    raise InputError("the shipped PDDL files are missing; reinstall oceanplan", where=str(package / "pddl"))
+
+
+def default_domain() -> Path:
+    return data_dir() / "auv_domain.pddl"
+
+
+def default_problem() -> Path:
+    """Mission 1, phase 5 of the paper: the warship is in view and must be reported."""
+    return data_dir() / "problems" / "mission1_phase5.pddl"
+
+
+def _located(path: str, exc: Exception) -> InputError:
+    """Turn a parser exception into an InputError naming `path:line:col` and what was wrong."""
+    if isinstance(exc, ParseBaseException):
+        return InputError(exc.msg, where=f"{path}:{exc.lineno}:{exc.col}")
+    text = str(exc).replace("\n", " ")
+    match = _LINE.search(text)
+    where = f"{path}:{match.group(1)}" + (f":{match.group(2)}" if match.group(2) else "") if match else path
+    detail = re.sub(r"\s*(Error )?[Ff]rom line.*$|\s*found at line.*$", "", text)
+    return InputError(detail or type(exc).__name__, where=where)
+
+
+def _check_readable(path: Path) -> None:
+    if not path.is_file():
+        raise InputError("no such file (expected a PDDL domain or problem file)", where=str(path))
+
+
+def read_problem(domain: Path, problem: Path | None = None) -> Problem:
+    """Parse a domain (and optionally a problem) file; any syntax or semantic error becomes an InputError."""
+    _check_readable(domain)
+    if problem is not None:
+        _check_readable(problem)
+    reader = PDDLReader(environment=quiet_environment())
+    try:
+        if problem is None:
+            return reader.parse_problem(str(domain))
+        return reader.parse_problem(str(domain), str(problem))
+    except Exception as exc:  # UP's reader raises pyparsing errors, SyntaxError and plain exceptions
+        if problem is None:
+            raise _located(str(domain), exc) from exc
+        try:
+            reader.parse_problem(str(domain))
+        except Exception as domain_exc:  # noqa: BLE001 - any failure here locates the error
+            raise _located(str(domain), domain_exc) from exc
+        raise _located(str(problem), exc) from exc
+
+
+def write_pddl(problem: Problem, domain_path: Path, problem_path: Path) -> None:
+    """Write a problem as a readable PDDL domain/problem pair."""
+    writer = PDDLWriter(problem)
+    writer.write_domain(str(domain_path))
+    writer.write_problem(str(problem_path))

@@ -1,0 +1,151 @@
+"""One planning session per process: parse and compile once, re-solve fast as the state changes.
+
+The replanner calls `solve(task)` each time the world moves on. What the engine sees (the flat
+problem, the HTN, or the HTN's STRIPS encoding, compiled for the engine's capabilities) is prepared
+once per goal and kept; a state change only rewrites its initial state in place. Every plan is
+mapped back and validated against the original flat problem: an invalid plan raises, it is never
+returned.
+"""
+
+from __future__ import annotations
+
+import time
+
+from unified_planning.engines import CompilationKind, Engine, PlanGenerationResultStatus, ValidationResultStatus
+from unified_planning.engines.results import POSITIVE_OUTCOMES
+from unified_planning.model import AbstractProblem, FNode, Problem
+from unified_planning.plans import ActionInstance, SequentialPlan
+from unified_planning.shortcuts import Compiler, PlanValidator
+
+from oceanplan.errors import InputError, InvalidPlanError, NoPlanError
+from oceanplan.task import engines
+from oceanplan.task.htn import auv_htn
+from oceanplan.task.htn_encoding import HTNEncoding
+from oceanplan.task.problem import atom, with_task
+from oceanplan.types import Plan, PlanningTask, PlanStep, Timings
+
+NEGATIVE = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
+
+
+def _steps(actions) -> tuple[PlanStep, ...]:
+    return tuple(PlanStep(a.action.name, tuple(str(p) for p in a.actual_parameters)) for a in actions)
+
+
+class _Prepared:
+    """The problem an engine solves for one goal, compiled to what it supports, kept across states."""
+
+    def __init__(self, original: Problem, engine: Engine, spec: engines.EngineSpec, htn: bool) -> None:
+        self.encoding: HTNEncoding | None = None
+        source: AbstractProblem = original
+        if htn:
+            source = auv_htn(original)
+            if not spec.hierarchical:
+                self.encoding = HTNEncoding(source)
+                source = self.encoding.problem
+        self.source = source
+        self.problem, self.map_back = source, None
+        if not engines.supports(engine, source):
+            if source.kind.has_hierarchical():
+                raise InputError(f"planner {spec.up_name} cannot solve this hierarchical problem", where="planner")
+            with Compiler(problem_kind=source.kind, compilation_kind=NEGATIVE) as compiler:
+                result = compiler.compile(source, NEGATIVE)
+            self.problem, self.map_back = result.problem, result.map_back_action_instance
+            if not engines.supports(engine, self.problem):
+                raise InputError(f"planner {spec.up_name} does not support this problem: {source.kind}", where="planner")
+        names = {f.name for f in self.problem.fluents}
+        self._twin = {f.name: f"not_{f.name}" for f in original.fluents if f"not_{f.name}" in names}
+
+    def set_fact(self, fact: FNode, value: bool) -> None:
+        """Rewrite one atom of the initial state everywhere, with the negated twin the compiler made."""
+        for problem in {id(self.source): self.source, id(self.problem): self.problem}.values():
+            problem.set_initial_value(fact, value)
+        twin = self._twin.get(fact.fluent().name)
+        if twin is not None and self.problem is not self.source:
+            self.problem.set_initial_value(self.problem.fluent(twin)(*fact.args), not value)
+
+    def decode(self, result, original: Problem) -> tuple[SequentialPlan, tuple[PlanStep, ...], tuple[str, ...]]:
+        """The engine's plan as primitive actions of `original`, and the HTN methods used."""
+        plan = result.plan
+        if self.map_back is not None:
+            plan = plan.replace_action_instances(self.map_back)
+        if self.encoding is not None:
+            decoded = self.encoding.decode(plan)
+            actions = [ActionInstance(original.action(s.action), [original.object(a) for a in s.args])
+                       for s in decoded.steps]
+            return SequentialPlan(actions, environment=original.environment), decoded.steps, decoded.methods
+        if hasattr(plan, "action_plan"):  # a hierarchical plan from a native HTN engine
+            methods = tuple(f"{m.method.name}({', '.join(map(str, m.parameters))})" for _, m in plan.methods())
+            return plan.action_plan, _steps(plan.action_plan.actions), methods
+        return plan, _steps(plan.actions), ()
+
+
+class PlanningSession:
+    """Solve PlanningTasks over one domain with one engine, flat or through the HTN."""
+
+    def __init__(self, base: Problem, planner: str = "pyperplan", htn: bool = False, parse_s: float = 0.0) -> None:
+        self.base = base
+        self.planner = planner
+        self.htn = htn
+        self._spec = engines.spec(planner)
+        self._engine = engines.open_engine(planner)
+        self._validator = PlanValidator(name="sequential_plan_validator")
+        self._parse_s = parse_s
+        self._original: Problem | None = None
+        self._prepared: _Prepared | None = None
+        self._goal: tuple | None = None
+        self._facts: set[FNode] = set()
+
+    def close(self) -> None:
+        self._engine.__exit__(None, None, None)
+        self._validator.__exit__(None, None, None)
+
+    def __enter__(self) -> PlanningSession:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def solve(self, task: PlanningTask | None = None) -> Plan:
+        """A validated plan for `task` (default: the base problem's own state and goal)."""
+        t0 = time.perf_counter()
+        original = self._set_task(task)
+        if self._prepared is None:
+            self._prepared = _Prepared(original, self._engine, self._spec, self.htn)
+        compile_s = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        result = self._engine.solve(self._prepared.problem)
+        search_s = time.perf_counter() - t1
+        self._check_status(result.status)
+        plan, steps, methods = self._prepared.decode(result, original)
+        t2 = time.perf_counter()
+        verdict = self._validator.validate(original, plan)
+        validate_s = time.perf_counter() - t2
+        if verdict.status != ValidationResultStatus.VALID:
+            raise InvalidPlanError(f"planner {self.planner} returned an invalid plan {plan}: {verdict.reason}")
+        parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
+        return Plan(steps, self.planner, True, Timings(parse_s, compile_s, search_s, validate_s), methods)
+
+    def _set_task(self, task: PlanningTask | None) -> Problem:
+        """Bring the original problem (and the prepared one) to the task's state and goal."""
+        if self._original is not None and task is None:
+            return self._original
+        goal = task.s_goal if task else None
+        if self._original is None or goal != self._goal:
+            self._original = with_task(self.base, task) if task else self.base.clone()
+            self._facts = {f for f, v in self._original.explicit_initial_values.items() if v.is_true()}
+            self._goal, self._prepared = goal, None
+            return self._original
+        wanted = {atom(self._original, lit) for lit in task.s_init if lit.positive}
+        for fact, value in [(f, False) for f in self._facts - wanted] + [(f, True) for f in wanted - self._facts]:
+            self._original.set_initial_value(fact, value)
+            if self._prepared is not None:
+                self._prepared.set_fact(fact, value)
+        self._facts = wanted
+        return self._original
+
+    def _check_status(self, status: PlanGenerationResultStatus) -> None:
+        if status in POSITIVE_OUTCOMES:
+            return
+        proven = status == PlanGenerationResultStatus.UNSOLVABLE_PROVEN
+        why = "the goal is proven unreachable" if proven else "search ended without a plan and without a proof"
+        raise NoPlanError(f"{why} (planner {self.planner}, status {status.name})", proven=proven)
