@@ -7,7 +7,8 @@ Tasks and their methods (totally ordered):
                 -- search(t), survey(t)             otherwise
     search(t)   -- (nothing)                        when detected
                 -- explore(a), sense(auv, t)        when not detected and area a unexplored
-    explore(a)  -- navigate(auv, a)
+    explore(a)  -- navigate(auv, a)                 when a is unexplored
+                -- (nothing)                        when explored
     survey(t)   -- approach(t), capture(t), report(t)    when not yet approached
                 -- capture(t), report(t)                 when approached, not captured
                 -- report(t)                            when captured, not reported
@@ -76,8 +77,9 @@ def auv_htn(problem: Problem) -> HierarchicalProblem:
     _method(htn, "search_explore", search, ["t"], {"t": "target", "a": "area", "auv": "auv"},
             [lambda p: not_(f["detected"](p["t"])), lambda p: not_(f["explored"](p["a"]))],
             [(explore, ["a"]), (a["sense"], ["auv", "t"])])
-    _method(htn, "explore_navigate", explore, ["area"], {"area": "area", "auv": "auv"}, [],
-            [(a["navigate"], ["auv", "area"])])
+    _method(htn, "explore_navigate", explore, ["area"], {"area": "area", "auv": "auv"},
+            [lambda p: not_(f["explored"](p["area"]))], [(a["navigate"], ["auv", "area"])])
+    _method(htn, "explore_done", explore, ["area"], {"area": "area"}, [lambda p: f["explored"](p["area"])])
     _method(htn, "survey_full", survey, ["t"], {"t": "target"}, [lambda p: not_(f["approached"](p["t"]))],
             [(a["approach"], ["t"]), (a["capture"], ["t"]), (a["report"], ["t"])])
     _method(htn, "survey_close", survey, ["t"], {"t": "target"},

@@ -17,11 +17,12 @@ The plan maps back by dropping method actions (kept as the decomposition trace) 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 from unified_planning.model import Action, InstantaneousAction, Object, Problem
-from unified_planning.shortcuts import UserType
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 from unified_planning.plans import SequentialPlan
+from unified_planning.shortcuts import UserType
 
 from oceanplan.errors import InputError
 from oceanplan.types import PlanStep
@@ -96,7 +97,7 @@ class HTNEncoding:
 
         slots = [Object(f"s{i}", slot) for i in range(self.depth + 1)]
         problem.add_objects(slots)
-        for lower, upper in zip(slots, slots[1:]):
+        for lower, upper in pairwise(slots):
             problem.set_initial_value(self._succ(lower, upper), True)
         for fluent_exp, value in htn.explicit_initial_values.items():
             problem.set_initial_value(fluent_exp, value)
@@ -148,7 +149,7 @@ class HTNEncoding:
         encoded.add_precondition(self._top(here))
         encoded.add_precondition(own)
         chain = [here, *(encoded.parameter(n) for n in fresh)]
-        for lower, upper in zip(chain, chain[1:]):
+        for lower, upper in pairwise(chain):
             encoded.add_precondition(self._succ(lower, upper))
         encoded.add_effect(own, False)
         if not subs:

@@ -65,7 +65,7 @@ def read_problem(domain: Path, problem: Path | None = None) -> Problem:
             raise _located(str(domain), exc) from exc
         try:
             reader.parse_problem(str(domain))
-        except Exception as domain_exc:  # noqa: BLE001 - any failure here locates the error
+        except Exception as domain_exc:
             raise _located(str(domain), domain_exc) from exc
         raise _located(str(problem), exc) from exc
 

@@ -70,4 +70,4 @@ def goal_of(problem: Problem) -> tuple[Literal, ...]:
 def rescue_task(state: Iterable[Literal], auv: str = "ecomapper") -> PlanningTask:
     """The replanner's flag 2: keep the current facts, add `replanned`, and make the vehicle's safety the goal."""
     facts = tuple(lit for lit in state if lit.positive and lit.predicate != REPLANNED)
-    return PlanningTask(facts + (Literal(REPLANNED),), (Literal(RESCUE_GOAL, (auv,)),))
+    return PlanningTask((*facts, Literal(REPLANNED)), (Literal(RESCUE_GOAL, (auv,)),))

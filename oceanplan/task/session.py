@@ -51,7 +51,7 @@ class _Prepared:
                 result = compiler.compile(source, NEGATIVE)
             self.problem, self.map_back = result.problem, result.map_back_action_instance
             if not engines.supports(engine, self.problem):
-                raise InputError(f"planner {spec.up_name} does not support this problem: {source.kind}", where="planner")
+                raise InputError(f"planner {spec.up_name} cannot solve problems of kind {source.kind}", where="planner")
         names = {f.name for f in self.problem.fluents}
         self._twin = {f.name: f"not_{f.name}" for f in original.fluents if f"not_{f.name}" in names}
 

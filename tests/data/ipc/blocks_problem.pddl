@@ -1,0 +1,5 @@
+(define (problem blocks-4-0)
+  (:domain blocks)
+  (:objects d b a c - block)
+  (:init (clear c) (clear a) (clear b) (clear d) (ontable c) (ontable a) (ontable b) (ontable d) (handempty))
+  (:goal (and (on d c) (on c b) (on b a))))

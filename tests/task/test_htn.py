@@ -1,0 +1,69 @@
+"""The HTN model, its STRIPS encoding, and agreement with aries."""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+
+from oceanplan.task.engines import ENGINES
+from oceanplan.task.htn import auv_htn
+from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
+from oceanplan.task.problem import rescue_task, with_task
+from oceanplan.task.session import PlanningSession
+from oceanplan.task.statetext import parse_task
+from oceanplan.types import PlanStep
+from tests.task.refinement import is_refinement
+
+STATES = ["", "(detected warship)", "(detected warship) (approached warship)",
+          "(detected warship) (approached warship) (captured warship)", "(explored left) (explored right)",
+          "(detected glider) (explored front)"]
+GOALS = ["(reported warship)", "(reported glider)", "(detected coral_reef)", "(explored left)",
+         "(reported warship) (reported glider)"]
+
+
+@pytest.mark.parametrize(("init", "goal"), list(itertools.product(STATES, GOALS)))
+def test_encoded_plans_are_refinements_of_the_htn(auv_problem, init, goal):
+    task = parse_task(init, goal, auv_problem)
+    flat = with_task(auv_problem, task)
+    with PlanningSession(auv_problem, "pyperplan", htn=True) as session:
+        plan = session.solve(task)
+    assert plan.methods, "an HTN plan records its decomposition"
+    assert is_refinement(auv_htn(flat), flat, plan.steps)
+
+
+def test_checker_rejects_a_plan_that_skips_the_hierarchy(auv_problem):
+    task = parse_task("", "(reported warship)", auv_problem)
+    flat = with_task(auv_problem, task)
+    cheat = (PlanStep("navigate", ("ecomapper", "left")), PlanStep("sense", ("ecomapper", "warship")),
+             PlanStep("approach", ("warship",)), PlanStep("report", ("warship",)))
+    assert not is_refinement(auv_htn(flat), flat, cheat)
+
+
+def test_flag_two_state_decomposes_into_rescue(auv_problem):
+    task = rescue_task(parse_task("(explored front) (navigated ecomapper)", "(reported warship)", auv_problem).s_init)
+    with PlanningSession(auv_problem, "pyperplan", htn=True) as session:
+        plan = session.solve(task)
+    assert [str(s) for s in plan.steps] == ["rescue(ecomapper)"]
+    assert plan.methods == ("recover_rescue(ecomapper)",)
+
+
+def test_stack_depth_is_computed_from_the_hierarchy(auv_problem):
+    flat = with_task(auv_problem, parse_task("", "(reported warship)", auv_problem))
+    # mission → [search, survey]; search → [explore, sense]; explore → [navigate]: 3 slots at most.
+    assert stack_depth(auv_htn(flat)) == 3
+    encoded = HTNEncoding(auv_htn(flat)).problem
+    assert {a.name for a in encoded.actions} >= {"navigate", "method_mission_search", "method_survey_full"}
+
+
+@pytest.mark.skipif(not ENGINES["aries"].available(), reason="up-aries not installed (pip install 'oceanplan[aries]')")
+@pytest.mark.parametrize(("init", "goal"), [("", "(reported warship)"), ("(detected warship)", "(reported warship)"),
+                                            ("(detected glider) (approached glider)", "(reported glider)")])
+def test_aries_agrees_with_the_encoding(auv_problem, init, goal):
+    task = parse_task(init, goal, auv_problem)
+    flat = with_task(auv_problem, task)
+    with PlanningSession(auv_problem, "aries", htn=True) as native, \
+            PlanningSession(auv_problem, "pyperplan", htn=True) as encoded:
+        ours, theirs = encoded.solve(task), native.solve(task)
+    assert is_refinement(auv_htn(flat), flat, theirs.steps)
+    assert [s.action for s in ours.steps] == [s.action for s in theirs.steps]
