@@ -32,8 +32,8 @@ class EngineSpec:
 
 
 ENGINES: dict[str, EngineSpec] = {
-    "pyperplan": EngineSpec("pyperplan", "up_pyperplan", "", summary="greedy best-first, in process (default)"),
-    "pyperplan-opt": EngineSpec("pyperplan-opt", "up_pyperplan", "", summary="A* with an admissible heuristic"),
+    "pyperplan": EngineSpec("pyperplan", "up_pyperplan", "", summary="weighted A* with h_add, in process (default)"),
+    "pyperplan-opt": EngineSpec("pyperplan-opt", "up_pyperplan", "", summary="A* with LM-cut, optimal"),
     "fast-downward": EngineSpec("fast-downward", "up_fast_downward", "fast-downward", summary="LAMA-style, subprocess"),
     "fast-downward-opt": EngineSpec("fast-downward-opt", "up_fast_downward", "fast-downward", summary="optimal FD"),
     "aries": EngineSpec("aries", "up_aries", "aries", hierarchical=True, summary="CP-based, solves HTNs natively"),

@@ -82,13 +82,21 @@ class _Prepared:
 class PlanningSession:
     """Solve PlanningTasks over one domain with one engine, flat or through the HTN."""
 
-    def __init__(self, base: Problem, planner: str = "pyperplan", htn: bool = False, parse_s: float = 0.0) -> None:
+    def __init__(
+        self, base: Problem, planner: str = "pyperplan", htn: bool = False, parse_s: float = 0.0, validate: bool = True
+    ) -> None:
+        """`validate=False` is for sub-problems whose composed plan the caller validates as a whole."""
         self.base = base
+        self.validate = validate
         self.planner = planner
         self.htn = htn
         self._spec = engines.spec(planner)
         self._engine = engines.open_engine(planner)
         self._validator = PlanValidator(name="sequential_plan_validator")
+        # Capabilities are checked once, when a problem is prepared; UP would recompute the
+        # problem kind on every call otherwise, which costs more than the search itself.
+        self._engine.skip_checks = True
+        self._validator.skip_checks = True
         self._parse_s = parse_s
         self._original: Problem | None = None
         self._prepared: _Prepared | None = None
@@ -118,12 +126,17 @@ class PlanningSession:
         self._check_status(result.status)
         plan, steps, methods = self._prepared.decode(result, original)
         t2 = time.perf_counter()
-        verdict = self._validator.validate(original, plan)
+        if self.validate:
+            self.check(original, plan)
         validate_s = time.perf_counter() - t2
+        parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
+        return Plan(steps, self.planner, self.validate, Timings(parse_s, compile_s, search_s, validate_s), methods)
+
+    def check(self, problem: Problem, plan: SequentialPlan) -> None:
+        """Validate `plan` on `problem` with UP's SequentialPlanValidator; an invalid plan raises."""
+        verdict = self._validator.validate(problem, plan)
         if verdict.status != ValidationResultStatus.VALID:
             raise InvalidPlanError(f"planner {self.planner} returned an invalid plan {plan}: {verdict.reason}")
-        parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
-        return Plan(steps, self.planner, True, Timings(parse_s, compile_s, search_s, validate_s), methods)
 
     def _set_task(self, task: PlanningTask | None) -> Problem:
         """Bring the original problem (and the prepared one) to the task's state and goal."""
