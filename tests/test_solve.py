@@ -119,3 +119,14 @@ def test_module_entry_point_exit_codes():
     bad = subprocess.run([sys.executable, "-m", "oceanplan.solve", "--goal", "(x)"], capture_output=True, text=True)
     assert ok.returncode == 0 and "report(warship)" in ok.stdout and "credits" not in ok.stdout.lower()
     assert bad.returncode == 2 and "unknown predicate 'x'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_committed_htn_encoding_is_current_and_solvable(capsys, tmp_path):
+    generated = Path(DOMAIN).parent / "generated"
+    run(capsys, "--htn", "--goal", "(reported warship)", "--write-pddl", str(tmp_path))
+    for path in generated.glob("*.pddl"):
+        assert (tmp_path / path.name).read_text() == path.read_text(), f"regenerate {path}"
+    code, out, _ = run(capsys, str(generated / "htn_encoded_domain.pddl"), str(generated / "htn_encoded_problem.pddl"),
+                       "--json")
+    plan = json.loads(out)["plan"]
+    assert code == 0 and plan[0].startswith("method_mission_search(warship")
