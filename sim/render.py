@@ -1,0 +1,99 @@
+"""What the vehicle's camera sees, and pictures for people (top-down map, GIF/MP4).
+
+The camera renders with pybullet's TinyRenderer (CPU, deterministic) and then applies a simple
+underwater image model, per pixel, using the depth buffer:
+
+* sunlight at the lit surface falls off with its depth, exp(z / light_depth_m): a shallow plain is
+  bright, a deep hill dark;
+* along the line of sight the water absorbs red fastest, then green and blue (Jerlov-like ratios),
+  and scatters a blue-green veil in, so colours fade to water within the visibility range;
+* the vehicle's lamp adds light that fades within a few metres, so close objects keep their colours.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim._bullet import p
+
+
+@dataclass(frozen=True)
+class WaterOptics:
+    """Parameters of the underwater look."""
+
+    visibility_m: float = 25.0
+    """Distance at which the green channel keeps about 8% of its contrast."""
+    light_depth_m: float = 30.0
+    """Depth over which sunlight falls to 1/e."""
+    lamp: float = 0.6
+    lamp_range_m: float = 8.0
+    water_rgb: tuple[float, float, float] = (0.10, 0.50, 0.60)
+    absorption: tuple[float, float, float] = (1.8, 0.85, 0.75)
+    """Relative extinction of red, green, blue per visibility length (times 3 / visibility_m)."""
+
+
+class Camera:
+    """A forward camera of a fixed size; ``capture`` returns RGB uint8 (H, W, 3) and distance (m)."""
+
+    def __init__(self, client: int, width: int = 64, height: int = 64, fov_deg: float = 70.0,
+                 optics: WaterOptics = WaterOptics(), near_m: float = 0.1):
+        self.client, self.width, self.height, self.optics = client, int(width), int(height), optics
+        self.near, self.far = near_m, 2.0 * optics.visibility_m
+        self.fov_deg = fov_deg
+        self.proj = p.computeProjectionMatrixFOV(fov_deg, self.width / self.height, self.near, self.far)
+        t = math.tan(math.radians(fov_deg) / 2.0)
+        xs = (2.0 * (np.arange(self.width) + 0.5) / self.width - 1.0) * t * self.width / self.height
+        ys = (1.0 - 2.0 * (np.arange(self.height) + 0.5) / self.height) * t
+        self._xn, self._yn = np.meshgrid(xs.astype(np.float32), ys.astype(np.float32))
+        self._norm = np.sqrt(1.0 + self._xn**2 + self._yn**2)
+        k = 3.0 / optics.visibility_m
+        self._ext = np.array(optics.absorption, np.float32) * k
+        self._water = np.array(optics.water_rgb, np.float32)
+
+    @staticmethod
+    def frame(yaw: float, pitch: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Forward, right and up unit vectors for a camera at ``yaw``, ``pitch`` (+ up)."""
+        cp, sp, cy, sy = math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
+        fwd = np.array([cp * cy, cp * sy, sp])
+        right = np.array([sy, -cy, 0.0])
+        up = np.cross(right, fwd)
+        return fwd, right, up
+
+    def raw(self, eye, yaw: float, pitch: float):
+        """The pybullet render only: (rgba uint8 (H, W, 4), depth buffer (H, W)); benchmarks time it."""
+        fwd, _, up = self.frame(yaw, pitch)
+        view = p.computeViewMatrix(list(eye), list(np.asarray(eye) + fwd), list(up))
+        _, _, rgba, depth, _ = p.getCameraImage(
+            self.width, self.height, view, self.proj, renderer=p.ER_TINY_RENDERER, shadow=0,
+            lightDirection=[0.3, 0.2, 1.0], lightAmbientCoeff=0.55, lightDiffuseCoeff=0.6,
+            lightSpecularCoeff=0.0, flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+        return rgba, depth
+
+    def capture(self, eye, yaw: float, pitch: float, rng: np.random.Generator | None = None,
+                noise_std: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Render and apply the water model. Distance is metres along each pixel's ray (``far`` where
+        nothing was hit). ``rng``/``noise_std`` add seeded Gaussian pixel noise (in 0-255 units)."""
+        rgba, buf = self.raw(eye, yaw, pitch)
+        buf = np.asarray(buf, np.float32).reshape(self.height, self.width)
+        n, f = self.near, self.far
+        zlin = f * n / (f - (f - n) * buf)
+        dist = zlin * self._norm
+        fwd, right, up = self.frame(yaw, pitch)
+        dz = fwd[2] + self._xn * right[2] + self._yn * up[2]
+        o = self.optics
+        z_hit = np.minimum(eye[2] + zlin * dz, 0.0)
+        light = np.exp(z_hit / o.light_depth_m) + o.lamp * np.exp(-dist / o.lamp_range_m)
+        trans = np.exp(-dist[..., None] * self._ext)
+        trans[buf >= 0.9999] = 0.0
+        elev = np.clip(dz / self._norm, -0.6, 1.0)
+        veil = self._water * (math.exp(min(eye[2], 0.0) / o.light_depth_m) * (0.75 + 0.5 * elev))[..., None]
+        colour = np.asarray(rgba, np.float32).reshape(self.height, self.width, 4)[..., :3] / 255.0
+        out = colour * (1.4 * light)[..., None] * trans + veil * (1.0 - trans)
+        out = out * 255.0
+        if rng is not None and noise_std > 0:
+            out += rng.normal(0.0, noise_std, out.shape).astype(np.float32)
+        dist[buf >= 0.9999] = self.far
+        return np.clip(out, 0, 255).astype(np.uint8), dist

@@ -1,0 +1,157 @@
+"""Terrain streaming: heightfield tiles around the vehicle, so step cost does not grow with world size.
+
+Rendering cost grows with the triangles loaded, so only the 3 x 3 tiles around the vehicle live in
+pybullet; they are swapped when the vehicle crosses a tile border. Tile (i, j) covers
+[i L, (i+1) L] x [j L, (j+1) L] and samples the terrain on its own closed grid, so two neighbours
+evaluate the same border points of the same continuous function: the seabed has no seams.
+
+Collision checks and altitude use :class:`HeightCache` — bilinear interpolation of those same tile
+samples — so what the vehicle hits is what the camera shows, and no pybullet query is needed for it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import tempfile
+from collections import OrderedDict
+from pathlib import Path
+
+import numpy as np
+
+from sim._bullet import p
+from sim.terrain import REGION_KINDS, value_noise
+
+SEABED_RGB = {"plain": (0.92, 0.86, 0.66), "hill": (0.46, 0.43, 0.40), "canyon": (0.66, 0.50, 0.40)}
+"""Albedo of each landscape: pale sand, dark rock, reddish-brown rock."""
+
+
+def seabed_texture_files(size: int = 128) -> dict[str, Path]:
+    """Speckled seabed textures, one PNG per landscape, written once to a cache folder in the system
+    temp dir (pybullet loads textures from files only). Deterministic: fixed noise seeds."""
+    import imageio.v3 as iio
+
+    folder = Path(tempfile.gettempdir()) / f"oceanplan-sim-textures-{size}"
+    files = {kind: folder / f"{kind}.png" for kind in REGION_KINDS}
+    if all(f.exists() for f in files.values()):
+        return files
+    folder.mkdir(parents=True, exist_ok=True)
+    u = np.arange(size, dtype=float)
+    gx, gy = np.meshgrid(u, u)
+    for k, kind in enumerate(REGION_KINDS):
+        grain = 0.55 * value_noise(gx, gy, 1.5, 40 + k) + 0.45 * value_noise(gx, gy, 9.0, 50 + k)
+        rgb = np.clip(np.array(SEABED_RGB[kind]) * (0.8 + 0.25 * grain)[..., None], 0, 1)
+        tmp = files[kind].with_suffix(f".{hashlib.sha1(kind.encode()).hexdigest()[:6]}.tmp.png")
+        iio.imwrite(tmp, (rgb * 255).astype(np.uint8))
+        tmp.replace(files[kind])
+    return files
+
+
+class HeightCache:
+    """Tile sample grids (``grid[iy, ix]``), computed on first use and kept for the last ``keep``
+    tiles. :meth:`height_at` is scalar pure Python: it runs a few times per physics sub-step."""
+
+    def __init__(self, terrain, tile_m: float, samples: int, keep: int = 36):
+        self.terrain = terrain
+        self.tile_m = float(tile_m)
+        self.samples = int(samples)
+        self.spacing_m = self.tile_m / (self.samples - 1)
+        self.keep = keep
+        self._grids: OrderedDict[tuple[int, int], np.ndarray] = OrderedDict()
+
+    def tile_of(self, x: float, y: float) -> tuple[int, int]:
+        return (math.floor(x / self.tile_m), math.floor(y / self.tile_m))
+
+    def grid(self, key: tuple[int, int]) -> np.ndarray:
+        g = self._grids.get(key)
+        if g is None:
+            i, j = key
+            xs = np.linspace(i * self.tile_m, (i + 1) * self.tile_m, self.samples)
+            ys = np.linspace(j * self.tile_m, (j + 1) * self.tile_m, self.samples)
+            gx, gy = np.meshgrid(xs, ys)
+            g = self.terrain.height(gx, gy)
+            self._grids[key] = g
+            if len(self._grids) > self.keep:
+                self._grids.popitem(last=False)
+        else:
+            self._grids.move_to_end(key)
+        return g
+
+    def height_at(self, x: float, y: float) -> float:
+        """Seabed z under (x, y), interpolated like the streamed mesh."""
+        i, j = math.floor(x / self.tile_m), math.floor(y / self.tile_m)
+        g = self.grid((i, j))
+        fx = (x - i * self.tile_m) / self.spacing_m
+        fy = (y - j * self.tile_m) / self.spacing_m
+        n = self.samples - 2
+        a, b = min(int(fx), n), min(int(fy), n)
+        fx, fy = fx - a, fy - b
+        row0, row1 = g[b], g[b + 1]
+        h0 = row0[a] + fx * (row0[a + 1] - row0[a])
+        h1 = row1[a] + fx * (row1[a + 1] - row1[a])
+        return float(h0 + fy * (h1 - h0))
+
+
+class TileStreamer:
+    """Keeps the 3 x 3 tiles around the vehicle loaded as pybullet heightfields.
+
+    Finite terrains (``terrain.bounds`` with ``terrain.finite``) only load tiles that overlap them.
+    ``loads`` and ``unloads`` count tile swaps (tests and benchmarks read them).
+    """
+
+    def __init__(self, client: int, cache: HeightCache):
+        self.client = client
+        self.cache = cache
+        self.textures = {kind: p.loadTexture(str(f), physicsClientId=client)
+                         for kind, f in seabed_texture_files().items()}
+        self.bodies: dict[tuple[int, int], tuple[int, int]] = {}
+        self.centre: tuple[int, int] | None = None
+        self.loads = 0
+        self.unloads = 0
+
+    def _exists(self, key: tuple[int, int]) -> bool:
+        if not getattr(self.cache.terrain, "finite", False):
+            return True
+        x0, y0, x1, y1 = self.cache.terrain.bounds
+        L = self.cache.tile_m
+        i, j = key
+        return i * L < x1 and (i + 1) * L > x0 and j * L < y1 and (j + 1) * L > y0
+
+    def update(self, x: float, y: float) -> bool:
+        """Load/unload tiles if (x, y) lies in a new tile; returns whether anything changed."""
+        centre = self.cache.tile_of(x, y)
+        if centre == self.centre:
+            return False
+        self.centre = centre
+        wanted = {(centre[0] + di, centre[1] + dj) for di in (-1, 0, 1) for dj in (-1, 0, 1)}
+        wanted = {k for k in wanted if self._exists(k)}
+        for key in [k for k in self.bodies if k not in wanted]:
+            body, shape = self.bodies.pop(key)
+            p.removeBody(body, physicsClientId=self.client)
+            p.removeCollisionShape(shape, physicsClientId=self.client)
+            self.unloads += 1
+        for key in sorted(wanted - set(self.bodies)):
+            self.bodies[key] = self._load(key)
+            self.loads += 1
+        return True
+
+    def _load(self, key: tuple[int, int]) -> tuple[int, int]:
+        g = self.cache.grid(key)
+        n, L, s = self.cache.samples, self.cache.tile_m, self.cache.spacing_m
+        lo, hi = float(g.min()), float(g.max())
+        shape = p.createCollisionShape(
+            p.GEOM_HEIGHTFIELD, meshScale=[s, s, 1.0], heightfieldData=g.ravel().tolist(),
+            numHeightfieldRows=n, numHeightfieldColumns=n, physicsClientId=self.client)
+        i, j = key
+        body = p.createMultiBody(0, shape, basePosition=[(i + 0.5) * L, (j + 0.5) * L, 0.5 * (lo + hi)],
+                                 physicsClientId=self.client)
+        kind = REGION_KINDS[int(self.cache.terrain.region((i + 0.5) * L, (j + 0.5) * L))]
+        p.changeVisualShape(body, -1, textureUniqueId=self.textures[kind], physicsClientId=self.client)
+        return body, shape
+
+    def clear(self) -> None:
+        for body, shape in self.bodies.values():
+            p.removeBody(body, physicsClientId=self.client)
+            p.removeCollisionShape(shape, physicsClientId=self.client)
+        self.bodies.clear()
+        self.centre = None

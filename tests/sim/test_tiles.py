@@ -1,0 +1,47 @@
+import numpy as np
+
+from sim import Control, OceanWorld
+from sim.terrain import WorldTerrain
+from sim.tiles import HeightCache
+
+
+def test_tiles_swap_on_border_crossing_and_stay_three_by_three():
+    world = OceanWorld("tiny")
+    tiles = world.tiles
+    assert len(tiles.bodies) == 9 and tiles.loads == 9
+    L = world.scenario.tile_m
+    start_tile = tiles.centre
+    x_border = (start_tile[0] + 1) * L
+    world.set_pose(x_border - 0.5, world.state.y, world.state.z, 0.0)
+    assert tiles.loads == 9  # same tile: nothing happens
+    world.step(Control(0.0, 0.0, 1.5), 1.0)  # crosses the border eastwards
+    assert tiles.centre == (start_tile[0] + 1, start_tile[1])
+    assert tiles.loads == 12 and tiles.unloads == 3 and len(tiles.bodies) == 9
+    assert set(tiles.bodies) == {(tiles.centre[0] + i, tiles.centre[1] + j) for i in (-1, 0, 1) for j in (-1, 0, 1)}
+    world.close()
+
+
+def test_terrain_is_continuous_across_tile_borders():
+    terrain = WorldTerrain(9, 2000.0)
+    cache = HeightCache(terrain, 48.0, 25)
+    left, right = cache.grid((3, 5)), cache.grid((4, 5))
+    assert np.array_equal(left[:, -1], right[:, 0])  # the shared border column
+    below, above = cache.grid((3, 4)), cache.grid((3, 5))
+    assert np.array_equal(below[-1, :], above[0, :])
+    xb = 4 * 48.0
+    ys = np.linspace(5 * 48.0 + 0.1, 6 * 48.0 - 0.1, 50)
+    for y in ys:  # approaching the border from both sides gives the same height
+        assert abs(cache.height_at(xb - 1e-6, y) - cache.height_at(xb + 1e-6, y)) < 1e-3
+
+
+def test_height_cache_matches_the_terrain_at_samples_and_the_mesh_rays():
+    world = OceanWorld("tiny")
+    from sim._bullet import p
+
+    for x, y in [(100.0, 100.0), (96.0, 112.0), (130.0, 70.0)]:
+        exact = float(world.terrain.height(np.array([x]), np.array([y]))[0])
+        cached = world.heights.height_at(x, y)
+        assert abs(exact - cached) < 0.3  # 2 m samples of a smooth plain
+        hit = p.rayTest([x, y, 0.0], [x, y, -100.0], physicsClientId=world.client)[0]
+        assert abs(hit[3][2] - cached) < 0.3
+    world.close()
