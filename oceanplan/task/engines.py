@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from unified_planning.engines import Engine
@@ -26,14 +27,27 @@ class EngineSpec:
     extra: str
     hierarchical: bool = False
     summary: str = ""
+    factory: Callable[[], Engine] | None = None
+    """Builds the engine directly instead of asking unified-planning's factory for `up_name`."""
 
     def available(self) -> bool:
         return importlib.util.find_spec(self.module) is not None
 
 
+def _incremental_pyperplan(**options: str) -> Callable[[], Engine]:
+    def make() -> Engine:
+        from oceanplan.task.pyperplan_incremental import IncrementalPyperplan
+
+        return IncrementalPyperplan(**options)
+
+    return make
+
+
 ENGINES: dict[str, EngineSpec] = {
-    "pyperplan": EngineSpec("pyperplan", "up_pyperplan", "", summary="weighted A* with h_add, in process (default)"),
-    "pyperplan-opt": EngineSpec("pyperplan-opt", "up_pyperplan", "", summary="A* with LM-cut, optimal"),
+    "pyperplan": EngineSpec("pyperplan", "up_pyperplan", "", summary="weighted A* with h_add, in process (default)",
+                            factory=_incremental_pyperplan()),
+    "pyperplan-opt": EngineSpec("pyperplan-opt", "up_pyperplan", "", summary="A* with LM-cut, optimal",
+                                factory=_incremental_pyperplan(search="astar", heuristic="lmcut")),
     "fast-downward": EngineSpec("fast-downward", "up_fast_downward", "fast-downward", summary="LAMA-style, subprocess"),
     "fast-downward-opt": EngineSpec("fast-downward-opt", "up_fast_downward", "fast-downward", summary="optimal FD"),
     "aries": EngineSpec("aries", "up_aries", "aries", hierarchical=True, summary="CP-based, solves HTNs natively"),
@@ -55,7 +69,8 @@ def spec(name: str) -> EngineSpec:
 def open_engine(name: str) -> Engine:
     """A ready OneshotPlanner for `name` (kept open by the caller and reused for every re-solve)."""
     quiet_environment()
-    return OneshotPlanner(name=spec(name).up_name)
+    found = spec(name)
+    return found.factory() if found.factory else OneshotPlanner(name=found.up_name)
 
 
 def supports(engine: Engine, problem: AbstractProblem) -> bool:
