@@ -38,11 +38,48 @@ class PlannerConfig:
     """PDDL domain file; empty means the shipped AUV domain."""
 
 
+def _llm_backend_names() -> tuple[str, ...]:
+    from oceanplan.llm.planner import BACKENDS
+
+    return tuple(BACKENDS)
+
+
+@dataclass(frozen=True)
+class LLMConfig:
+    """The LLM planner: command + scene + semantic map -> plan heuristic -> s_init/s_goal."""
+
+    backend: str = field(default="embedded", metadata={"choices": _llm_backend_names})
+    """Backend name: embedded (offline sentence embeddings, default), openai, no-task-planner."""
+    knowledge: str = ""
+    """Marine-knowledge XML file; empty means the shipped oceanplan/data/marine_knowledge.xml."""
+    ground_threshold: float = 0.55
+    """Least cosine similarity between a command's words and a target's names to ground it."""
+    temperature: float = 0.1
+    """Softmax temperature turning descriptor scores into probabilities."""
+    base_url: str = "http://127.0.0.1:8000/v1"
+    """OpenAI-compatible server (vLLM, Ollama, llama.cpp server) for the openai backend."""
+    model: str = "default"
+    """Model name sent to that server."""
+    api_key_env: str = "OPENAI_API_KEY"
+    """Environment variable holding the API key; the key itself is never written to config or logs."""
+    timeout_s: float = 30.0
+    """Seconds to wait for one chat completion."""
+    retries: int = 3
+    """Retries after a timeout, connection error or 5xx, with exponential backoff."""
+    backoff_s: float = 0.5
+    """First backoff delay in seconds; doubled on each retry."""
+    reprompts: int = 2
+    """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
+    seed: int = 0
+    """Seed of the no-task-planner ablation's sampled action sequences."""
+
+
 @dataclass(frozen=True)
 class Config:
     """The whole configuration; every section has working offline defaults."""
 
     planner: PlannerConfig = field(default_factory=PlannerConfig)
+    llm: LLMConfig = field(default_factory=LLMConfig)
 
     def digest(self) -> str:
         """A short stable hash of the effective configuration, recorded with every result."""

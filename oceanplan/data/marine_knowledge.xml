@@ -1,0 +1,62 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!--
+  Marine knowledge f_c for the LLM planner (the paper's "augmenting XML file").
+  It states facts about the ocean, never how to run a mission.
+  target/@name is a `target` object of the PDDL domain; synonym lists the words people use for it;
+  hint/@where is the kind of place the hint points to, matched against what perception describes;
+  landscape lists the seabed kinds the vehicle may see (their mean match is the prior of an unseen area);
+  other lists things found in the ocean that are not targets, so a command about them is not
+  mistaken for the nearest target.
+-->
+<marine_knowledge>
+  <target name="warship" label="warship">
+    <description>A naval ship that sank or was aborted; it lies still on the seabed as a wreck.</description>
+    <synonym>shipwreck</synonym>
+    <synonym>wreck</synonym>
+    <synonym>aborted warship</synonym>
+    <synonym>sunken ship</synonym>
+    <synonym>vessel</synonym>
+    <synonym>ship</synonym>
+    <synonym>battleship</synonym>
+    <hint where="dark deep seabed or canyon">warships and wrecks lie on the dark deep seabed and at the bottom of canyons</hint>
+  </target>
+  <target name="glider" label="glider">
+    <description>An underwater glider, a slender winged robot that drifts through the water column collecting data.</description>
+    <synonym>underwater glider</synonym>
+    <synonym>AUV glider</synonym>
+    <synonym>ocean glider</synonym>
+    <synonym>sea glider</synonym>
+    <hint where="near a shipwreck or warship">gliders are often deployed near wrecks and ships to monitor them</hint>
+    <hint where="above a coral reef">gliders survey coral reefs from the water above them</hint>
+  </target>
+  <target name="coral_reef" label="coral reef">
+    <description>A living reef built by corals, colourful and rough, rising from the seabed.</description>
+    <synonym>reef</synonym>
+    <synonym>coral</synonym>
+    <synonym>corals</synonym>
+    <hint where="bright shallow plain with ample sunlight">coral reefs grow on bright shallow plains with ample sunlight</hint>
+  </target>
+
+  <landscape kind="bright plain">a flat sandy seabed in shallow, sunlit water</landscape>
+  <landscape kind="dark rocky hill">a rocky rise of the seabed in dim water</landscape>
+  <landscape kind="narrow canyon">a deep cut in the seabed with steep dark walls</landscape>
+
+  <other>submarine</other>
+  <other>fish</other>
+  <other>whale</other>
+  <other>shark</other>
+  <other>dolphin</other>
+  <other>turtle</other>
+  <other>octopus</other>
+  <other>jellyfish</other>
+  <other>diver</other>
+  <other>buoy</other>
+  <other>pipeline</other>
+  <other>cable</other>
+  <other>anchor</other>
+  <other>kelp</other>
+  <other>rock</other>
+  <other>airplane</other>
+  <other>treasure</other>
+  <other>mine</other>
+</marine_knowledge>

@@ -1,0 +1,81 @@
+"""`python -m oceanplan.llm ground "COMMAND" [--seen "warship center-far"] [--landscape "bright plain left"]`
+
+Prints the plan heuristic, its target and s_init/s_goal, without a simulator. Exit codes: 0 done,
+2 bad input or a command naming nothing the planner can ground, 3 an internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from oceanplan.errors import InputError, OceanPlanError
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m oceanplan.llm", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    ground = sub.add_parser("ground", help="ground a command into a plan heuristic and s_init/s_goal")
+    ground.add_argument("text", metavar="COMMAND", help='a pilot command, e.g. "Search the aborted warship"')
+    ground.add_argument("--seen", action="append", default=[], metavar="'LABEL POSITION'",
+                        help="an object in view, e.g. 'warship center-far' (positions: left-far right-far "
+                             "center-far top-far bottom-far close); repeatable")
+    ground.add_argument("--landscape", action="append", default=[], metavar="'KIND AREA'",
+                        help="a landscape in view, e.g. 'bright plain left' (areas: left right front back); "
+                             "repeatable")
+    ground.add_argument("--explored", action="append", default=[], metavar="AREA",
+                        help="an area explored in earlier phases; repeatable")
+    ground.add_argument("--backend", help="LLM backend (overrides the config): embedded, openai, no-task-planner")
+    ground.add_argument("--config", type=Path, help="TOML configuration file")
+    ground.add_argument("--json", action="store_true", help="machine-readable output")
+    return parser
+
+
+def run(args: argparse.Namespace) -> dict:
+    """Ground the command as the arguments say; returns the JSON-ready result."""
+    from oceanplan.config import load_config
+    from oceanplan.llm.observations import SceneDescription, parse_landscape, parse_seen
+    from oceanplan.llm.planner import make_planner
+    from oceanplan.llm.semantic_map import SemanticMap
+
+    if not args.text.strip():
+        raise InputError("the command is empty; expected e.g. 'Search the aborted warship'", where="COMMAND")
+    config = load_config(args.config)
+    scene = SceneDescription(tuple(parse_seen(s) for s in args.seen),
+                             tuple(parse_landscape(s) for s in args.landscape))
+    planner = make_planner(config.llm, backend=args.backend)
+    known = {o.name for o in planner.problem.all_objects if o.type.name == "target"}
+    for obs in scene.objects:
+        if obs.label not in known:
+            raise InputError(f"unknown object {obs.label!r}; expected one of: {', '.join(sorted(known))}",
+                             where="--seen")
+    semantic_map = SemanticMap().update(SceneDescription(), explored=args.explored)
+    return planner.plan(args.text, scene, semantic_map).as_dict()
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        result = run(args)
+    except OceanPlanError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"heuristic: {result['heuristic']}")
+    print(f"target: {result['target']}")
+    print(f"s_init = {result['s_init'] or '()'}")
+    print(f"s_goal = {result['s_goal']}")
+    if result.get("explanation"):
+        print(f"because: {result['explanation']}")
+    if "proposal" in result:
+        p = result["proposal"]
+        print(f"proposed plan (no task planner): {p['plan']} -> {'valid' if p['valid'] else p['reason']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,87 @@
+"""The LLM planner's one protocol and its backend registry (names -> factories, imported lazily).
+
+    planner = make_planner(config.llm, problem)
+    heuristic = planner.plan("Search the aborted warship", scene, semantic_map)
+    plan = PlanningSession(problem).solve(heuristic.task)
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+from unified_planning.model import Problem
+
+from oceanplan.config import LLMConfig
+from oceanplan.errors import InputError
+from oceanplan.llm.heuristic import Heuristic
+from oceanplan.llm.knowledge import Knowledge, load_knowledge
+from oceanplan.llm.observations import SceneDescription
+from oceanplan.llm.semantic_map import SemanticMap
+
+LOG = logging.getLogger("oceanplan.llm")
+
+
+class LLMPlanner(Protocol):
+    """Problem 1 of the paper: command q + observation z_t (+ memory M_t) -> plan heuristic h."""
+
+    name: str
+
+    def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic: ...
+
+
+@dataclass(frozen=True)
+class PlannerContext:
+    """What every backend is built from; `log` receives every prompt and response of remote models."""
+
+    problem: Problem
+    knowledge: Knowledge
+    config: LLMConfig
+    log: Callable[[str], None]
+
+
+def _embedded(ctx: PlannerContext) -> LLMPlanner:
+    from oceanplan.llm.embedded import EmbeddedPlanner
+
+    return EmbeddedPlanner(ctx.problem, ctx.knowledge, ctx.config)
+
+
+def _openai(ctx: PlannerContext) -> LLMPlanner:
+    from oceanplan.llm.openai_backend import OpenAIPlanner
+
+    return OpenAIPlanner(ctx.problem, ctx.knowledge, ctx.config, log=ctx.log, fallback=lambda: _embedded(ctx))
+
+
+def _no_task_planner(ctx: PlannerContext) -> LLMPlanner:
+    from oceanplan.llm.no_task_planner import NoTaskPlanner
+
+    return NoTaskPlanner(_embedded(ctx), ctx.problem, seed=ctx.config.seed)
+
+
+BACKENDS: dict[str, Callable[[PlannerContext], LLMPlanner]] = {
+    "embedded": _embedded,
+    "openai": _openai,
+    "no-task-planner": _no_task_planner,
+}
+
+
+def default_problem() -> Problem:
+    """The shipped domain with Mission 1's objects (ecomapper; left right front back; three targets)."""
+    from oceanplan.task import pddl_io
+
+    return pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
+
+
+def make_planner(config: LLMConfig | None = None, problem: Problem | None = None,
+                 log: Callable[[str], None] | None = None, backend: str | None = None) -> LLMPlanner:
+    """Build the configured backend (or `backend`, overriding the config) over `problem`."""
+    config = config or LLMConfig()
+    name = backend or config.backend
+    factory = BACKENDS.get(name)
+    if factory is None:
+        raise InputError(f"unknown LLM backend {name!r}; expected one of: {', '.join(BACKENDS)}", where="llm")
+    ctx = PlannerContext(problem or default_problem(), load_knowledge(config.knowledge or None), config,
+                         log or LOG.info)
+    return factory(ctx)
