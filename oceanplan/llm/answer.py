@@ -36,6 +36,9 @@ def _snippet(text: str, at: int = 0) -> str:
 
 def _decode(text: str) -> dict:
     """The first JSON object in `text`: a fenced block is preferred, else the first '{' that decodes."""
+    if not text.strip():
+        raise InputError('the answer is empty; expected {"heuristic": ..., "target": ..., "s_init": ..., '
+                         '"s_goal": ...}', where=WHERE)
     blocks = [m.group(1) for m in _FENCE.finditer(text)]
     decoder = json.JSONDecoder()
     first_error: json.JSONDecodeError | None = None

@@ -82,7 +82,7 @@ class EmbeddedPlanner:
         probs = self._softmax([c.score for c in candidates])
         ranked = sorted(zip(candidates, probs), key=lambda cp: -cp[1])
         best = ranked[0][0]
-        s_init, s_goal = explore_text(target, best.area, tuple(sorted(semantic_map.explored)))
+        s_init, s_goal = explore_text(target, best.area, tuple(a for a in AREAS if a in semantic_map.explored))
         return Heuristic(self._text(g, best, bool(mismatched)), target, structured(self.problem, s_init, s_goal),
                          best.area, ref, best.hint or "no knowledge hint favours a seen place over an unseen one",
                          tuple((c.descriptor, float(p)) for c, p in ranked), self.name)

@@ -1,0 +1,121 @@
+"""The embedded planner on the paper's missions, paraphrases, unknown targets and the semantic map."""
+
+from __future__ import annotations
+
+import pytest
+
+from oceanplan.llm.grounding import UngroundableCommand
+from oceanplan.llm.observations import LandscapeDescriptor as Land
+from oceanplan.llm.observations import Observation as Obs
+from oceanplan.llm.observations import SceneDescription as Scene
+from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import PlanStep
+
+EMPTY = SemanticMap()
+
+
+def steps(plan):
+    return [str(s) for s in plan.steps]
+
+
+def test_mission1_phase5_is_the_papers_task_and_plan(embedded, session):
+    h = embedded.plan("Search the aborted warship", Scene((Obs("warship", "center-far", 0.9),)), EMPTY)
+    assert h.text == "Directly survey the warship"
+    assert h.target == "warship"
+    assert h.s_init == "(not (approached warship)) (detected warship) (not (reported warship))"
+    assert h.s_goal == "(reported warship)"
+    assert session.solve(h.task).steps == (PlanStep("approach", ("warship",)), PlanStep("capture", ("warship",)),
+                                           PlanStep("report", ("warship",)))
+
+
+def test_close_target_is_already_approached(embedded, session):
+    h = embedded.plan("inspect the shipwreck", Scene((Obs("warship", "close"),)), EMPTY)
+    assert h.s_init == "(approached warship) (detected warship) (not (reported warship))"
+    assert steps(session.solve(h.task)) == ["capture(warship)", "report(warship)"]
+
+
+@pytest.mark.parametrize(("command", "target", "reference"), [
+    ("Search the aborted warship", "warship", None),
+    ("inspect the shipwreck", "warship", None),
+    ("survey the sunken vessel", "warship", None),
+    ("locate the frigate", "warship", None),
+    ("find the underwater glider close to the reef", "glider", "coral_reef"),
+    ("Search the glider near coral reef", "glider", "coral_reef"),
+    ("look for coral", "coral_reef", None),
+    ("photograph the corals beside the wreck", "coral_reef", "warship"),
+])
+def test_paraphrases_and_synonyms_ground(embedded, command, target, reference):
+    g = embedded.ground(command)
+    assert (g.target, g.reference) == (target, reference)
+
+
+@pytest.mark.parametrize(("command", "fragment"), [
+    ("find the submarine", "'submarine' is closest to 'submarine'"),
+    ("bake a cake", "cannot ground the command 'bake a cake'"),
+    ("find my keys", "known targets: warship, glider, coral reef"),
+    ("!!!", "has no words to ground"),
+])
+def test_unknown_targets_are_reported(embedded, command, fragment):
+    with pytest.raises(UngroundableCommand) as err:
+        embedded.plan(command, Scene(), EMPTY)
+    assert fragment in str(err.value)
+    assert err.value.exit_code == 2
+
+
+def test_bright_plain_steers_the_coral_search_and_plans_navigate_first(embedded, session):
+    scene = Scene((), (Land("bright plain", "left"), Land("dark rocky hill", "right")))
+    h = embedded.plan("look for coral", scene, EMPTY)
+    assert h.text.startswith("Explore the bright plain on the left: coral reefs grow on bright shallow plains")
+    assert h.area == "left" and h.scores[0][0] == "the bright plain on the left"
+    assert h.s_goal == "(explored left) (detected coral_reef)"
+    plan = steps(session.solve(h.task))
+    assert plan[0] == "navigate(ecomapper, left)" and plan[-1] == "sense(ecomapper, coral_reef)"
+
+
+def test_canyon_is_preferred_for_the_warship(embedded):
+    scene = Scene((), (Land("bright plain", "left"), Land("narrow canyon", "right")))
+    h = embedded.plan("Search the aborted warship", scene, EMPTY)
+    assert h.area == "right" and "canyons" in h.explanation
+
+
+def test_mission2_phase1_searches_elsewhere_for_the_other_glider(embedded):
+    scene = Scene((Obs("warship", "right-far"), Obs("glider", "right-far")))
+    m1 = EMPTY.update(scene)
+    h = embedded.plan("Search the glider near coral reef", scene, m1)
+    assert h.text == "Search the left area for the other glider near the coral reef"
+    assert h.area == "left" and h.s_goal == "(explored left) (detected glider)"
+    assert "A glider is near the warship on the right (phase 1)" in m1.relations()
+
+
+def test_mission2_phase2_uses_the_xml_hint(embedded, session):
+    m = EMPTY.update(Scene((Obs("warship", "right-far"), Obs("glider", "right-far"))), explored=["left"])
+    scene = Scene((), (Land("bright plain", "front"), Land("dark rocky hill", "back")))
+    h = embedded.plan("Search the glider near coral reef", scene, m.update(scene))
+    assert h.area == "front"
+    assert "ample sunlight" in h.text and "(explored left)" in h.s_init
+    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, front)"
+
+
+def test_seen_related_object_steers_toward_its_area(embedded):
+    h = embedded.plan("find the underwater glider", Scene((Obs("warship", "left-far"),)), EMPTY)
+    assert h.area == "left" and "near wrecks" in h.text
+
+
+def test_semantic_map_remembers_where_the_target_was_seen(embedded, session):
+    m = EMPTY.update(Scene((Obs("warship", "right-far"), Obs("glider", "right-far"))), explored=["right"])
+    h = embedded.plan("Survey the glider", Scene(), m)
+    assert h.area == "right" and h.text.startswith("Return to the right area")
+    assert "(explored right)" not in h.s_init  # the planner may navigate back there
+    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, right)"
+
+
+def test_explored_areas_are_not_chosen_again(embedded):
+    scene = Scene((), (Land("bright plain", "left"),))
+    h = embedded.plan("look for coral", scene, EMPTY.update(Scene(), explored=["left", "front"]))
+    assert h.area in ("right", "back") and "(explored left) (explored front)" in h.s_init
+
+
+def test_probabilities_are_a_distribution(embedded):
+    h = embedded.plan("look for coral", Scene((), (Land("bright plain", "left"),)), EMPTY)
+    probs = [p for _, p in h.scores]
+    assert abs(sum(probs) - 1.0) < 1e-6 and probs == sorted(probs, reverse=True)

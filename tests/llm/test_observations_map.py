@@ -1,0 +1,55 @@
+"""Perception's input type and the semantic map M_t."""
+
+from __future__ import annotations
+
+import pytest
+
+from oceanplan.errors import InputError
+from oceanplan.llm.observations import (
+    LandscapeDescriptor,
+    Observation,
+    SceneDescription,
+    parse_landscape,
+    parse_seen,
+)
+from oceanplan.llm.semantic_map import SemanticMap
+
+
+def test_parse_seen_and_landscape():
+    assert parse_seen("coral reef close") == Observation("coral_reef", "close")
+    assert parse_seen("warship center-far").area == "front"
+    land = parse_landscape("bright plain ahead")
+    assert (land.kind, land.area, land.text) == ("bright plain", "front", "a bright plain in front")
+
+
+@pytest.mark.parametrize(("call", "fragment"), [
+    (lambda: parse_seen("warship"), "expected 'LABEL POSITION'"),
+    (lambda: parse_seen("warship far-away"), "unknown position 'far-away'"),
+    (lambda: parse_landscape("bright plain upstairs"), "got 'bright plain upstairs'"),
+    (lambda: Observation("warship", "close", confidence=1.5), "confidence 1.5"),
+    (lambda: LandscapeDescriptor("plain", "north"), "unknown area 'north'"),
+])
+def test_bad_observations_are_rejected(call, fragment):
+    with pytest.raises(InputError, match=fragment):
+        call()
+
+
+def test_map_update_records_sightings_relations_and_explored_areas():
+    phase1 = SceneDescription((Observation("warship", "right-far", 0.8), Observation("glider", "right-far", 0.7)),
+                              (LandscapeDescriptor("narrow canyon", "right"),), heading_deg=90.0)
+    m1 = SemanticMap().update(phase1)
+    assert m1.phase == 1 and len(m1.sightings) == 3
+    assert m1.relations() == ("A glider is near the warship on the right (phase 1)",)
+    assert m1.unexplored() == ("left", "right", "front", "back")
+    m2 = m1.update(SceneDescription((), (LandscapeDescriptor("bright plain", "right"),)), explored=["right"])
+    assert m2.phase == 2 and m2.explored == {"right"}
+    assert m2.landscapes()["right"].name == "bright plain"  # the newest landscape per area wins
+    assert m2.objects("glider")[0].phase == 1 and m1.explored == frozenset()  # m1 is unchanged
+    text = str(m2)
+    assert "phase 1: object warship right-far (confidence 0.80, heading 90 deg)" in text
+    assert "A glider is near the warship on the right" in text and "explored: right" in text
+
+
+def test_map_rejects_unknown_area():
+    with pytest.raises(InputError, match="unknown area 'north'"):
+        SemanticMap().update(SceneDescription(), explored=["north"])
