@@ -94,7 +94,7 @@ class OpenAIPlanner:
                 self._sleep(self.config.backoff_s * 2 ** attempt)
                 attempt += 1
                 continue
-            except openai.OpenAIError as exc:  # 4xx and malformed bodies: retrying will not help
+            except (openai.OpenAIError, ValueError) as exc:  # 4xx, bodies that are not JSON: retrying won't help
                 self.log(f"llm request failed ({type(exc).__name__}: {exc})")
                 raise TransportError(f"{type(exc).__name__}: {exc}") from exc
             choices = getattr(response, "choices", None)

@@ -1,0 +1,49 @@
+"""`python -m oceanplan.llm ground ...`, run in-process so the model loads once."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from oceanplan.llm.__main__ import main
+
+
+def test_mission1_phase5_text_and_json(capsys):
+    assert main(["ground", "Search the aborted warship", "--seen", "warship center-far"]) == 0
+    out = capsys.readouterr().out
+    assert "heuristic: Directly survey the warship\ntarget: warship\n" in out
+    assert "s_init = (not (approached warship)) (detected warship) (not (reported warship))" in out
+    assert main(["ground", "look for coral", "--landscape", "bright plain left", "--landscape", "dark rocky hill right",
+                 "--explored", "front", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["target"] == "coral_reef" and data["s_goal"] == "(explored left) (detected coral_reef)"
+    assert data["s_init"].endswith("(explored front)") and data["heuristic"].startswith("Explore the bright plain")
+
+
+@pytest.mark.parametrize(("argv", "fragment"), [
+    (["ground", "find the submarine"], "cannot ground the command 'find the submarine'"),
+    (["ground", "  "], "the command is empty"),
+    (["ground", "survey the wreck", "--seen", "warship sideways"], "unknown position 'sideways'"),
+    (["ground", "survey the wreck", "--seen", "whale close"], "unknown object 'whale'"),
+    (["ground", "survey the wreck", "--landscape", "plain"], "expected 'KIND AREA'"),
+    (["ground", "survey the wreck", "--explored", "up"], "unknown area 'up'"),
+    (["ground", "survey the wreck", "--backend", "gpt"], "unknown LLM backend 'gpt'"),
+])
+def test_bad_input_exits_2_with_a_message(capsys, argv, fragment):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and "Traceback" not in err
+
+
+def test_bad_config_exits_2(tmp_path, capsys):
+    path = tmp_path / "c.toml"
+    path.write_text('[llm]\nbackend = "gpt"\n')
+    assert main(["ground", "survey the wreck", "--config", str(path)]) == 2
+    assert "backend = 'gpt' is not one of: embedded, openai, no-task-planner" in capsys.readouterr().err
+
+
+def test_no_task_planner_backend_prints_its_proposal(capsys):
+    assert main(["ground", "Search the aborted warship", "--seen", "warship center-far",
+                 "--backend", "no-task-planner"]) == 0
+    assert "proposed plan (no task planner): [" in capsys.readouterr().out
