@@ -2,7 +2,7 @@
 
 * **warship** — an aborted wreck: a 36 m dark grey hull with a pointed bow, a lighter superstructure,
   a funnel, a gun turret and rust, heeled over and sunk into the sand, its stern broken off.
-* **glider** — a 2 m yellow torpedo with swept wings and a black tail fin; it can follow a slow
+* **glider** — a 2.1 m yellow torpedo with swept wings and a black tail fin; it can follow a slow
   scripted loop of waypoints (and the moving-obstacle fault drives it across the AUV's path).
 * **coral reef** — a cluster of pink, orange and purple blobs and branches on the seabed.
 
@@ -80,15 +80,15 @@ def _warship_parts() -> tuple[list[Part], float]:
 def _glider_parts() -> tuple[list[Part], float]:
     along = (0.0, math.pi / 2, 0.0)
     parts: list[Part] = [
-        ("cylinder", (0.15, 1.6), (0, 0, 0), along, _YELLOW),
-        ("sphere", (0.15,), (0.8, 0, 0), (0, 0, 0), _YELLOW),
-        ("sphere", (0.12,), (-0.8, 0, 0), (0, 0, 0), _BLACK),
-        ("box", (0.14, 0.65, 0.015), (-0.1, 0, 0), (0, 0, 0.35), _YELLOW),
-        ("box", (0.14, 0.65, 0.015), (-0.1, 0, 0), (0, 0, -0.35), _YELLOW),
-        ("box", (0.12, 0.015, 0.2), (-0.85, 0, 0.2), (0, 0, 0), _BLACK),
-        ("cylinder", (0.01, 0.6), (-0.9, 0, 0.4), (0.0, -0.6, 0.0), _BLACK),
+        ("cylinder", (0.2, 1.7), (0, 0, 0), along, _YELLOW),
+        ("sphere", (0.2,), (0.85, 0, 0), (0, 0, 0), _YELLOW),
+        ("sphere", (0.16,), (-0.85, 0, 0), (0, 0, 0), _BLACK),
+        ("box", (0.18, 0.8, 0.02), (-0.1, 0, 0), (0, 0, 0.35), _YELLOW),
+        ("box", (0.18, 0.8, 0.02), (-0.1, 0, 0), (0, 0, -0.35), _YELLOW),
+        ("box", (0.15, 0.02, 0.25), (-0.9, 0, 0.25), (0, 0, 0), _BLACK),
+        ("cylinder", (0.015, 0.7), (-0.95, 0, 0.5), (0.0, -0.6, 0.0), _BLACK),
     ]
-    return parts, 1.1
+    return parts, 1.2
 
 
 def _reef_parts(name_seed: int, height_at) -> tuple[list[Part], float]:
@@ -149,8 +149,8 @@ class SceneObject:
         self.roll = self.pitch = 0.0
         if spec.kind == "warship":
             parts, self.radius_m = _warship_parts()
-            self.roll, self.pitch = 0.32, -0.07
-            z = ground + 1.0 if spec.z is None else spec.z
+            self.roll, self.pitch = 0.35, -0.07
+            z = ground + 1.6 if spec.z is None else spec.z
         elif spec.kind == "glider":
             parts, self.radius_m = _glider_parts()
             z = ground + 4.0 if spec.z is None else spec.z
@@ -160,9 +160,15 @@ class SceneObject:
             z = ground if spec.z is None else spec.z
         self.start = (spec.x, spec.y, z)
         self.x, self.y, self.z, self.yaw = spec.x, spec.y, z, spec.yaw
-        self.body = _build(client, parts, [spec.x, spec.y, z],
-                           p.getQuaternionFromEuler([self.roll, self.pitch, spec.yaw]))
+        self._parts = parts
+        self.body = -1
+        self.build()
         self._linear: tuple[float, float, float, float, float] | None = None  # t0, x0, y0, vx, vy
+
+    def build(self) -> None:
+        """(Re)create the pybullet body at the current pose (after a simulation reset)."""
+        self.body = _build(self.client, self._parts, [self.x, self.y, self.z],
+                           p.getQuaternionFromEuler([self.roll, self.pitch, self.yaw]))
 
     def drive_across(self, t0: float, x0: float, y0: float, vx: float, vy: float) -> None:
         """Replace the scripted loop by a straight crossing from (x0, y0) at (vx, vy) from t0."""

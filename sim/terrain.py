@@ -105,8 +105,9 @@ class WorldTerrain:
             for kind in range(3):
                 w[kind] += s * (k == kind)
         w /= w.sum(axis=0)
-        for disc in self.regions:
-            d = np.hypot(x - disc.x, y - disc.y)
+        for disc in self.regions:  # a ragged edge: the radius wanders by about 15 %
+            wobble = 0.15 * disc.radius_m * value_noise(x, y, 0.5 * disc.radius_m, self.seed + 19)
+            d = np.hypot(x - disc.x, y - disc.y) + wobble
             e = np.clip((disc.radius_m + self.blend_m - d) / self.blend_m, 0.0, 1.0)
             e = e * e * (3 - 2 * e)
             w *= 1.0 - e

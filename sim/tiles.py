@@ -57,54 +57,68 @@ class HeightCache:
         self.samples = int(samples)
         self.spacing_m = self.tile_m / (self.samples - 1)
         self.keep = keep
-        self._grids: OrderedDict[tuple[int, int], np.ndarray] = OrderedDict()
+        self._grids: OrderedDict[tuple[int, int], tuple[np.ndarray, list]] = OrderedDict()
+        self._last: tuple[tuple[int, int], list] | None = None
 
     def tile_of(self, x: float, y: float) -> tuple[int, int]:
         return (math.floor(x / self.tile_m), math.floor(y / self.tile_m))
 
-    def grid(self, key: tuple[int, int]) -> np.ndarray:
-        g = self._grids.get(key)
-        if g is None:
+    def _entry(self, key: tuple[int, int]) -> tuple[np.ndarray, list]:
+        entry = self._grids.get(key)
+        if entry is None:
             i, j = key
             xs = np.linspace(i * self.tile_m, (i + 1) * self.tile_m, self.samples)
             ys = np.linspace(j * self.tile_m, (j + 1) * self.tile_m, self.samples)
             gx, gy = np.meshgrid(xs, ys)
             g = self.terrain.height(gx, gy)
-            self._grids[key] = g
+            entry = (g, g.tolist())  # the list copy makes scalar lookups several times faster
+            self._grids[key] = entry
             if len(self._grids) > self.keep:
                 self._grids.popitem(last=False)
         else:
             self._grids.move_to_end(key)
-        return g
+        return entry
+
+    def grid(self, key: tuple[int, int]) -> np.ndarray:
+        """Heights of tile ``key`` as an array ``[iy, ix]`` (shared border rows/columns with neighbours)."""
+        return self._entry(key)[0]
 
     def height_at(self, x: float, y: float) -> float:
         """Seabed z under (x, y), interpolated like the streamed mesh."""
-        i, j = math.floor(x / self.tile_m), math.floor(y / self.tile_m)
-        g = self.grid((i, j))
-        fx = (x - i * self.tile_m) / self.spacing_m
-        fy = (y - j * self.tile_m) / self.spacing_m
+        L = self.tile_m
+        i, j = math.floor(x / L), math.floor(y / L)
+        last = self._last
+        if last is not None and last[0] == (i, j):
+            g = last[1]
+        else:
+            g = self._entry((i, j))[1]
+            self._last = ((i, j), g)
+        fx = (x - i * L) / self.spacing_m
+        fy = (y - j * L) / self.spacing_m
         n = self.samples - 2
         a, b = min(int(fx), n), min(int(fy), n)
         fx, fy = fx - a, fy - b
         row0, row1 = g[b], g[b + 1]
         h0 = row0[a] + fx * (row0[a + 1] - row0[a])
         h1 = row1[a] + fx * (row1[a + 1] - row1[a])
-        return float(h0 + fy * (h1 - h0))
+        return h0 + fy * (h1 - h0)
 
 
 class TileStreamer:
     """Keeps the 3 x 3 tiles around the vehicle loaded as pybullet heightfields.
 
     Finite terrains (``terrain.bounds`` with ``terrain.finite``) only load tiles that overlap them.
-    ``loads`` and ``unloads`` count tile swaps (tests and benchmarks read them).
+    ``loads`` and ``unloads`` count tile swaps (tests and benchmarks read them). pybullet keeps a
+    removed heightfield's memory until the simulation is reset: the owner resets it now and then
+    (see :meth:`sim.world.OceanWorld._build_bullet`).
     """
 
     def __init__(self, client: int, cache: HeightCache):
         self.client = client
         self.cache = cache
-        self.textures = {kind: p.loadTexture(str(f), physicsClientId=client)
-                         for kind, f in seabed_texture_files().items()}
-        self.bodies: dict[tuple[int, int], tuple[int, int]] = {}
+        self._texture_files = seabed_texture_files()
+        self._textures: dict[str, int] = {}
+        self.bodies: dict[tuple[int, int], int] = {}
         self.centre: tuple[int, int] | None = None
         self.loads = 0
         self.unloads = 0
@@ -126,16 +140,20 @@ class TileStreamer:
         wanted = {(centre[0] + di, centre[1] + dj) for di in (-1, 0, 1) for dj in (-1, 0, 1)}
         wanted = {k for k in wanted if self._exists(k)}
         for key in [k for k in self.bodies if k not in wanted]:
-            body, shape = self.bodies.pop(key)
-            p.removeBody(body, physicsClientId=self.client)
-            p.removeCollisionShape(shape, physicsClientId=self.client)
+            p.removeBody(self.bodies.pop(key), physicsClientId=self.client)
             self.unloads += 1
         for key in sorted(wanted - set(self.bodies)):
             self.bodies[key] = self._load(key)
             self.loads += 1
         return True
 
-    def _load(self, key: tuple[int, int]) -> tuple[int, int]:
+    def forget(self) -> None:
+        """Drop all bodies and textures after the pybullet simulation was reset (counters stay)."""
+        self.bodies.clear()
+        self._textures.clear()
+        self.centre = None
+
+    def _load(self, key: tuple[int, int]) -> int:
         g = self.cache.grid(key)
         n, L, s = self.cache.samples, self.cache.tile_m, self.cache.spacing_m
         lo, hi = float(g.min()), float(g.max())
@@ -146,12 +164,7 @@ class TileStreamer:
         body = p.createMultiBody(0, shape, basePosition=[(i + 0.5) * L, (j + 0.5) * L, 0.5 * (lo + hi)],
                                  physicsClientId=self.client)
         kind = REGION_KINDS[int(self.cache.terrain.region((i + 0.5) * L, (j + 0.5) * L))]
-        p.changeVisualShape(body, -1, textureUniqueId=self.textures[kind], physicsClientId=self.client)
-        return body, shape
-
-    def clear(self) -> None:
-        for body, shape in self.bodies.values():
-            p.removeBody(body, physicsClientId=self.client)
-            p.removeCollisionShape(shape, physicsClientId=self.client)
-        self.bodies.clear()
-        self.centre = None
+        if kind not in self._textures:  # loaded on first use: a navigate course needs only one
+            self._textures[kind] = p.loadTexture(str(self._texture_files[kind]), physicsClientId=self.client)
+        p.changeVisualShape(body, -1, textureUniqueId=self._textures[kind], physicsClientId=self.client)
+        return body

@@ -41,6 +41,7 @@ from sim.tiles import HeightCache, TileStreamer
 from sim.vehicle import Control, VehicleState, substep
 
 LASER_RANGE_M = 20.0
+RECYCLE_TILES = 90
 SURFACE_Z = -0.5
 """Above this z the GPS antenna is out of the water."""
 
@@ -84,6 +85,7 @@ class OceanWorld:
         self.terrain = scen.terrain if scen.terrain is not None else WorldTerrain(self.seed, scen.size_m, scen.regions)
         self.heights = HeightCache(self.terrain, scen.tile_m, scen.tile_samples)
         self.tiles = TileStreamer(self.client, self.heights)
+        self.recycles = 0
         self.params = scen.vehicle
         self.currents = CurrentField(scen.current, self.seed)
         self.optics = WaterOptics(visibility_m=scen.visibility_m)
@@ -93,10 +95,6 @@ class OceanWorld:
         self.objects = [SceneObject(self.client, spec, self.heights.height_at, k)
                         for k, spec in enumerate(scen.objects)]
         self._moving = [o for o in self.objects if o.spec.path]
-        capsule = p.createCollisionShape(p.GEOM_CAPSULE, radius=self.params.radius_m,
-                                         height=self.params.length_m - 2 * self.params.radius_m,
-                                         physicsClientId=self.client)
-        self._hull = p.createMultiBody(0, capsule, basePosition=[0, 0, 500], physicsClientId=self.client)
         self._pending: list[Fault] = []
         self.active_faults: list[ActiveFault] = []
         for fault in scen.faults:
@@ -110,6 +108,26 @@ class OceanWorld:
         self._traj: list[tuple[float, ...]] = []
         self._vel_hist: deque = deque(maxlen=max(2, round(self.imu_window_s / self.dt) + 1))
         self._record()
+        self._build_bullet(rebuild_objects=False)
+
+    def _build_bullet(self, rebuild_objects: bool = True) -> None:
+        """(Re)create the pybullet side: tiles around the vehicle, objects, the hull probe.
+
+        pybullet never frees a removed heightfield's memory (~0.36 MB per 25^2 tile) until the
+        simulation is reset, so the world resets it every ``RECYCLE_TILES`` tile loads: memory stays
+        bounded on long missions, at the cost of a rebuild of a few milliseconds.
+        """
+        if rebuild_objects:
+            p.resetSimulation(physicsClientId=self.client)
+            for obj in self.objects:
+                obj.build()
+            self.tiles.forget()
+            self.recycles += 1
+        self._loads_at_build = self.tiles.loads
+        capsule = p.createCollisionShape(p.GEOM_CAPSULE, radius=self.params.radius_m,
+                                         height=self.params.length_m - 2 * self.params.radius_m,
+                                         physicsClientId=self.client)
+        self._hull = p.createMultiBody(0, capsule, basePosition=[0, 0, 500], physicsClientId=self.client)
         self.tiles.update(self.state.x, self.state.y)
 
     def reset(self, seed: int | None = None, scenario: Scenario | str | None = None) -> SensorReadings:
@@ -156,6 +174,8 @@ class OceanWorld:
         return new, False
 
     def _fire_triggers(self) -> None:
+        if not self._pending:
+            return
         s = self.state
         for fault in [f for f in self._pending if f.trigger.met(self.time, s.x, s.y)]:
             self._pending.remove(fault)
@@ -174,6 +194,8 @@ class OceanWorld:
 
     def _fault_effects(self) -> tuple[float, tuple[float, float]]:
         thrust, gx, gy = 1.0, 0.0, 0.0
+        if not self.active_faults:
+            return thrust, (gx, gy)
         for a in self.active_faults:
             if isinstance(a.fault, ThrusterDegradation):
                 thrust *= a.fault.factor
@@ -203,7 +225,9 @@ class OceanWorld:
             self._in_contact = hit
             collided |= hit
             self._record()
-            self.tiles.update(self.state.x, self.state.y)
+            if (self.tiles.update(self.state.x, self.state.y)
+                    and self.tiles.loads - self._loads_at_build >= RECYCLE_TILES):
+                self._build_bullet()
             if until is not None and until(self.state):
                 break
         return collided

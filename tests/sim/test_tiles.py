@@ -45,3 +45,21 @@ def test_height_cache_matches_the_terrain_at_samples_and_the_mesh_rays():
         hit = p.rayTest([x, y, 0.0], [x, y, -100.0], physicsClientId=world.client)[0]
         assert abs(hit[3][2] - cached) < 0.3
     world.close()
+
+
+def test_pybullet_is_recycled_after_many_tile_loads_and_the_world_goes_on(monkeypatch):
+    import sim.world
+
+    monkeypatch.setattr(sim.world, "RECYCLE_TILES", 6)
+    world = OceanWorld("tiny")
+    from sim._bullet import p
+
+    glider = next(o for o in world.objects if o.spec.name == "glider")
+    for _ in range(3):
+        x = (world.tiles.centre[0] + 1) * world.scenario.tile_m + 0.5
+        world.set_pose(x - 1.0, 80.0, -9.0, 0.0)
+        world.step(Control(0.0, 0.0, 1.5), 1.0)
+    assert world.recycles >= 1 and len(world.tiles.bodies) == 9
+    hit = p.rayTest([glider.x, glider.y, 0.0], [glider.x, glider.y, -30.0], physicsClientId=world.client)[0]
+    assert hit[0] == glider.body  # objects were rebuilt with the simulation
+    world.close()

@@ -1,0 +1,127 @@
+"""Simulator figures, each with its same-run baseline.
+
+1. ``OceanNavigate-v0`` steps/s with a 64x64 camera (seeded random actions, resets included), and
+   the env's overhead over what it wraps: the raw pybullet render (``getCameraImage`` with the same
+   matrices) plus the raw vehicle integration with collision checks (``OceanWorld.predict``), timed
+   on the same states in the same run. Targets: >= 300 steps/s, <= 25 % overhead.
+2. ``OceanWorld`` step cost (1 s of control + all sensors with a 64x64 camera) on the same cruise —
+   loops of 150 m radius around (250 m, 250 m), 8 m above the seabed — in worlds of 0.5, 2 and
+   10 km square: within 20 % of each other if terrain streaming works (a whole 10 km seabed at the
+   tiles' 2 m spacing would be a 5000^2 heightfield, which TinyRenderer cannot draw interactively).
+3. Resident memory after a long cruise in the 10 km world.
+
+    python benchmarks/bench_sim.py [--steps 3000] [--cruise-s 900]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import sim  # noqa: F401  (registers the env ids)
+from sim.scenario import Scenario, Start
+from sim.vehicle import Control
+from sim.world import OceanWorld
+
+
+def rss_mb() -> float:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def bench_navigate(steps: int) -> dict:
+    env = gym.make("OceanNavigate-v0").unwrapped
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    t_env = t_step = t_raw = 0.0
+    episodes = 0
+    cam = env.world._camera(64, 64)
+    for _ in range(steps):
+        action = int(rng.integers(4))
+        # the baseline on the same state: the raw render and the raw physics of this action
+        s = env.world.state
+        eye = env.world._nose(s.yaw, s.pitch)
+        control, _ = env.control_for(action, env._heading)
+        t0 = time.perf_counter()
+        cam.raw(eye, s.yaw, s.pitch)
+        env.world.predict(control, 2.0)
+        t_raw += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        _, _, term, trunc, _ = env.step(action)
+        t1 = time.perf_counter()
+        t_step += t1 - t0
+        if term or trunc:
+            env.reset()
+            episodes += 1
+        t_env += time.perf_counter() - t0
+    env.close()
+    return {"steps_per_s": steps / t_env, "step_only_per_s": steps / t_step, "raw_per_s": steps / t_raw,
+            "overhead": t_step / t_raw - 1.0, "episodes": episodes}
+
+
+def cruise_world(size_m: float, cruise_s: float) -> dict:
+    centre, radius, speed = 250.0, 150.0, 2.0
+    scen = Scenario(name=f"bench-{size_m:g}", seed=1, size_m=size_m, start=Start(centre + radius, centre, 10.0,
+                                                                                  math.pi / 2))
+    world = OceanWorld(scen)
+    world.step(Control(world.state.yaw, 0.0, speed), 1.0)  # warm-up: first tiles, first camera
+    world.sensors()
+    t0 = time.perf_counter()
+    n = int(cruise_s)
+    for _ in range(n):
+        s = world.state
+        tangent = math.atan2(s.y - centre, s.x - centre) + math.pi / 2
+        drift = math.hypot(s.x - centre, s.y - centre) - radius  # steer back onto the circle
+        heading = tangent + max(-0.5, min(0.5, 0.05 * drift))
+        ahead = max(world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
+                    for d in (0.0, 5.0, 10.0, 15.0, 20.0, 25.0))
+        pitch = max(-0.6, min(0.6, 0.2 * (min(ahead + 8.0, -3.0) - s.z)))  # 8 m over what lies ahead
+        world.step(Control(heading, pitch, speed), 1.0)
+        world.sensors()
+    dt = time.perf_counter() - t0
+    traj = world.trajectory
+    out = {"size_km": size_m / 1000, "ms_per_step": 1000 * dt / n, "tile_loads": world.tiles.loads,
+           "distance_km": float(np.sum(np.hypot(*np.diff(traj[:, 1:3], axis=0).T))) / 1000,
+           "collisions": world.collisions, "recycles": world.recycles, "rss_mb": rss_mb()}
+    world.close()
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--steps", type=int, default=3000, help="navigate env steps")
+    ap.add_argument("--cruise-s", type=float, default=900.0, help="simulated seconds of cruise per world size")
+    args = ap.parse_args()
+
+    nav = bench_navigate(args.steps)
+    print("OceanNavigate-v0, 64x64 camera, one process")
+    print(f"  {'env steps/s (with resets)':<40}{nav['steps_per_s']:>10.0f}   target >= 300")
+    print(f"  {'env.step only, steps/s':<40}{nav['step_only_per_s']:>10.0f}")
+    print(f"  {'raw render + physics, steps/s':<40}{nav['raw_per_s']:>10.0f}")
+    print(f"  {'env overhead over raw':<40}{100 * nav['overhead']:>9.1f}%   target <= 25%")
+    print(f"  {'episodes':<40}{nav['episodes']:>10d}")
+    print()
+    rss0 = rss_mb()
+    rows = [cruise_world(size, args.cruise_s) for size in (500.0, 2000.0, 10000.0)]
+    base = rows[0]["ms_per_step"]
+    print("OceanWorld cruise: step(1 s) + sensors(), 64x64 camera")
+    print(f"  {'world':>8} {'ms/step':>9} {'vs 0.5 km':>10} {'tile loads':>11} {'km cruised':>11}"
+          f" {'collisions':>11} {'recycles':>9} {'RSS MB':>8}")
+    for r in rows:
+        print(f"  {r['size_km']:>6g}km {r['ms_per_step']:>9.2f} {100 * (r['ms_per_step'] / base - 1):>+9.1f}%"
+              f" {r['tile_loads']:>11d} {r['distance_km']:>11.2f} {r['collisions']:>11d} {r['recycles']:>9d}"
+              f" {r['rss_mb']:>8.0f}")
+    spread = max(r["ms_per_step"] for r in rows) / min(r["ms_per_step"] for r in rows) - 1
+    print(f"  spread of step cost: {100 * spread:.1f}%   target <= 20%")
+    print(f"  memory: {rows[-1]['rss_mb']:.0f} MB resident after the 10 km world "
+          f"({rows[-1]['rss_mb'] - rss0:+.0f} MB over the process before the cruises)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,152 @@
+"""Pictures for people: a top-down map of a world and camera frames as GIF/MP4.
+
+The map reads at a glance: landscapes in their colours (plain sand, hill dark rock, canyon red-brown),
+hill-shaded and darkened with depth, objects marked and labelled, the trajectory drawn from a green
+start dot to a red end dot, a legend and a scale bar. Drawn with OpenCV (already a dependency).
+
+``python -m sim.pictures mission2 --out out/`` writes a map and a short camera GIF of a scripted run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from sim.terrain import REGION_KINDS
+
+REGION_RGB = {"plain": (232, 214, 160), "hill": (110, 100, 92), "canyon": (176, 104, 76)}
+OBJECT_RGB = {"warship": (60, 60, 70), "glider": (250, 205, 20), "coral_reef": (235, 70, 170)}
+
+
+def _bgr(rgb) -> tuple[int, int, int]:
+    return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
+
+
+def map_image(world, size_px: int = 800, extent: tuple[float, float, float, float] | None = None) -> np.ndarray:
+    """RGB uint8 (size_px, size_px, 3) top-down map of ``world`` (an OceanWorld) over ``extent``
+    (x0, y0, x1, y1; default: the scenario's square). North is up."""
+    x0, y0, x1, y1 = extent or world.terrain.bounds
+    span = max(x1 - x0, y1 - y0)
+    px = span / size_px
+    xs = x0 + (np.arange(size_px) + 0.5) * px
+    ys = y0 + span - (np.arange(size_px) + 0.5) * px
+    gx, gy = np.meshgrid(xs, ys)
+    h = world.terrain.height(gx, gy)
+    kinds = world.terrain.region(gx, gy)
+    base = np.array([REGION_RGB[k] for k in REGION_KINDS], float)[kinds]
+    dzdx = np.gradient(h, axis=1) / px
+    dzdy = -np.gradient(h, axis=0) / px
+    shade = np.clip(0.75 + 0.6 * (-dzdx * 0.6 + dzdy * 0.6) / np.sqrt(1 + dzdx**2 + dzdy**2), 0.35, 1.2)
+    depth_tone = np.clip(1.1 + h / 80.0, 0.35, 1.0)
+    img = np.clip(base * (shade * depth_tone)[..., None], 0, 255).astype(np.uint8)
+    canvas = np.ascontiguousarray(img[..., ::-1])
+
+    def to_px(x, y):
+        return int((x - x0) / px), int((y0 + span - y) / px)
+
+    traj = world.trajectory
+    if len(traj) > 1:
+        pts = np.array([to_px(x, y) for x, y in traj[:, 1:3]], np.int32)
+        cv2.polylines(canvas, [pts], False, (255, 255, 255), 4, cv2.LINE_AA)
+        cv2.polylines(canvas, [pts], False, (40, 40, 230), 2, cv2.LINE_AA)
+        cv2.circle(canvas, tuple(pts[0]), 7, (60, 200, 60), -1, cv2.LINE_AA)
+        cv2.circle(canvas, tuple(pts[-1]), 7, (40, 40, 230), -1, cv2.LINE_AA)
+    scale = max(size_px / 120.0, 3.0)
+    labels: list[tuple[int, int]] = []
+    for obj in world.ground_truth().objects:
+        c = to_px(obj.x, obj.y)
+        colour = _bgr(OBJECT_RGB[obj.kind])
+        r = max(int(obj.radius_m / px), int(scale * 1.6))
+        if obj.kind == "warship":
+            d = (int(r * math.cos(obj.yaw)), int(-r * math.sin(obj.yaw)))
+            cv2.line(canvas, (c[0] - d[0], c[1] - d[1]), (c[0] + d[0], c[1] + d[1]), (255, 255, 255), int(scale * 2.2))
+            cv2.line(canvas, (c[0] - d[0], c[1] - d[1]), (c[0] + d[0], c[1] + d[1]), colour, int(scale * 1.4))
+        elif obj.kind == "glider":
+            tri = np.array([(c[0], c[1] - r), (c[0] - r, c[1] + r), (c[0] + r, c[1] + r)], np.int32)
+            cv2.fillPoly(canvas, [tri], colour, cv2.LINE_AA)
+            cv2.polylines(canvas, [tri], True, (0, 0, 0), 1, cv2.LINE_AA)
+        else:
+            cv2.circle(canvas, c, r, colour, -1, cv2.LINE_AA)
+            cv2.circle(canvas, c, r, (255, 255, 255), 1, cv2.LINE_AA)
+        at = [c[0] + r + 4, c[1] + 4]
+        while any(abs(at[0] - lx) < 120 and abs(at[1] - ly) < 14 for lx, ly in labels):
+            at[1] += 14  # keep labels of neighbouring objects apart
+        labels.append(tuple(at))
+        for colour, width in (((255, 255, 255), 3), ((20, 20, 20), 1)):
+            cv2.putText(canvas, obj.name, tuple(at), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour, width, cv2.LINE_AA)
+    _legend(canvas, span, px)
+    return np.ascontiguousarray(canvas[..., ::-1])
+
+
+def _legend(canvas: np.ndarray, span: float, px: float) -> None:
+    cv2.rectangle(canvas, (8, 8), (150, 124), (255, 255, 255), -1)
+    cv2.rectangle(canvas, (8, 8), (150, 124), (0, 0, 0), 1)
+    for k, kind in enumerate(REGION_KINDS):
+        y = 24 + 18 * k
+        cv2.rectangle(canvas, (16, y - 9), (30, y + 3), _bgr(REGION_RGB[kind]), -1)
+        cv2.putText(canvas, kind, (38, y + 2), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.line(canvas, (16, 80), (30, 80), (40, 40, 230), 2)
+    cv2.putText(canvas, "trajectory", (38, 84), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+    bar_m = 10 ** math.floor(math.log10(span / 4))
+    bar_px = int(bar_m / px)
+    cv2.line(canvas, (16, 108), (16 + bar_px, 108), (0, 0, 0), 3)
+    label = f"{bar_m:g} m" if bar_m < 1000 else f"{bar_m / 1000:g} km"
+    cv2.putText(canvas, label, (22 + bar_px, 112), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+
+
+def save_png(path: str | Path, rgb: np.ndarray) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(path), np.ascontiguousarray(rgb[..., ::-1])):
+        raise OSError(f"could not write {path}")
+    return path
+
+
+def save_video(path: str | Path, frames: list[np.ndarray], fps: float = 4.0, scale: int = 4) -> Path:
+    """Frames (RGB uint8) to ``.gif`` (imageio) or ``.mp4`` (OpenCV), each pixel ``scale`` x ``scale``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    big = [np.kron(f, np.ones((scale, scale, 1), np.uint8)) for f in frames]
+    if path.suffix == ".gif":
+        import imageio.v3 as iio
+
+        iio.imwrite(path, np.stack(big), duration=1000.0 / fps, loop=0)
+    elif path.suffix == ".mp4":
+        h, w = big[0].shape[:2]
+        out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+        for f in big:
+            out.write(np.ascontiguousarray(f[..., ::-1]))
+        out.release()
+    else:
+        raise ValueError(f"{path}: use a .gif or .mp4 file name")
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    from sim.scenario import names
+    from sim.vehicle import Control
+    from sim.world import OceanWorld
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("scenario", choices=names())
+    ap.add_argument("--seed", type=int)
+    ap.add_argument("--seconds", type=float, default=60.0, help="length of the scripted straight run")
+    ap.add_argument("--out", default="out", help="folder for <scenario>_map.png and <scenario>_camera.gif")
+    args = ap.parse_args(argv)
+    world = OceanWorld(args.scenario, seed=args.seed)
+    frames = []
+    for _ in range(int(args.seconds)):
+        world.step(Control(world.state.yaw, 0.0, 1.5), 1.0)
+        frames.append(world.camera(128, 128).rgb)
+    out = Path(args.out)
+    print(save_png(out / f"{world.scenario.name}_map.png", map_image(world)))
+    print(save_video(out / f"{world.scenario.name}_camera.gif", frames, fps=8, scale=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
