@@ -17,6 +17,7 @@ from oceanplan.errors import OceanPlanError
 _LOCK = threading.Lock()
 _MODEL = None
 _LOAD_S = 0.0
+_CACHE: dict[str, np.ndarray] = {}  # shared by all encoders: they all use the one model
 _CACHE_LIMIT = 20_000
 
 
@@ -45,7 +46,7 @@ class Encoder:
 
     def __init__(self) -> None:
         self.model, self.load_s = load_model()
-        self._cache: dict[str, np.ndarray] = {}
+        self._cache = _CACHE
 
     def embed(self, texts: list[str] | tuple[str, ...]) -> np.ndarray:
         missing = list(dict.fromkeys(t for t in texts if t not in self._cache))

@@ -94,8 +94,9 @@ class Grounder:
                 miss = match
         return best, miss
 
-    def _scores(self, text: str) -> tuple[tuple[str, float], ...]:
-        candidates = spans(text)
+    def _scores(self, *texts: str) -> tuple[tuple[str, float], ...]:
+        """Each target's best similarity to any span of `texts`, best first (for reports)."""
+        candidates = [span for text in texts for span in spans(text)]
         if not candidates:
             return ()
         sims = self.encoder.similarity(candidates, self.names).max(axis=0)
@@ -121,7 +122,9 @@ class Grounder:
             reference = None
         grounding = Grounding(command, target.target, target.span, target.score,
                               reference.target if reference else None, reference.span if reference else "",
-                              self._scores(command))
+                              self._scores(head, tail))
+        if len(self._cache) > 10_000:
+            self._cache.clear()
         self._cache[command] = grounding
         return grounding
 

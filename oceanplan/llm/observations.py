@@ -28,7 +28,8 @@ def object_name(label: str) -> str:
 
 @dataclass(frozen=True)
 class Observation:
-    """One detected object: its class (a domain target), position category, and detector confidence."""
+    """One detected object: its class (a domain target; 'coral reef' is stored as 'coral_reef'), position
+    category, and detector confidence."""
 
     label: str
     position: str
@@ -36,6 +37,7 @@ class Observation:
     heading_deg: float | None = None
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "label", object_name(self.label))
         if self.position not in POSITIONS:
             raise InputError(f"unknown position {self.position!r}; expected one of: {', '.join(POSITIONS)}",
                              where="observation")

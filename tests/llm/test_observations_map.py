@@ -53,3 +53,7 @@ def test_map_update_records_sightings_relations_and_explored_areas():
 def test_map_rejects_unknown_area():
     with pytest.raises(InputError, match="unknown area 'north'"):
         SemanticMap().update(SceneDescription(), explored=["north"])
+
+
+def test_labels_are_stored_as_domain_objects():
+    assert Observation("Coral Reef", "close").label == "coral_reef"
