@@ -1,0 +1,41 @@
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from sim import Control, OceanWorld
+from sim.pictures import OBJECT_RGB, REGION_RGB, main, map_image, save_png, save_video
+
+
+def test_map_shows_regions_objects_and_trajectory(tmp_path):
+    world = OceanWorld("tiny")
+    for _ in range(20):
+        world.step(Control(0.5, 0.0, 1.5), 1.0)
+    img = map_image(world, 300)
+    assert img.shape == (300, 300, 3) and img.dtype == np.uint8
+    sand = np.array(REGION_RGB["plain"], float)
+    # the tiny world is all plain: most of the map is a shade of sand
+    ratio = img.reshape(-1, 3).astype(float) / sand
+    assert np.mean(np.ptp(ratio, axis=1) < 0.15) > 0.5
+    yellow = np.all(np.abs(img.astype(int) - OBJECT_RGB["glider"]) < 30, axis=2)
+    assert yellow.sum() > 5  # the glider marker
+    red_line = (img[..., 0] > 180) & (img[..., 1] < 80) & (img[..., 2] < 80)
+    assert red_line.sum() > 20  # the trajectory, in red
+    path = save_png(tmp_path / "m" / "map.png", img)
+    assert iio.imread(path).shape == (300, 300, 3)
+    world.close()
+
+
+def test_frames_to_gif_and_mp4(tmp_path):
+    frames = [np.full((8, 8, 3), k * 20, np.uint8) for k in range(5)]
+    gif = save_video(tmp_path / "a.gif", frames, fps=5, scale=2)
+    assert iio.imread(gif).shape[0] == 5
+    mp4 = save_video(tmp_path / "a.mp4", frames, fps=5, scale=2)
+    assert mp4.stat().st_size > 0
+    with pytest.raises(ValueError, match=r"gif or \.mp4"):
+        save_video(tmp_path / "a.avi", frames)
+
+
+def test_cli_writes_a_map_and_a_gif(tmp_path, capsys):
+    assert main(["tiny", "--seconds", "3", "--out", str(tmp_path)]) == 0
+    written = capsys.readouterr().out.split()
+    assert [p.rsplit("/", 1)[1] for p in written] == ["tiny_map.png", "tiny_camera.gif"]
