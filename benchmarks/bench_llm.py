@@ -104,7 +104,8 @@ HARD = [
 ]
 
 MISSION1 = [Scene(), Scene((), (Land("dark rocky hill", "left"), Land("narrow canyon", "front"))), Scene(),
-            Scene((), (Land("bright plain", "right"),)), SEEN_W, Scene((Obs("warship", "close"),)), Scene()]
+            Scene((), (Land("bright plain", "right"), Land("narrow canyon", "back"))), SEEN_W,
+            Scene((Obs("warship", "close"),))]
 MISSION2 = [M2P1, Scene((), (Land("bright plain", "front"), Land("dark rocky hill", "back")))]
 
 
@@ -154,15 +155,27 @@ def latency(planner: EmbeddedPlanner, repeats: int, static: dict):
             first.append(time.perf_counter() - t0)
         for command, phases in (("Search the aborted warship", MISSION1),
                                 ("Search the glider near coral reef", MISSION2)):
-            m = SemanticMap()
+            m, explored = SemanticMap(), []
             for i, scene in enumerate(phases):
-                m = m.update(scene)
+                m = m.update(scene, explored=explored)  # M_t: the areas searched last phase, this phase's scene
                 t0 = time.perf_counter()
                 h = planner.plan(command, scene, m)
                 if i:
                     later.append(time.perf_counter() - t0)
-                m = m.update(Scene(), explored=[h.area] if h.area and not h.text.startswith("Directly") else [])
+                explored = [h.area] if h.task.s_goal[0].predicate == "explored" else []
     return first, later
+
+
+def trace(planner: EmbeddedPlanner, session: PlanningSession) -> None:
+    """Each phase of the two missions: the heuristic and the task planner's plan for it."""
+    for command, phases in (("Search the aborted warship", MISSION1), ("Search the glider near coral reef", MISSION2)):
+        print(f"mission {command!r}:")
+        m, explored = SemanticMap(), []
+        for scene in phases:
+            m = m.update(scene, explored=explored)
+            h = planner.plan(command, scene, m)
+            print(f"  phase {m.phase}: {h.text}\n           {h.s_init} -> {h.s_goal}: {session.solve(h.task)}")
+            explored = [h.area] if h.task.s_goal[0].predicate == "explored" else []
 
 
 def stats(samples: list[float]) -> str:
@@ -201,6 +214,7 @@ def main() -> None:
         g = Grounder(planner.encoder, knowledge, threshold)
         ok = _targets_right(g)
         print(f"  {threshold:.2f}: target accuracy {ok}/{len(CASES)} = {ok / len(CASES):.1%}")
+    trace(planner, session)
     first, later = latency(planner, args.repeats, static)
     print(f"latency, first phase of a command (grounding included): {stats(first)}")
     print(f"latency, later phases of a mission (same command):      {stats(later)}")

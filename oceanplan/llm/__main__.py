@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> dict:
         if obs.label not in known:
             raise InputError(f"unknown object {obs.label!r}; expected one of: {', '.join(sorted(known))}",
                              where="--seen")
-    semantic_map = SemanticMap().update(SceneDescription(), explored=args.explored)
+    semantic_map = SemanticMap().update(scene, explored=args.explored)
     return planner.plan(args.text, scene, semantic_map).as_dict()
 
 

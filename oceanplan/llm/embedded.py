@@ -41,7 +41,6 @@ class Candidate:
     kind: str  # "landscape", "object", "unexplored", "revisit"
     score: float
     hint: str = ""
-    subject: str = ""  # the landscape kind or object label the descriptor is about
     phase: int = 0
 
 
@@ -77,7 +76,7 @@ class EmbeddedPlanner:
         matching = [o for o in in_view if ref is None or o.area in ref_areas]
         if matching:
             return self._survey(g, max(matching, key=lambda o: o.confidence))
-        mismatched = {o.area for o in in_view}
+        mismatched = frozenset(o.area for o in in_view)
         candidates = self.candidates(g, scene, semantic_map, mismatched)
         probs = self._softmax([c.score for c in candidates])
         ranked = sorted(zip(candidates, probs), key=lambda cp: -cp[1])
@@ -111,7 +110,7 @@ class EmbeddedPlanner:
         return [(float(row.max()), hints[int(row.argmax())].text) for row in sims]
 
     def candidates(self, g: Grounding, scene: SceneDescription, semantic_map: SemanticMap,
-                   mismatched: set[str] = frozenset()) -> list[Candidate]:
+                   mismatched: frozenset[str] = frozenset()) -> list[Candidate]:
         """Every place worth exploring, scored against the knowledge hints (see the module docstring)."""
         hints = self._hints(g)
         open_areas = [a for a in AREAS if a not in semantic_map.explored and a not in mismatched]
@@ -123,14 +122,13 @@ class EmbeddedPlanner:
             s = revisit[0]
             out.append(Candidate(f"where the {self.labels[g.target]} was seen {AREA_PHRASE[s.area]} in phase "
                                  f"{s.phase}", s.area, "revisit", s.confidence,
-                                 f"the {self.labels[g.target]} was seen there in phase {s.phase}",
-                                 g.target, s.phase))
+                                 f"the {self.labels[g.target]} was seen there in phase {s.phase}", s.phase))
         landscapes = {a: (s.name, s.phase) for a, s in semantic_map.landscapes().items()}
-        landscapes.update({d.area: (d.kind, semantic_map.phase + 1) for d in scene.landscapes})
+        landscapes.update({d.area: (d.kind, semantic_map.phase) for d in scene.landscapes})
         land = [(a, kind, phase) for a, (kind, phase) in landscapes.items() if a in open_areas]
         for (area, kind, phase), (score, hint) in zip(land, self._match([k for _, k, _ in land], hints)):
-            out.append(Candidate(f"the {kind} {AREA_PHRASE[area]}", area, "landscape", score, hint, kind, phase))
-        objects = {(o.label, o.area): semantic_map.phase + 1 for o in scene.objects}
+            out.append(Candidate(f"the {kind} {AREA_PHRASE[area]}", area, "landscape", score, hint, phase))
+        objects = {(o.label, o.area): semantic_map.phase for o in scene.objects}
         for s in reversed(semantic_map.objects()):
             objects.setdefault((s.name, s.area), s.phase)
         objs = [(label, area, phase) for (label, area), phase in objects.items()
@@ -138,7 +136,7 @@ class EmbeddedPlanner:
         for (label, area, phase), (score, hint) in zip(objs, self._match(
                 [self.labels.get(lb, lb.replace("_", " ")) for lb, _, _ in objs], hints)):
             name = self.labels.get(label, label)
-            out.append(Candidate(f"the {name} {AREA_PHRASE[area]}", area, "object", score, hint, name, phase))
+            out.append(Candidate(f"the {name} {AREA_PHRASE[area]}", area, "object", score, hint, phase))
         described = {c.area for c in out}
         prior = self._prior(hints)
         for area in open_areas:

@@ -25,7 +25,11 @@ LOG = logging.getLogger("oceanplan.llm")
 
 
 class LLMPlanner(Protocol):
-    """Problem 1 of the paper: command q + observation z_t (+ memory M_t) -> plan heuristic h."""
+    """Problem 1 of the paper: command q + observation z_t (+ memory M_t) -> plan heuristic h.
+
+    `semantic_map` is M_t, already updated with `scene` by the caller; the planner only reads it.
+    Raises UngroundableCommand (an InputError) when the command names no known target.
+    """
 
     name: str
 
