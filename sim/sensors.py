@@ -48,8 +48,9 @@ class CameraImage:
 
 @dataclass(frozen=True)
 class ImuReading:
-    """Specific force (m/s^2, body FLU, averaged over the last ``window_s``), angular rate (rad/s,
-    body) and AHRS attitude (roll, pitch, yaw in rad; pitch + nose up; yaw ENU)."""
+    """Specific force (m/s^2, body FLU, averaged over the last ``window_s``), attitude rates
+    (roll, pitch, yaw rates in rad/s, same window) and AHRS attitude (roll + right side down, pitch +
+    nose up, yaw ENU counter-clockwise from east; rad)."""
 
     linear_accel: tuple[float, float, float]
     angular_rate: tuple[float, float, float]
@@ -115,7 +116,7 @@ def to_body(v: tuple[float, float, float], roll: float, pitch: float, yaw: float
     cp, sp = math.cos(pitch), math.sin(pitch)
     x2, z2 = cp * x1 + sp * z1, -sp * x1 + cp * z1
     cr, sr = math.cos(roll), math.sin(roll)
-    return (x2, cr * y1 - sr * z2, sr * y1 + cr * z2)
+    return (x2, cr * y1 + sr * z2, -sr * y1 + cr * z2)
 
 
 def depth_reading(z: float, rng: np.random.Generator, noise: NoiseSpec) -> DepthReading:

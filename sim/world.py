@@ -109,6 +109,10 @@ class OceanWorld:
         self._vel_hist: deque = deque(maxlen=max(2, round(self.imu_window_s / self.dt) + 1))
         self._record()
         self._build_bullet(rebuild_objects=False)
+        if self._collides(self.state):
+            ground = self.heights.height_at(st.x, st.y)
+            raise ValueError(f"scenario {scen.name!r}: the start ({st.x:g}, {st.y:g}) at depth {st.depth_m:g} m "
+                             f"is in the seabed or an object (seabed depth there: {-ground:.1f} m)")
 
     def _build_bullet(self, rebuild_objects: bool = True) -> None:
         """(Re)create the pybullet side: tiles around the vehicle, objects, the hull probe.
@@ -240,6 +244,8 @@ class OceanWorld:
     # ----------------------------------------------------------------- control API
     def step(self, control: Control, duration_s: float) -> StepResult:
         """Hold ``control`` for ``duration_s`` seconds of sim time (rounded to whole sub-steps)."""
+        if not duration_s > 0:
+            raise ValueError(f"duration_s must be > 0, got {duration_s!r}")
         return StepResult(self._run(control, duration_s), self.collisions)
 
     def surface(self, max_time_s: float = 600.0) -> float:

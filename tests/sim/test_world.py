@@ -99,3 +99,15 @@ def test_every_shipped_scenario_builds_and_steps(name):
     assert r.camera.rgb.shape == (64, 64, 3)
     assert world.state.z > world.heights.height_at(world.state.x, world.state.y)
     world.close()
+
+
+def test_a_start_inside_the_seabed_is_refused_and_durations_must_be_positive(tiny):
+    from dataclasses import replace
+
+    from sim.scenario import Start, load
+
+    buried = replace(load("tiny"), start=Start(100.0, 100.0, 30.0))
+    with pytest.raises(ValueError, match=r"start .* is in the seabed"):
+        OceanWorld(buried)
+    with pytest.raises(ValueError, match="duration_s must be > 0"):
+        tiny.step(Control(0.0), 0.0)
