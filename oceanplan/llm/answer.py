@@ -34,7 +34,7 @@ def _snippet(text: str, at: int = 0) -> str:
     return text[max(at - 10, 0):at + 30]
 
 
-def _decode(text: str) -> dict:
+def extract_json(text: str) -> dict:
     """The first JSON object in `text`: a fenced block is preferred, else the first '{' that decodes."""
     if not text.strip():
         raise InputError('the answer is empty; expected {"heuristic": ..., "target": ..., "s_init": ..., '
@@ -63,7 +63,7 @@ def _decode(text: str) -> dict:
 
 def parse_answer(text: str, problem: Problem) -> Answer:
     """The model's answer as a validated Answer, or an InputError naming what is wrong."""
-    data = _decode(text)
+    data = extract_json(text)
     for key in FIELDS:
         if key not in data:
             raise InputError(f"the answer has no {key!r} field; expected fields: {', '.join(FIELDS)}", where=WHERE)

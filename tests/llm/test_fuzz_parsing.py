@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from oceanplan.errors import InputError
-from oceanplan.llm.answer import FIELDS, parse_answer
+from oceanplan.llm.answer import FIELDS, extract_json, parse_answer
 from oceanplan.task.problem import with_task
 
 EXAMPLES = int(os.environ.get("OCEANPLAN_FUZZ_EXAMPLES", "60"))
@@ -33,7 +33,8 @@ VALID = [
 VOCAB = {"not", "and", "ecomapper", "left", "right", "front", "back", "warship", "glider", "coral_reef", "navigated",
          "explored", "env_sensed", "detected", "approached", "captured", "reported", "replanned", "rescued"}
 _SYMBOL = re.compile(r"[^\s()]+")
-_QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'|\"((?:[^\"\\]|\\.)*)\"")
+_QUOTED = re.compile(r"'(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\"")
+_AT_COLUMN = re.compile(r"('(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\") at column (\d+)")
 
 answers = st.sampled_from(VALID)
 states = st.sampled_from(["s_init", "s_goal"])
@@ -47,27 +48,41 @@ def accepted_is_sound(answer, problem):
     assert len(task.goals) == len(answer.task.s_goal) > 0
 
 
-def names_bad_token(message: str, sources: list[str]) -> bool:
-    """The message quotes a piece of the input, names a missing field, or says the text ended early."""
+def _literals(message: str) -> list[str]:
+    out = []
     for m in _QUOTED.finditer(message):
         try:
             piece = ast.literal_eval(m.group(0))
         except (ValueError, SyntaxError):
             continue
-        if isinstance(piece, str) and piece and any(piece in source for source in sources):
-            return True
-    if any(f"has no {key!r} field" in message for key in FIELDS):
+        if isinstance(piece, str) and piece:
+            out.append(piece)
+    return out
+
+
+def names_bad_token(message: str, text: str) -> bool:
+    """The rejection points at the input: a state error quotes the token found at the column it names;
+    an answer-level error quotes a piece of the answer or names the missing field."""
+    role, _, detail = message.partition(": ")
+    if role in ("s_init", "s_goal"):
+        source = extract_json(text)[role]
+        located = _AT_COLUMN.findall(detail)
+        if located:
+            return all(source[int(col) - 1:].startswith(ast.literal_eval(tok)) for tok, col in located)
+        if "stated both true and false" in detail:
+            return detail.split(")")[0].lstrip("(").split()[0] in source
+        return any(key in detail for key in ("unexpected end of text", "the goal is empty"))
+    if any(f"has no {key!r} field" in message for key in FIELDS) or "the answer is empty" in message:
         return True
-    ends = ("unexpected end of text", "the goal is empty", "the answer is empty", "stated both true")
-    return any(key in message for key in ends)
+    return any(piece in text for piece in _literals(detail))
 
 
-def check(text, problem, must_name=None, fields=None):
+def check(text, problem, must_name=None):
     try:
         answer = parse_answer(text, problem)
     except InputError as exc:
         message = str(exc)
-        assert names_bad_token(message, [text, *(str(v) for v in (fields or {}).values())]), message
+        assert names_bad_token(message, text), message
         if must_name is not None:
             assert repr(must_name) in message, message
         return None
@@ -83,7 +98,7 @@ def test_replaced_symbol_is_named(auv_problem, answer, role, data, token):
     mutated = dict(answer, **{role: answer[role][:m.start()] + token + answer[role][m.end():]})
     # replacing the keyword 'and'/'not' can leave a structure error first; predicates and objects are named
     must = token if m.group() not in ("and", "not") else None
-    assert check(json.dumps(mutated), auv_problem, must, mutated) is None
+    assert check(json.dumps(mutated), auv_problem, must) is None
 
 
 @FUZZ
@@ -93,7 +108,7 @@ def test_structural_noise_never_crashes(auv_problem, answer, role, data, junk):
     at = data.draw(st.integers(0, len(text)))
     cut = data.draw(st.integers(0, 3))
     mutated = dict(answer, **{role: text[:at] + junk + text[at + cut:]})
-    check(json.dumps(mutated), auv_problem, fields=mutated)
+    check(json.dumps(mutated), auv_problem)
 
 
 @FUZZ
