@@ -1,12 +1,16 @@
-"""`python -m oceanplan.llm ground "COMMAND" [--seen "warship center-far"] [--landscape "bright plain left"]`
+"""Ground a pilot command into a plan heuristic and s_init/s_goal, without a simulator.
 
-Prints the plan heuristic, its target and s_init/s_goal, without a simulator. Exit codes: 0 done,
-2 bad input or a command naming nothing the planner can ground, 3 an internal error.
+    python -m oceanplan.llm ground "COMMAND" [--seen "warship center-far"] [--landscape "bright plain left"]
+                                   [--explored AREA] [--backend NAME] [--config FILE] [--log FILE] [--json]
+
+Exit codes: 0 done, 2 bad input or a command naming nothing the planner can ground, 3 an internal error.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import functools
 import json
 import sys
 from pathlib import Path
@@ -29,15 +33,16 @@ def _parser() -> argparse.ArgumentParser:
                         help="an area explored in earlier phases; repeatable")
     ground.add_argument("--backend", help="LLM backend (overrides the config): embedded, openai, no-task-planner")
     ground.add_argument("--config", type=Path, help="TOML configuration file")
+    ground.add_argument("--log", type=Path, metavar="FILE", help="append the model's prompts and responses here")
     ground.add_argument("--json", action="store_true", help="machine-readable output")
     return parser
 
 
-def run(args: argparse.Namespace) -> dict:
+def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     """Ground the command as the arguments say; returns the JSON-ready result."""
     from oceanplan.config import load_config
     from oceanplan.llm.observations import SceneDescription, parse_landscape, parse_seen
-    from oceanplan.llm.planner import make_planner
+    from oceanplan.llm.planner import default_problem, make_planner
     from oceanplan.llm.semantic_map import SemanticMap
 
     if not args.text.strip():
@@ -45,20 +50,30 @@ def run(args: argparse.Namespace) -> dict:
     config = load_config(args.config)
     scene = SceneDescription(tuple(parse_seen(s) for s in args.seen),
                              tuple(parse_landscape(s) for s in args.landscape))
-    planner = make_planner(config.llm, backend=args.backend)
-    known = {o.name for o in planner.problem.all_objects if o.type.name == "target"}
+    log = None
+    if args.log:
+        try:
+            stream = args.log.open("a", encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"cannot open the log file: {exc.strerror}", where=str(args.log)) from None
+        closing.callback(stream.close)
+        log = functools.partial(print, file=stream, flush=True)
+    problem = default_problem()
+    known = {o.name for o in problem.all_objects if o.type.name == "target"}
     for obs in scene.objects:
         if obs.label not in known:
             raise InputError(f"unknown object {obs.label!r}; expected one of: {', '.join(sorted(known))}",
                              where="--seen")
     semantic_map = SemanticMap().update(scene, explored=args.explored)
+    planner = make_planner(config.llm, problem, log=log, backend=args.backend)
     return planner.plan(args.text, scene, semantic_map).as_dict()
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        result = run(args)
+        with contextlib.ExitStack() as closing:
+            result = run(args, closing)
     except OceanPlanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -69,6 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"target: {result['target']}")
     print(f"s_init = {result['s_init'] or '()'}")
     print(f"s_goal = {result['s_goal']}")
+    print(f"backend: {result['backend']}")
     if result.get("explanation"):
         print(f"because: {result['explanation']}")
     if "proposal" in result:

@@ -47,3 +47,17 @@ def test_no_task_planner_backend_prints_its_proposal(capsys):
     assert main(["ground", "Search the aborted warship", "--seen", "warship center-far",
                  "--backend", "no-task-planner"]) == 0
     assert "proposed plan (no task planner): [" in capsys.readouterr().out
+
+
+def test_openai_backend_without_a_server_falls_back_and_logs(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("OCEANPLAN_CLI_KEY", "sk-cli-SECRET")
+    config = tmp_path / "c.toml"
+    config.write_text('[llm]\nbackend = "openai"\nbase_url = "http://127.0.0.1:9/v1"\n'
+                      'api_key_env = "OCEANPLAN_CLI_KEY"\nretries = 0\ntimeout_s = 2\n')
+    log = tmp_path / "llm.log"
+    assert main(["ground", "survey the wreck", "--seen", "warship center-far", "--config", str(config),
+                 "--log", str(log), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["backend"].startswith("embedded (fallback from openai: APIConnectionError")
+    text = log.read_text()
+    assert "llm prompt to http://127.0.0.1:9/v1" in text and "falling back" in text and "sk-cli-SECRET" not in text
