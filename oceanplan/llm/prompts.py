@@ -60,7 +60,8 @@ def system_prompt(problem: Problem, knowledge: Knowledge) -> str:
         "as a symbolic initial state s_init and goal s_goal for a task planner.\n"
         f"{_domain(problem)}\n"
         "Use only these predicates and objects; write literals like (detected warship) or "
-        "(not (approached warship)).\n"
+        "(not (approached warship)). To search an area, make (explored AREA) part of s_goal; an area listed as "
+        "explored cannot be navigated into again.\n"
         f"Marine knowledge:\n{_knowledge(knowledge)}\n"
         'Answer with one JSON object only: {"heuristic": "...", "target": "...", "s_init": "...", "s_goal": "..."}.'
     )

@@ -119,3 +119,12 @@ def test_probabilities_are_a_distribution(embedded):
     h = embedded.plan("look for coral", Scene((), (Land("bright plain", "left"),)), EMPTY)
     probs = [p for _, p in h.scores]
     assert abs(sum(probs) - 1.0) < 1e-6 and probs == sorted(probs, reverse=True)
+
+
+def test_model_is_loaded_once_and_unknown_objects_are_tolerated(embedded, auv_problem, knowledge):
+    from oceanplan.llm.embedded import EmbeddedPlanner
+
+    again = EmbeddedPlanner(auv_problem, knowledge)
+    assert again.encoder.model is embedded.encoder.model and again.load_s == embedded.load_s > 0
+    h = again.plan("look for coral", Scene((Obs("rock", "left-far"),), (Land("bright plain", "right"),)), EMPTY)
+    assert h.area == "right" and "the rock on the left" in dict(h.scores)
