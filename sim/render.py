@@ -59,16 +59,26 @@ class Camera:
         cp, sp, cy, sy = math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
         return (cp * cy, cp * sy, sp), (sy, -cy, 0.0), (-cy * sp, -sy * sp, cp)
 
-    def raw(self, eye, yaw: float, pitch: float):
-        """The pybullet render only: (rgba uint8 (H, W, 4), depth buffer (H, W)); benchmarks time it."""
+    def _render(self, eye, yaw: float, pitch: float, flags: int):
         fwd, _, up = self.frame(yaw, pitch)
         target = [eye[0] + fwd[0], eye[1] + fwd[1], eye[2] + fwd[2]]
         view = p.computeViewMatrix(list(eye), target, list(up))
-        _, _, rgba, depth, _ = p.getCameraImage(
+        return p.getCameraImage(
             self.width, self.height, view, self.proj, renderer=p.ER_TINY_RENDERER, shadow=0,
             lightDirection=[0.3, 0.2, 1.0], lightAmbientCoeff=0.55, lightDiffuseCoeff=0.6,
-            lightSpecularCoeff=0.0, flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+            lightSpecularCoeff=0.0, flags=flags, physicsClientId=self.client)
+
+    def raw(self, eye, yaw: float, pitch: float):
+        """The pybullet render only: (rgba uint8 (H, W, 4), depth buffer (H, W)); benchmarks time it."""
+        _, _, rgba, depth, _ = self._render(eye, yaw, pitch, p.ER_NO_SEGMENTATION_MASK)
         return rgba, depth
+
+    def segment(self, eye, yaw: float, pitch: float) -> tuple[np.ndarray, np.ndarray]:
+        """Ground-truth labels: pybullet body id per pixel (-1: water) and distance along each ray (m)."""
+        _, _, _, buf, seg = self._render(eye, yaw, pitch, 0)
+        buf = np.asarray(buf, np.float32).reshape(self.height, self.width)
+        zlin = (self.far * self.near) / (self.far - (self.far - self.near) * buf)
+        return np.asarray(seg).reshape(self.height, self.width), zlin * self._norm
 
     def capture(self, eye, yaw: float, pitch: float, rng: np.random.Generator | None = None,
                 noise_std: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

@@ -60,6 +60,18 @@ class GroundTruth:
 
 
 @dataclass(frozen=True)
+class ObjectInView:
+    """Ground truth of an object in a camera view: its pixels nearer than the visibility range, their
+    bounding box (x0, y0, x1, y1; inclusive pixel indices, y down) and the nearest distance (m)."""
+
+    name: str
+    kind: str
+    pixels: int
+    bbox: tuple[int, int, int, int]
+    distance_m: float
+
+
+@dataclass(frozen=True)
 class StepResult:
     """What one :meth:`OceanWorld.step` did: whether the hull touched anything, and the running count."""
 
@@ -340,6 +352,24 @@ class OceanWorld:
         region = REGION_KINDS[int(self.terrain.region(s.x, s.y))]
         return GroundTruth(self.time, s.pose, (s.vx, s.vy, s.vz), region, self.heights.height_at(s.x, s.y),
                            tuple(o.state() for o in self.objects), self.collisions)
+
+    def objects_in_view(self, width: int | None = None, height: int | None = None, heading_offset: float = 0.0,
+                        pitch_offset: float = 0.0) -> tuple[ObjectInView, ...]:
+        """Which objects a :meth:`camera` call with the same arguments shows, and where (oracle
+        perception, evaluation of a perception backend). Nearest first."""
+        w, h = width or self.camera_size[0], height or self.camera_size[1]
+        s = self.state
+        seg, dist = self._camera(w, h).segment(self._nose(s.yaw, s.pitch), s.yaw + heading_offset,
+                                               s.pitch + pitch_offset)
+        seen = []
+        for obj in self.objects:
+            mask = (seg == obj.body) & (dist < self.scenario.visibility_m)
+            if mask.any():
+                rows, cols = np.nonzero(mask)
+                seen.append(ObjectInView(obj.spec.name, obj.spec.kind, int(mask.sum()),
+                                         (int(cols.min()), int(rows.min()), int(cols.max()), int(rows.max())),
+                                         float(dist[mask].min())))
+        return tuple(sorted(seen, key=lambda o: o.distance_m))
 
     @property
     def trajectory(self) -> np.ndarray:

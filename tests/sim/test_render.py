@@ -72,3 +72,15 @@ def test_water_colour_is_blue_green_and_darker_deeper(tiny_world):
     deep = tiny_world.camera(32, 32).rgb[:8].reshape(-1, 3).mean(axis=0)
     assert shallow[1] > shallow[0] and shallow[2] > shallow[0]  # green and blue over red
     assert shallow.sum() > deep.sum()
+
+
+def test_objects_in_view_labels_what_the_camera_shows(tiny_world):
+    _look_at(tiny_world, "glider", 5.0)
+    seen = tiny_world.objects_in_view()
+    assert [o.name for o in seen] == ["glider"]
+    x0, y0, x1, y1 = seen[0].bbox
+    assert x0 < 32 < x1 and y0 <= 32 <= y1 and 2.5 < seen[0].distance_m < 4.5
+    turned = tiny_world.objects_in_view(heading_offset=math.pi)  # looking back: nothing within range
+    assert "glider" not in [o.name for o in turned]
+    left = tiny_world.objects_in_view(heading_offset=0.5)  # turned left: the glider moves right
+    assert not left or left[0].bbox[0] > x0
