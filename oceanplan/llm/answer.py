@@ -75,5 +75,8 @@ def parse_answer(text: str, problem: Problem) -> Answer:
     if not data["heuristic"].strip():
         raise InputError("field 'heuristic' is empty; expected a sentence such as 'Directly survey the warship'",
                          where=WHERE)
-    return Answer(" ".join(data["heuristic"].split()), data["target"],
-                  structured(problem, data["s_init"], data["s_goal"]))
+    task = structured(problem, data["s_init"], data["s_goal"])
+    if not any(data["target"] in lit.args for lit in task.s_goal):
+        raise InputError(f"s_goal {data['s_goal']!r} does not mention the target {data['target']!r}; expected e.g. "
+                         f"(reported {data['target']})", where=WHERE)
+    return Answer(" ".join(data["heuristic"].split()), data["target"], task)

@@ -157,3 +157,8 @@ def test_chatter_and_fences_are_tolerated(auv_problem, answer, before, after, fe
 @given(text=st.text(max_size=200))
 def test_arbitrary_text_never_crashes(auv_problem, text):
     check(text, auv_problem)
+
+
+def test_goal_must_concern_the_target(auv_problem):
+    text = json.dumps(dict(VALID[0], target="glider"))
+    assert "s_goal '(reported warship)' does not mention the target 'glider'" in _reject(text, auv_problem)
