@@ -57,7 +57,7 @@ def test_wrap_angle_is_in_range_and_equivalent(a, b):
     assert math.isclose(math.cos(w), math.cos(a - b), abs_tol=1e-9)
 
 
-@given(st.floats(-math.pi, math.pi), st.floats(-0.8, 0.8), st.floats(0, 2.0))
+@given(st.floats(-math.pi, math.pi), st.floats(-0.78, 0.78), st.floats(0, 2.0))  # |pitch| < max_pitch
 def test_velocity_matches_attitude_and_speed(heading, pitch, speed):
     s = VehicleState(0, 0, -50, pitch=pitch, yaw=heading, speed=speed)
     n = substep(s, Control(heading, pitch, speed), 0.1, VehicleParams(buoyancy_rise_mps=0.0), STILL)
