@@ -1,6 +1,7 @@
 """The LLM planner's one protocol and its backend registry (names -> factories, imported lazily).
 
     planner = make_planner(config.llm, problem)
+    semantic_map = semantic_map.update(scene, explored=areas_navigated_last_phase)   # M_t
     heuristic = planner.plan("Search the aborted warship", scene, semantic_map)
     plan = PlanningSession(problem).solve(heuristic.task)
 """
