@@ -11,12 +11,13 @@ samples — so what the vehicle hits is what the camera shows, and no pybullet q
 
 from __future__ import annotations
 
-import hashlib
 import math
+import os
 import tempfile
 from collections import OrderedDict
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from sim._bullet import p
@@ -29,8 +30,6 @@ SEABED_RGB = {"plain": (0.92, 0.86, 0.66), "hill": (0.46, 0.43, 0.40), "canyon":
 def seabed_texture_files(size: int = 128) -> dict[str, Path]:
     """Speckled seabed textures, one PNG per landscape, written once to a cache folder in the system
     temp dir (pybullet loads textures from files only). Deterministic: fixed noise seeds."""
-    import imageio.v3 as iio
-
     folder = Path(tempfile.gettempdir()) / f"oceanplan-sim-textures-{size}"
     files = {kind: folder / f"{kind}.png" for kind in REGION_KINDS}
     if all(f.exists() for f in files.values()):
@@ -41,9 +40,9 @@ def seabed_texture_files(size: int = 128) -> dict[str, Path]:
     for k, kind in enumerate(REGION_KINDS):
         grain = 0.55 * value_noise(gx, gy, 1.5, 40 + k) + 0.45 * value_noise(gx, gy, 9.0, 50 + k)
         rgb = np.clip(np.array(SEABED_RGB[kind]) * (0.8 + 0.25 * grain)[..., None], 0, 1)
-        tmp = files[kind].with_suffix(f".{hashlib.sha1(kind.encode()).hexdigest()[:6]}.tmp.png")
-        iio.imwrite(tmp, (rgb * 255).astype(np.uint8))
-        tmp.replace(files[kind])
+        tmp = files[kind].with_suffix(f".{os.getpid()}.tmp.png")
+        cv2.imwrite(str(tmp), (rgb[..., ::-1] * 255).astype(np.uint8))
+        tmp.replace(files[kind])  # atomic: parallel processes never load a half-written file
     return files
 
 
