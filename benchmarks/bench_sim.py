@@ -46,7 +46,7 @@ def bench_navigate(steps: int) -> dict:
         # the baseline on the same state: the raw render and the raw physics of this action
         s = env.world.state
         eye = env.world._nose(s.yaw, s.pitch)
-        control, _ = env.control_for(action, env._heading)
+        control, _ = env.control_for(action, env.heading_command)
         t0 = time.perf_counter()
         cam.raw(eye, s.yaw, s.pitch)
         env.world.predict(control, 2.0)

@@ -80,6 +80,16 @@ class OceanNavigateEnv(gym.Env):
         self._steps = 0
         self._collisions = 0
 
+    @property
+    def heading_command(self) -> float:
+        """The heading the turns have commanded so far (rad; 0 = the course's +x)."""
+        return self._heading
+
+    @property
+    def steps(self) -> int:
+        """Control inputs applied in this episode."""
+        return self._steps
+
     # the transition shared by step() and the oracle's lookahead
     def control_for(self, action: int, heading_cmd: float) -> tuple[Control, float]:
         """The control an action applies from the current heading command, and the new command."""

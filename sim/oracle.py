@@ -26,9 +26,9 @@ def plan(env: OceanNavigateEnv, max_steps: int | None = None, weight: float = 1.
          max_expansions: int = 20000) -> list[int] | None:
     """Actions from the env's current state to the goal plane (None if none found in budget)."""
     env = env.unwrapped
-    limit = env.max_steps - env._steps if max_steps is None else max_steps
+    limit = env.max_steps - env.steps if max_steps is None else max_steps
     goal = env.course.goal_x
-    start = (env.world.state, env._heading)
+    start = (env.world.state, env.heading_command)
     tie = itertools.count()
 
     def h(state):
@@ -64,7 +64,7 @@ class OracleNavigator:
         self._plan: list[int] = []
 
     def act(self, obs=None) -> int:
-        if self.env._steps == 0 or not self._plan:
+        if self.env.steps == 0 or not self._plan:
             self._plan = plan(self.env) or [2]
         return self._plan.pop(0)
 

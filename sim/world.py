@@ -112,6 +112,7 @@ class OceanWorld:
         for fault in scen.faults:
             self.inject_fault(fault)
         st = scen.start
+        self._ticks = 0
         self.time = 0.0
         self.collisions = 0
         self._in_contact = False
@@ -231,7 +232,8 @@ class OceanWorld:
             thrust, (gx, gy) = self._fault_effects()
             self.state, hit = self._advance(self.state, control, (base[0] + gx, base[1] + gy, base[2]),
                                             thrust, vertical_rate)
-            self.time += self.dt
+            self._ticks += 1
+            self.time = self._ticks * self.dt  # no drift from summing dt
             for obj in self._moving:
                 obj.update(self.time)
             if hit and self.time - self._last_hit > 1.0:  # contacts within 1 s are one collision
