@@ -40,31 +40,28 @@ def median_ms(samples: list[float]) -> float:
 
 
 def resolve(repeats: int) -> dict[str, float]:
+    """Session re-solves and raw pyperplan on the same states, interleaved so both see the same machine."""
     base = read_problem(default_domain(), default_problem())
     tasks = [parse_task(s, GOAL, base) for s in STATES]
-    total, search = [], []
-    with PlanningSession(base, "pyperplan") as session:
-        session.solve(tasks[0])
+    total, search, raw = [], [], []
+    with PlanningSession(base, "pyperplan") as session, tempfile.TemporaryDirectory() as tmp:
+        raw_problems = []
+        for i, task in enumerate(tasks):
+            session.solve(task)  # bring the compiled problem to this state, then dump it for pyperplan
+            dom, prob = Path(tmp) / f"d{i}.pddl", Path(tmp) / f"p{i}.pddl"
+            write_pddl(session._prepared.problem, dom, prob)
+            parser = Parser(str(dom), str(prob))
+            raw_problems.append(parser.parse_problem(parser.parse_domain()))
         for i in range(repeats):
             t = time.perf_counter()
             plan = session.solve(tasks[i % 2])
             total.append(time.perf_counter() - t)
             search.append(plan.timings.search_s)
-        compiled = session._prepared.problem
-        raw_tasks = []
-        with tempfile.TemporaryDirectory() as tmp:
-            for i, task in enumerate(tasks):
-                session.solve(task)  # bring the compiled problem to this state, then dump it
-                dom, prob = Path(tmp) / f"d{i}.pddl", Path(tmp) / f"p{i}.pddl"
-                write_pddl(compiled, dom, prob)
-                parser = Parser(str(dom), str(prob))
-                raw_tasks.append(parser.parse_problem(parser.parse_domain()))
-    raw = []
-    for i in range(repeats):
-        t = time.perf_counter()
-        grounded = _ground(raw_tasks[i % 2])
-        assert weighted_astar_search(grounded, hAddHeuristic(grounded)) is not None
-        raw.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            grounded = _ground(raw_problems[i % 2])
+            solution = weighted_astar_search(grounded, hAddHeuristic(grounded))
+            raw.append(time.perf_counter() - t)
+            assert len(solution) == len(plan.steps)
     return {"session_total_ms": median_ms(total), "session_search_ms": median_ms(search), "raw_ms": median_ms(raw)}
 
 
