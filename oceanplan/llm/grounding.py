@@ -111,13 +111,12 @@ class Grounder:
         parts = _RELATION.split(command.lower(), maxsplit=1)
         head, tail = parts[0], (parts[1] if len(parts) > 1 else "")
         target, miss = self._best(head)
-        reference = None
-        if tail:
-            reference, _ = self._best(tail)
-            if target is None:  # "at the reef, find nothing else": the target may follow the preposition
-                target, reference = reference, None
+        reference, tail_miss = self._best(tail)
+        if target is None:  # "near the reef, find the glider": the target may follow the preposition
+            target, reference = reference, None
         if target is None:
-            self._fail(command, miss)
+            misses = [m for m in (miss, tail_miss) if m is not None]
+            self._fail(command, max(misses, key=lambda m: m.score) if misses else None)
         if reference is not None and reference.target == target.target:
             reference = None
         grounding = Grounding(command, target.target, target.span, target.score,
