@@ -75,11 +75,26 @@ class LLMConfig:
 
 
 @dataclass(frozen=True)
+class ReplanConfig:
+    """Thresholds of the holistic replanner (oceanplan/replan)."""
+
+    speed_drop_ratio: float = 0.5
+    """Flag 2 when the speed over ground stays below this fraction of the commanded speed ..."""
+    speed_drop_sustain_s: float = 3.0
+    """... for at least this long (a turn or a wave does not count)."""
+    lateral_accel_mps2: float = 1.0
+    """Flag 3 when the lateral acceleration not explained by gravity or the turn exceeds this."""
+    obstacle_range_m: float = 6.0
+    """Flag 3 when the forward laser sees something closer than this (except the target on approach)."""
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole configuration; every section has working offline defaults."""
 
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     llm: LLMConfig = field(default_factory=LLMConfig)
+    replan: ReplanConfig = field(default_factory=ReplanConfig)
 
     def digest(self) -> str:
         """A short stable hash of the effective configuration, recorded with every result."""
