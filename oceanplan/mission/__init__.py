@@ -1,0 +1,1 @@
+"""The end-to-end mission: the one place that wires command → planners → executors → replanner."""

@@ -1,0 +1,60 @@
+"""The mission's event log: one JSON object per line, flushed and synced per event.
+
+A run killed half-way keeps every event up to the kill, so the log is always readable.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import IO, Any
+
+
+def _plain(value: Any) -> Any:
+    """JSON-ready values: dataclasses and enums in the log are written as their str()."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return value
+    return str(value)
+
+
+class EventLog:
+    """Append-only JSONL; every event carries its kind, the sim time and a sequence number."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self._file: IO[str] = path.open("w", encoding="utf-8")
+        self.count = 0
+
+    def write(self, kind: str, time_s: float, **data: Any) -> dict:
+        event = {"seq": self.count, "kind": kind, "sim_time_s": round(time_s, 3), **_plain(data)}
+        self._file.write(json.dumps(event, ensure_ascii=False) + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+        self.count += 1
+        return event
+
+    def close(self) -> None:
+        self._file.close()
+
+    def __enter__(self) -> EventLog:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def read_events(path: Path) -> list[dict]:
+    """Every complete event of a log; a line cut short by a kill is skipped."""
+    events = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            events.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return events

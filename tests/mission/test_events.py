@@ -1,0 +1,40 @@
+"""The event log survives a kill: every event written before it is readable."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+import time
+
+from oceanplan.mission.events import EventLog, read_events
+
+
+def test_events_are_plain_json_with_sequence_and_time(tmp_path):
+    with EventLog(tmp_path / "events.jsonl") as log:
+        log.write("phase", 1.5, heuristic="Directly survey the warship", plan=("approach(warship)",))
+    (event,) = read_events(tmp_path / "events.jsonl")
+    assert event == {"seq": 0, "kind": "phase", "sim_time_s": 1.5, "heuristic": "Directly survey the warship",
+                     "plan": ["approach(warship)"]}
+
+
+def test_a_killed_writer_leaves_a_readable_log(tmp_path):
+    path = tmp_path / "events.jsonl"
+    script = textwrap.dedent(f"""
+        import time
+        from pathlib import Path
+        from oceanplan.mission.events import EventLog
+        log = EventLog(Path({str(path)!r}))
+        for i in range(10**6):
+            log.write("tick", i * 0.1, i=i)
+            time.sleep(0.001)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script])
+    deadline = time.time() + 20
+    while (not path.exists() or len(read_events(path)) < 20) and time.time() < deadline:
+        time.sleep(0.05)
+    proc.kill()
+    proc.wait()
+    events = read_events(path)
+    assert len(events) >= 20
+    assert [e["seq"] for e in events] == list(range(len(events)))
