@@ -70,6 +70,8 @@ class LLMConfig:
     """First backoff delay in seconds; doubled on each retry."""
     reprompts: int = 2
     """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
+    proposer: str = field(default="embedded", metadata={"choices": lambda: ("embedded", "openai")})
+    """Who orders the actions in the no-task-planner ablation: embedded (sampled) or openai (the chat model)."""
     seed: int = 0
     """Seed of the no-task-planner ablation's sampled action sequences."""
 

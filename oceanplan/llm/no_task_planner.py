@@ -1,19 +1,21 @@
 """The paper's ablation "LLM planner without task planner": the model orders the actions itself.
 
-The model is given the actions' names only (navigate, sense, approach, ...), never their
-preconditions or effects. How the embedded backend produces a sequence, honestly: the sentence
-model cannot plan. The embedded planner's heuristic is computed as usual; then each content word
-of the heuristic text, followed by each goal predicate, is one step: the action names are ranked by
-cosine similarity to that word and one is sampled from the softmax of the similarities (temperature
-from the config) with a seeded generator; repeated neighbours are merged. Parameters are filled
-from the heuristic (its target, its area; `auv` is the only vehicle). The sequence is then checked
-by unified-planning's sequential plan validator on the heuristic's own task, so a harness can count
-invalid plans; it is never repaired.
+The model is given the actions' names and parameters only, never their preconditions or effects,
+and no examples. Its sequence is checked by unified-planning's sequential plan validator on the
+heuristic's own task, so a harness can count invalid plans; it is never repaired.
+
+Two proposers. `ChatProposer` asks an OpenAI-compatible chat model. `EmbeddedProposer` is what the
+offline sentence model can do, stated honestly: it cannot plan. Each content word of the heuristic
+text, then each goal predicate, is one step: the action names are ranked by cosine similarity to that
+word and one is sampled from the softmax of the similarities (temperature from the config) with a
+seeded generator; repeated neighbours are merged. Parameters are filled from the heuristic (its
+target, its area; the one vehicle).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import re
 
 import numpy as np
@@ -22,42 +24,66 @@ from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import PlanValidator
 
-from oceanplan.llm.embedded import EmbeddedPlanner
+from oceanplan.errors import InputError
+from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.heuristic import Heuristic, Proposal
 from oceanplan.llm.observations import AREAS, SceneDescription
+from oceanplan.llm.openai_backend import ChatClient
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.task.problem import with_task
 from oceanplan.types import PlanStep
 
 _CONTENT = re.compile(r"[a-z]{3,}")
+_STEP = re.compile(r"^\s*([A-Za-z_][\w-]*)\s*(?:\((.*)\))?\s*$")
+WHERE = "proposed plan"
 
 
-class NoTaskPlanner:
-    """Heuristic from the embedded planner, plan from the model's ranking of action names."""
+def parse_steps(text: str, problem: Problem) -> tuple[PlanStep, ...]:
+    """A chat answer {"plan": ["approach(warship)", ...]} (or a bare list) as steps over the domain."""
+    start = min((i for i in (text.find("{"), text.find("[")) if i != -1), default=-1)
+    if start == -1:
+        raise InputError(f"no JSON plan in the answer {text[:40]!r}", where=WHERE)
+    try:
+        value, _ = json.JSONDecoder().raw_decode(text, start)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"invalid JSON at column {exc.colno}: {exc.msg}", where=WHERE) from None
+    items = value.get("plan") if isinstance(value, dict) else value
+    if not isinstance(items, list) or not all(isinstance(i, str) for i in items):
+        raise InputError(f"expected a list of action strings, got {items!r}", where=WHERE)
+    objects = {o.name: o for o in problem.all_objects}
+    steps = []
+    for item in items:
+        match = _STEP.match(item)
+        if match is None or not problem.has_action(match.group(1)):
+            names = ", ".join(a.name for a in problem.actions)
+            raise InputError(f"unknown action {item!r}; expected one of: {names}", where=WHERE)
+        action = problem.action(match.group(1))
+        args = tuple(a.strip() for a in (match.group(2) or "").split(",") if a.strip())
+        if len(args) != len(action.parameters):
+            raise InputError(f"{item!r}: {action.name} takes {len(action.parameters)} argument(s)", where=WHERE)
+        for arg, param in zip(args, action.parameters):
+            if arg not in objects or not param.type.is_compatible(objects[arg].type):
+                raise InputError(f"{item!r}: {arg!r} is not a {param.type}", where=WHERE)
+        steps.append(PlanStep(action.name, args))
+    return tuple(steps)
 
-    name = "no-task-planner"
 
-    def __init__(self, embedded: EmbeddedPlanner, problem: Problem, seed: int = 0) -> None:
-        self.embedded = embedded
+class EmbeddedProposer:
+    """Action names sampled by similarity to the heuristic's words (see the module docstring)."""
+
+    def __init__(self, encoder: Encoder, problem: Problem, temperature: float, seed: int = 0) -> None:
+        self.encoder = encoder
         self.problem = problem
+        self.temperature = max(temperature, 1e-6)
         self.rng = np.random.default_rng(seed)
         self.actions = [a.name for a in problem.actions]
-        self.validator = PlanValidator(name="sequential_plan_validator")
-
-    def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
-        heuristic = self.embedded.plan(command, scene, semantic_map)
-        steps = self.propose(heuristic)
-        valid, reason = self.validate(heuristic, steps)
-        return dataclasses.replace(heuristic, backend=self.name, proposal=Proposal(steps, valid, reason))
 
     def propose(self, heuristic: Heuristic) -> tuple[PlanStep, ...]:
         words = _CONTENT.findall(heuristic.text.split(":")[0].lower())
         words += [lit.predicate for lit in heuristic.task.s_goal]
-        sims = self.embedded.encoder.similarity(words, self.actions)
         names: list[str] = []
-        for row in sims:
-            z = row / max(self.embedded.config.temperature, 1e-6)
-            p = np.exp(z - z.max())
+        for row in self.encoder.similarity(words, self.actions):
+            p = np.exp((row - row.max()) / self.temperature)
             name = self.actions[int(self.rng.choice(len(self.actions), p=p / p.sum()))]
             if not names or names[-1] != name:
                 names.append(name)
@@ -74,6 +100,45 @@ class NoTaskPlanner:
             else:
                 args.append(next(o.name for o in self.problem.all_objects if o.type.name == kind))
         return tuple(args)
+
+
+class ChatProposer:
+    """Asks a chat model for the sequence, giving action names and parameters only."""
+
+    def __init__(self, chat: ChatClient, problem: Problem) -> None:
+        self.chat = chat
+        self.problem = problem
+
+    def propose(self, heuristic: Heuristic) -> tuple[PlanStep, ...]:
+        actions = ", ".join(f"{a.name}({', '.join(f'{p.name} - {p.type}' for p in a.parameters)})"
+                            for a in self.problem.actions)
+        objects = ", ".join(f"{o.name} - {o.type}" for o in self.problem.all_objects)
+        prompt = (f"An underwater vehicle can perform these actions: {actions}. Objects: {objects}.\n"
+                  f"Plan heuristic: {heuristic.text} (target: {heuristic.target}).\n"
+                  'Give the sequence of actions that achieves it, as JSON: {"plan": ["action(arg, ...)", ...]}.')
+        return parse_steps(self.chat.complete([{"role": "user", "content": prompt}]), self.problem)
+
+
+class NoTaskPlanner:
+    """Heuristics from `heuristics` (a planner), action sequences from `proposer`, judged by UP."""
+
+    name = "no-task-planner"
+
+    def __init__(self, heuristics, problem: Problem, proposer: EmbeddedProposer | ChatProposer) -> None:
+        self.heuristics = heuristics
+        self.problem = problem
+        self.proposer = proposer
+        self.validator = PlanValidator(name="sequential_plan_validator")
+
+    def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
+        heuristic = self.heuristics.plan(command, scene, semantic_map)
+        try:
+            steps = self.proposer.propose(heuristic)
+        except InputError as exc:  # an unusable answer is an invalid plan, counted as such
+            proposal = Proposal((), False, f"unusable answer: {exc}")
+        else:
+            proposal = Proposal(steps, *self.validate(heuristic, steps))
+        return dataclasses.replace(heuristic, backend=self.name, proposal=proposal)
 
     def validate(self, heuristic: Heuristic, steps: tuple[PlanStep, ...]) -> tuple[bool, str]:
         """UP's verdict on the sequence for the heuristic's task: (valid, reason)."""

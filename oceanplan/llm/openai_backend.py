@@ -18,7 +18,7 @@ import openai
 from unified_planning.model import Problem
 
 from oceanplan.config import LLMConfig
-from oceanplan.errors import InputError
+from oceanplan.errors import InputError, OceanPlanError
 from oceanplan.llm import prompts
 from oceanplan.llm.answer import parse_answer
 from oceanplan.llm.heuristic import Heuristic
@@ -29,23 +29,17 @@ from oceanplan.llm.semantic_map import SemanticMap
 RETRYABLE = (openai.APITimeoutError, openai.APIConnectionError, openai.InternalServerError, openai.RateLimitError)
 
 
-class TransportError(Exception):
-    """The server could not be reached or kept failing; the caller falls back."""
+class TransportError(OceanPlanError):
+    """The server could not be reached or kept failing."""
 
 
-class OpenAIPlanner:
-    """Chat-completion planner; `fallback` builds the planner used when the model cannot be used."""
+class ChatClient:
+    """Chat completions with retries and backoff; logs every prompt and response, never the key."""
 
-    name = "openai"
-
-    def __init__(self, problem: Problem, knowledge: Knowledge, config: LLMConfig, log: Callable[[str], None],
-                 fallback: Callable[[], object], sleep: Callable[[float], None] = time.sleep) -> None:
-        self.problem = problem
-        self.knowledge = knowledge
+    def __init__(self, config: LLMConfig, log: Callable[[str], None],
+                 sleep: Callable[[float], None] = time.sleep) -> None:
         self.config = config
         self._log = log
-        self._fallback_factory = fallback
-        self._fallback = None
         self._sleep = sleep
         self._key = os.environ.get(config.api_key_env, "")
         self.client = openai.OpenAI(base_url=config.base_url, api_key=self._key or "not-set",
@@ -54,32 +48,7 @@ class OpenAIPlanner:
     def log(self, text: str) -> None:
         self._log(text.replace(self._key, "***") if self._key else text)
 
-    def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
-        messages = prompts.messages(self.problem, self.knowledge, command, scene, semantic_map)
-        reason = ""
-        try:
-            for attempt in range(self.config.reprompts + 1):
-                content = self._complete(messages)
-                try:
-                    answer = parse_answer(content, self.problem)
-                except InputError as exc:
-                    reason = f"invalid answer: {exc}"
-                    self.log(f"llm rejected answer {attempt + 1}: {exc}")
-                    messages = [*messages, {"role": "assistant", "content": content}, prompts.correction(exc)]
-                    continue
-                area = next((lit.args[0] for lit in answer.task.s_goal if lit.predicate == "explored"), None)
-                return Heuristic(answer.heuristic, answer.target, answer.task, area,
-                                 explanation=f"answer of model {self.config.model!r} at attempt {attempt + 1}",
-                                 backend=self.name)
-        except TransportError as exc:
-            reason = str(exc)
-        self.log(f"llm falling back to the embedded backend: {reason}")
-        if self._fallback is None:
-            self._fallback = self._fallback_factory()
-        heuristic = self._fallback.plan(command, scene, semantic_map)
-        return dataclasses.replace(heuristic, backend=f"embedded (fallback from openai: {reason})")
-
-    def _complete(self, messages: list[dict[str, str]]) -> str:
+    def complete(self, messages: list[dict[str, str]]) -> str:
         """One chat completion's text, retrying transport failures with exponential backoff."""
         self.log(f"llm prompt to {self.config.base_url} model {self.config.model!r}: {json.dumps(messages)}")
         attempt = 0
@@ -104,3 +73,43 @@ class OpenAIPlanner:
             content = choices[0].message.content if choices else None
             self.log(f"llm response: {content!r}")
             return content or ""
+
+
+class OpenAIPlanner:
+    """Chat-completion planner; `fallback` builds the planner used when the model cannot be used."""
+
+    name = "openai"
+
+    def __init__(self, problem: Problem, knowledge: Knowledge, config: LLMConfig, log: Callable[[str], None],
+                 fallback: Callable[[], object], sleep: Callable[[float], None] = time.sleep) -> None:
+        self.problem = problem
+        self.knowledge = knowledge
+        self.config = config
+        self.chat = ChatClient(config, log, sleep)
+        self._fallback_factory = fallback
+        self._fallback = None
+
+    def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
+        messages = prompts.messages(self.problem, self.knowledge, command, scene, semantic_map)
+        reason = ""
+        try:
+            for attempt in range(self.config.reprompts + 1):
+                content = self.chat.complete(messages)
+                try:
+                    answer = parse_answer(content, self.problem)
+                except InputError as exc:
+                    reason = f"invalid answer: {exc}"
+                    self.chat.log(f"llm rejected answer {attempt + 1}: {exc}")
+                    messages = [*messages, {"role": "assistant", "content": content}, prompts.correction(exc)]
+                    continue
+                area = next((lit.args[0] for lit in answer.task.s_goal if lit.predicate == "explored"), None)
+                return Heuristic(answer.heuristic, answer.target, answer.task, area,
+                                 explanation=f"answer of model {self.config.model!r} at attempt {attempt + 1}",
+                                 backend=self.name)
+        except TransportError as exc:
+            reason = str(exc)
+        self.chat.log(f"llm falling back to the embedded backend: {reason}")
+        if self._fallback is None:
+            self._fallback = self._fallback_factory()
+        heuristic = self._fallback.plan(command, scene, semantic_map)
+        return dataclasses.replace(heuristic, backend=f"embedded (fallback from openai: {reason})")

@@ -60,9 +60,14 @@ def _openai(ctx: PlannerContext) -> LLMPlanner:
 
 
 def _no_task_planner(ctx: PlannerContext) -> LLMPlanner:
-    from oceanplan.llm.no_task_planner import NoTaskPlanner
+    from oceanplan.llm.no_task_planner import ChatProposer, EmbeddedProposer, NoTaskPlanner
+    from oceanplan.llm.openai_backend import ChatClient
 
-    return NoTaskPlanner(_embedded(ctx), ctx.problem, seed=ctx.config.seed)
+    if ctx.config.proposer == "openai":
+        return NoTaskPlanner(_openai(ctx), ctx.problem, ChatProposer(ChatClient(ctx.config, ctx.log), ctx.problem))
+    embedded = _embedded(ctx)
+    proposer = EmbeddedProposer(embedded.encoder, ctx.problem, ctx.config.temperature, ctx.config.seed)
+    return NoTaskPlanner(embedded, ctx.problem, proposer)
 
 
 BACKENDS: dict[str, Callable[[PlannerContext], LLMPlanner]] = {

@@ -19,3 +19,10 @@ def test_llm_section_is_read_and_checked(tmp_path):
     path.write_text('[llm]\napi_key = "sk-123"\n')
     with pytest.raises(InputError, match="unknown key 'api_key'; expected one of: backend"):
         load_config(path)
+
+
+def test_proposer_is_one_of_the_known(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_text('[llm]\nproposer = "gpt"\n')
+    with pytest.raises(InputError, match="proposer = 'gpt' is not one of: embedded, openai"):
+        load_config(path)

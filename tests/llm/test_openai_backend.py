@@ -152,3 +152,18 @@ def test_client_errors_and_garbage_fall_back_without_retrying(make, server, step
     h = plan(planner)
     assert h.backend.startswith("embedded (fallback from openai") and sleeps == []
     assert len(server.requests) == 1 and not any(KEY in line for line in logs)
+
+
+def test_chat_proposer_plans_are_judged_not_repaired(make, server, auv_problem):
+    from oceanplan.llm.no_task_planner import ChatProposer, NoTaskPlanner
+
+    planner, _, _ = make(("answer", "bare_json"), ("answer", "plan_valid"), ("answer", "bare_json"),
+                         ("answer", "plan_paper_wrong"), ("answer", "bare_json"), ("answer", "plan_unknown_action"))
+    ablation = NoTaskPlanner(planner, auv_problem, ChatProposer(planner.chat, auv_problem))
+    proposals = [plan(ablation).proposal for _ in range(3)]
+    assert [p.valid for p in proposals] == [True, False, False]
+    assert str(proposals[0]) == "[approach(warship), capture(warship), report(warship)]"
+    assert proposals[1].reason == "inapplicable action navigate(ecomapper, front)"
+    assert proposals[2].reason.startswith("unusable answer: proposed plan: unknown action 'survey(warship)'")
+    prompt = server.requests[1]["body"]["messages"][0]["content"]
+    assert "approach(t - target)" in prompt and "precondition" not in prompt and "Directly survey" in prompt
