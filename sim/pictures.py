@@ -4,7 +4,8 @@ The map reads at a glance: landscapes in their colours (plain sand, hill dark ro
 hill-shaded and darkened with depth, objects marked and labelled, the trajectory drawn from a green
 start dot to a red end dot, a legend and a scale bar. Drawn with OpenCV (already a dependency).
 
-``python -m sim.pictures mission2 --out out/`` writes a map and a short camera GIF of a scripted run.
+``python -m sim.pictures mission2 --out out/`` writes a map and a short camera GIF of a scripted run;
+``--references`` adds :func:`reference_images` (what each object and landscape looks like).
 """
 
 from __future__ import annotations
@@ -126,6 +127,33 @@ def save_video(path: str | Path, frames: list[np.ndarray], fps: float = 4.0, sca
     return path
 
 
+def reference_images(size: int = 128) -> dict[str, np.ndarray]:
+    """What the camera shows of each object (side-on, close) and each landscape (a navigate course's
+    first view): reference images for a vision-language model or a classifier, keyed by
+    ``coral_reef``, ``glider``, ``warship``, ``plain``, ``hill``, ``canyon``."""
+    from sim.course import make_course
+    from sim.envs import OceanNavigateEnv
+    from sim.world import OceanWorld
+
+    images = {}
+    world = OceanWorld("tiny")
+    for obj in world.objects:
+        distance, lift, pitch, side = {"glider": (4.0, 1.2, -0.25, 1.0), "coral_reef": (7.0, 3.0, -0.3, 0.0),
+                                       "warship": (14.0, 5.0, -0.25, 1.6)}[obj.spec.kind]
+        look = obj.yaw + side  # a three-quarter or broadside view
+        x, y = obj.x - distance * math.cos(look), obj.y - distance * math.sin(look)
+        z = (obj.z if obj.spec.kind == "glider" else world.heights.height_at(x, y)) + lift
+        world.set_pose(x, y, z, look, pitch)
+        images[obj.spec.kind] = world.camera(size, size).rgb
+    world.close()
+    env = OceanNavigateEnv(image_size=size)
+    for kind, layout in (("plain", "open"), ("hill", "hill_left"), ("canyon", "canyon_left")):
+        seed = next(s for s in range(1000) if make_course(s).layout == layout)
+        images[kind] = env.reset(seed=seed)[0]
+    env.close()
+    return images
+
+
 def main(argv: list[str] | None = None) -> int:
     from sim.scenario import names
     from sim.vehicle import Control
@@ -136,6 +164,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int)
     ap.add_argument("--seconds", type=float, default=60.0, help="length of the scripted straight run")
     ap.add_argument("--out", default="out", help="folder for <scenario>_map.png and <scenario>_camera.gif")
+    ap.add_argument("--references", action="store_true", help="also write reference_<name>.png images")
     args = ap.parse_args(argv)
     world = OceanWorld(args.scenario, seed=args.seed)
     frames = []
@@ -145,6 +174,9 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     print(save_png(out / f"{world.scenario.name}_map.png", map_image(world)))
     print(save_video(out / f"{world.scenario.name}_camera.gif", frames, fps=8, scale=2))
+    if args.references:
+        for name, rgb in reference_images().items():
+            print(save_png(out / f"reference_{name}.png", rgb))
     return 0
 
 

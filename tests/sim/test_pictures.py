@@ -39,3 +39,14 @@ def test_cli_writes_a_map_and_a_gif(tmp_path, capsys):
     assert main(["tiny", "--seconds", "3", "--out", str(tmp_path)]) == 0
     written = capsys.readouterr().out.split()
     assert [p.rsplit("/", 1)[1] for p in written] == ["tiny_map.png", "tiny_camera.gif"]
+
+
+def test_reference_images_show_each_object_and_landscape():
+    from sim.pictures import reference_images
+
+    imgs = reference_images(64)
+    assert set(imgs) == {"coral_reef", "glider", "warship", "plain", "hill", "canyon"}
+    assert all(img.shape == (64, 64, 3) and img.dtype == np.uint8 for img in imgs.values())
+    g = imgs["glider"].reshape(-1, 3).astype(int)
+    assert np.sum((g[:, 0] > g[:, 2] + 60) & (g[:, 1] > g[:, 2] + 60)) > 10  # yellow
+    assert imgs["plain"].mean() > 1.5 * imgs["hill"].mean()
