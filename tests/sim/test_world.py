@@ -111,3 +111,22 @@ def test_a_start_inside_the_seabed_is_refused_and_durations_must_be_positive(tin
         OceanWorld(buried)
     with pytest.raises(ValueError, match="duration_s must be > 0"):
         tiny.step(Control(0.0), 0.0)
+
+
+def test_a_glider_follows_its_scripted_loop():
+    world = OceanWorld("mission1")
+    before = {o.name: (o.x, o.y) for o in world.ground_truth().objects}
+    world.step(Control(world.state.yaw, 0.0, 0.0), 20.0)
+    after = {o.name: (o.x, o.y) for o in world.ground_truth().objects}
+    moved = math.dist(before["glider"], after["glider"])
+    assert moved == pytest.approx(0.3 * 20.0, rel=0.05)  # 0.3 m/s along its path
+    assert before["warship"] == after["warship"] and before["reef"] == after["reef"]
+    world.close()
+
+
+def test_importing_sim_prints_nothing():
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", "import sim"], capture_output=True, text=True, check=True)
+    assert done.stdout == "" and done.stderr == ""
