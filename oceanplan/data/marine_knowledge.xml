@@ -10,7 +10,7 @@
 -->
 <marine_knowledge>
   <target name="warship" label="warship">
-    <description>A naval ship that sank or was aborted; it lies still on the seabed as a wreck.</description>
+    <description>A naval ship that sank or was aborted; it lies still on the seabed as a wreck</description>
     <synonym>shipwreck</synonym>
     <synonym>wreck</synonym>
     <synonym>aborted warship</synonym>
@@ -21,7 +21,7 @@
     <hint where="dark deep seabed or canyon">warships and wrecks lie on the dark deep seabed and at the bottom of canyons</hint>
   </target>
   <target name="glider" label="glider">
-    <description>An underwater glider, a slender winged robot that drifts through the water column collecting data.</description>
+    <description>An underwater glider, a slender winged robot that drifts through the water column collecting data</description>
     <synonym>underwater glider</synonym>
     <synonym>AUV glider</synonym>
     <synonym>ocean glider</synonym>
@@ -30,7 +30,7 @@
     <hint where="above a coral reef">gliders survey coral reefs from the water above them</hint>
   </target>
   <target name="coral_reef" label="coral reef">
-    <description>A living reef built by corals, colourful and rough, rising from the seabed.</description>
+    <description>A living reef built by corals, colourful and rough, rising from the seabed</description>
     <synonym>reef</synonym>
     <synonym>coral</synonym>
     <synonym>corals</synonym>

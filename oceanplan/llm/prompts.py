@@ -30,8 +30,9 @@ def _domain(problem: Problem) -> str:
 def _knowledge(knowledge: Knowledge) -> str:
     lines = []
     for t in knowledge.targets:
-        lines.append(f"- {t.name} ({t.label}; also called {', '.join(t.synonyms) or 'nothing else'}): "
-                     + "; ".join(h.text for h in t.hints))
+        about = "; ".join(part for part in (t.description, *(h.text for h in t.hints)) if part)
+        lines.append(f"- {t.name} ({t.label}; also called {', '.join(t.synonyms) or 'nothing else'}): {about}")
+    lines += [f"- seabed: {kind}, {text}" for kind, text in knowledge.landscapes]
     return "\n".join(lines)
 
 

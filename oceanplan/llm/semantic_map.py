@@ -44,8 +44,9 @@ class SemanticMap:
     def update(self, scene: SceneDescription, explored: Iterable[str] = ()) -> SemanticMap:
         """The map after one more phase: the scene's sightings appended, `explored` areas added."""
         phase = self.phase + 1
-        new = [Sighting(phase, "object", o.label, o.area, o.confidence, o.heading_deg or scene.heading_deg,
-                        o.position) for o in scene.objects]
+        new = [Sighting(phase, "object", o.label, o.area, o.confidence,
+                        scene.heading_deg if o.heading_deg is None else o.heading_deg, o.position)
+               for o in scene.objects]
         new += [Sighting(phase, "landscape", d.kind, d.area, d.confidence, scene.heading_deg)
                 for d in scene.landscapes]
         areas = frozenset(explored)

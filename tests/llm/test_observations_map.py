@@ -50,6 +50,11 @@ def test_map_update_records_sightings_relations_and_explored_areas():
     assert "A glider is near the warship on the right" in text and "explored: right" in text
 
 
+def test_object_heading_overrides_the_scenes_even_when_zero():
+    scene = SceneDescription((Observation("glider", "close", heading_deg=0.0),), heading_deg=90.0)
+    assert SemanticMap().update(scene).sightings[0].heading_deg == 0.0
+
+
 def test_map_rejects_unknown_area():
     with pytest.raises(InputError, match="unknown area 'north'"):
         SemanticMap().update(SceneDescription(), explored=["north"])
