@@ -82,9 +82,9 @@ class EmbeddedPlanner:
         ranked = sorted(zip(candidates, probs), key=lambda cp: -cp[1])
         best = ranked[0][0]
         s_init, s_goal = explore_text(target, best.area, tuple(a for a in AREAS if a in semantic_map.explored))
+        why = best.hint or "no knowledge hint favours a seen place over an unseen one"
         return Heuristic(self._text(g, best, bool(mismatched)), target, structured(self.problem, s_init, s_goal),
-                         best.area, ref, best.hint or "no knowledge hint favours a seen place over an unseen one",
-                         tuple((c.descriptor, float(p)) for c, p in ranked), self.name)
+                         best.area, ref, f"{why}; {g}", tuple((c.descriptor, float(p)) for c, p in ranked), self.name)
 
     def _survey(self, g: Grounding, seen) -> Heuristic:
         label = self.labels[g.target]
@@ -92,7 +92,7 @@ class EmbeddedPlanner:
         near = f" near the {self.labels[g.reference]}" if g.reference else ""
         return Heuristic(f"Directly survey the {label}", g.target, structured(self.problem, s_init, s_goal),
                          seen.area, g.reference,
-                         f"the {label}{near} is in view ({seen.position}, confidence {seen.confidence:.2f})",
+                         f"the {label}{near} is in view ({seen.position}, confidence {seen.confidence:.2f}); {g}",
                          ((seen.text, 1.0),), self.name)
 
     def _hints(self, g: Grounding) -> list[Hint]:

@@ -39,7 +39,13 @@ class Grounding:
     score: float
     reference: str | None = None
     reference_span: str = ""
-    class_scores: tuple[tuple[str, float], ...] = ()
+    reference_score: float = 0.0
+
+    def __str__(self) -> str:
+        text = f"grounded {self.span!r} as {self.target} ({self.score:.2f})"
+        if self.reference:
+            text += f", {self.reference_span!r} as {self.reference} ({self.reference_score:.2f})"
+        return text
 
 
 def spans(text: str) -> list[str]:
@@ -94,15 +100,6 @@ class Grounder:
                 miss = match
         return best, miss
 
-    def _scores(self, *texts: str) -> tuple[tuple[str, float], ...]:
-        """Each target's best similarity to any span of `texts`, best first (for reports)."""
-        candidates = [span for text in texts for span in spans(text)]
-        if not candidates:
-            return ()
-        sims = self.encoder.similarity(candidates, self.names).max(axis=0)
-        per = {t: max(float(s) for s, o in zip(sims, self.owner) if o == t) for t in self.targets}
-        return tuple(sorted(per.items(), key=lambda kv: -kv[1]))
-
     def ground(self, command: str) -> Grounding:
         """The command's target and reference; raises UngroundableCommand when there is no target."""
         cached = self._cache.get(command)
@@ -121,7 +118,7 @@ class Grounder:
             reference = None
         grounding = Grounding(command, target.target, target.span, target.score,
                               reference.target if reference else None, reference.span if reference else "",
-                              self._scores(head, tail))
+                              reference.score if reference else 0.0)
         if len(self._cache) > 10_000:
             self._cache.clear()
         self._cache[command] = grounding

@@ -13,8 +13,6 @@ from unified_planning.model import Problem
 from oceanplan.task.statetext import parse_task
 from oceanplan.types import PlanningTask, PlanStep
 
-AUV = "ecomapper"
-
 
 @dataclass(frozen=True)
 class Proposal:
