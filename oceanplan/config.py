@@ -91,12 +91,45 @@ class ReplanConfig:
 
 
 @dataclass(frozen=True)
+class MotionConfig:
+    """The motion planner's executors (oceanplan/motion)."""
+
+    policy: str = ""
+    """navigate policy: a saved .pt file, empty for the shipped DQN, or "scripted" for the laser fallback."""
+    navigate_distance_m: float = 36.0
+    """Dead-reckoned distance along the area's direction at which navigate has reached it (a course length)."""
+    navigate_max_steps: int = 30
+    """Control inputs navigate may spend (the paper's limit of 30)."""
+    sense_views: int = 8
+    """Camera frames in the sense sweep, evenly around the vehicle."""
+    detect_size: int = 128
+    """Edge (pixels) of the frames sense and approach hand to the detector."""
+    approach_step_s: float = 1.0
+    """Seconds each approach control is held between detections."""
+    approach_max_steps: int = 120
+    """Control cycles approach may spend before FAILURE."""
+    approach_search_steps: int = 3
+    """Looks around (a camera sweep and a quarter turn each) without seeing the target before FAILURE."""
+    approach_stop_m: float = 3.0
+    """Forward-laser range under which approach stops advancing."""
+    photos: int = 3
+    """Photos capture takes of the target."""
+    photo_size: int = 256
+    """Edge (pixels) of those photos."""
+    correction_s: float = 2.0
+    """Seconds a flag-3 corrective control is held."""
+    dr_step_s: float = 0.5
+    """Seconds between dead-reckoning updates while a control is held."""
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole configuration; every section has working offline defaults."""
 
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     llm: LLMConfig = field(default_factory=LLMConfig)
     replan: ReplanConfig = field(default_factory=ReplanConfig)
+    motion: MotionConfig = field(default_factory=MotionConfig)
 
     def digest(self) -> str:
         """A short stable hash of the effective configuration, recorded with every result."""
