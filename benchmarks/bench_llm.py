@@ -1,6 +1,6 @@
 """LLM-planner figures: the embedded planner's grounding accuracy and latency per phase.
 
-    python benchmarks/bench_llm.py [--repeats 5] [--fuzz 2500]
+    python benchmarks/bench_llm.py [--repeats 5] [--threads N] [--fuzz 2500]
 
 1. Load time of the embedded model (all-MiniLM-L6-v2, CPU).
 2. On labelled commands (the paper's missions, paraphrases and synonyms, unknown targets), each with
@@ -23,6 +23,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+import torch
 
 from oceanplan.config import LLMConfig
 from oceanplan.llm.embedded import EmbeddedPlanner
@@ -188,14 +190,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="latency repetitions of the whole command set")
     parser.add_argument("--fuzz", type=int, default=0, help="hypothesis examples per fuzzing property (0: skip)")
+    parser.add_argument("--threads", type=int, default=LLMConfig.threads,
+                        help="CPU threads of the model (0: torch's default)")
     parser.add_argument("--verbose", action="store_true", help="print every miss")
     args = parser.parse_args()
 
-    problem, knowledge, config = default_problem(), load_knowledge(), LLMConfig()
+    problem, knowledge, config = default_problem(), load_knowledge(), LLMConfig(threads=args.threads)
     t0 = time.perf_counter()
     planner = EmbeddedPlanner(problem, knowledge, config)
     static = dict(planner.encoder._cache)  # names, hints, landscape kinds: embedded once at start
-    print(f"model load: {planner.load_s:.2f} s (planner ready after {time.perf_counter() - t0:.2f} s)")
+    print(f"model load: {planner.load_s:.2f} s (planner ready after {time.perf_counter() - t0:.2f} s), "
+          f"{torch.get_num_threads()} CPU threads, load average {os.getloadavg()[0]:.2f}")
     session = PlanningSession(problem)
     known = sum(1 for c in CASES if c[2] is not None)
     print(f"commands: {len(CASES)} ({known} with a target, {len(CASES) - known} unknown targets)")

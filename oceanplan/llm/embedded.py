@@ -58,7 +58,7 @@ class EmbeddedPlanner:
         self.knowledge = knowledge
         self.config = config or LLMConfig()
         check_against(knowledge, target_names(problem))
-        self.encoder = Encoder()
+        self.encoder = Encoder(self.config.threads)
         self.load_s = self.encoder.load_s
         self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold)
         self.labels = {t.name: t.label for t in knowledge.targets}

@@ -21,10 +21,14 @@ _CACHE: dict[str, np.ndarray] = {}  # shared by all encoders: they all use the o
 _CACHE_LIMIT = 20_000
 
 
-def load_model():
-    """The process-wide model and the seconds its first load took."""
+def load_model(threads: int = 0):
+    """The process-wide model and the seconds its first load took; `threads` > 0 sets torch's CPU threads."""
     global _MODEL, _LOAD_S
     with _LOCK:
+        if threads > 0:
+            import torch
+
+            torch.set_num_threads(threads)
         if _MODEL is None:
             os.environ["HF_HUB_OFFLINE"] = "1"
             os.environ["TRANSFORMERS_OFFLINE"] = "1"
@@ -44,8 +48,8 @@ def load_model():
 class Encoder:
     """Text -> unit embedding, cached; `similarity` is the cosine matrix between two lists of texts."""
 
-    def __init__(self) -> None:
-        self.model, self.load_s = load_model()
+    def __init__(self, threads: int = 0) -> None:
+        self.model, self.load_s = load_model(threads)
         self._cache = _CACHE
 
     def embed(self, texts: list[str] | tuple[str, ...]) -> np.ndarray:
