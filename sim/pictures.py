@@ -162,17 +162,27 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", choices=names())
     ap.add_argument("--seed", type=int)
-    ap.add_argument("--seconds", type=float, default=60.0, help="length of the scripted straight run")
+    ap.add_argument("--seconds", type=float, default=60.0, help="length of the scripted run")
     ap.add_argument("--out", default="out", help="folder for <scenario>_map.png and <scenario>_camera.gif")
     ap.add_argument("--references", action="store_true", help="also write reference_<name>.png images")
+    ap.add_argument("--map-px", type=int, default=800, help="map width and height in pixels")
     args = ap.parse_args(argv)
     world = OceanWorld(args.scenario, seed=args.seed)
     frames = []
-    for _ in range(int(args.seconds)):
-        world.step(Control(world.state.yaw, 0.0, 1.5), 1.0)
+    heading0 = world.state.yaw
+    for k in range(int(args.seconds)):  # a gentle S-curve, 6 m above the seabed ahead, over obstacles
+        s = world.state
+        heading = heading0 + 0.6 * math.sin(k / 15.0)
+        ahead = max(world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
+                    for d in (0.0, 5.0, 10.0, 15.0))
+        pitch = max(-0.5, min(0.5, 0.2 * (min(ahead + 6.0, -2.0) - s.z)))
+        laser = world.laser()
+        if laser.hit and laser.range_m < 12.0:
+            pitch = 0.7
+        world.step(Control(heading, pitch, 1.5), 1.0)
         frames.append(world.camera(128, 128).rgb)
     out = Path(args.out)
-    print(save_png(out / f"{world.scenario.name}_map.png", map_image(world)))
+    print(save_png(out / f"{world.scenario.name}_map.png", map_image(world, args.map_px)))
     print(save_video(out / f"{world.scenario.name}_camera.gif", frames, fps=8, scale=2))
     if args.references:
         for name, rgb in reference_images().items():

@@ -143,7 +143,8 @@ class OceanWorld:
         self._loads_at_build = self.tiles.loads
         capsule = p.createCollisionShape(p.GEOM_CAPSULE, radius=self.params.radius_m,
                                          height=self.params.length_m - 2 * self.params.radius_m,
-                                         physicsClientId=self.client)
+                                         collisionFrameOrientation=p.getQuaternionFromEuler([0, math.pi / 2, 0]),
+                                         physicsClientId=self.client)  # pybullet capsules stand on z
         self._hull = p.createMultiBody(0, capsule, basePosition=[0, 0, 500], physicsClientId=self.client)
         self.tiles.update(self.state.x, self.state.y)
 
@@ -163,20 +164,24 @@ class OceanWorld:
     def _water(self, x: float, y: float) -> tuple[float, float, float]:
         return self.currents.at(x, y)
 
-    def _collides(self, s: VehicleState) -> bool:
+    def _margin(self, s: VehicleState) -> float:
+        """How far the hull is from touching anything (m; negative: closer than the clearance).
+        Seabed: vertical gap under the nose, centre and tail; objects: pybullet closest points."""
         clearance = self.params.clearance_m
-        for x, y, z in s.hull_points(self.params.length_m):
-            if z - clearance < self.heights.height_at(x, y):
-                return True
+        margin = min(z - self.heights.height_at(x, y) for x, y, z in s.hull_points(self.params.length_m)) - clearance
         reach = 0.5 * self.params.length_m + clearance
         near = [o for o in self.objects if math.dist((o.x, o.y, o.z), (s.x, s.y, s.z)) < o.radius_m + reach]
-        if not near:
-            return False
-        p.resetBasePositionAndOrientation(self._hull, [s.x, s.y, s.z], self._quat(s.yaw, s.pitch, s.roll),
-                                          physicsClientId=self.client)
-        hit = any(p.getClosestPoints(self._hull, o.body, clearance, physicsClientId=self.client) for o in near)
-        p.resetBasePositionAndOrientation(self._hull, [0, 0, 500], [0, 0, 0, 1], physicsClientId=self.client)
-        return hit
+        if near:
+            p.resetBasePositionAndOrientation(self._hull, [s.x, s.y, s.z], self._quat(s.yaw, s.pitch, s.roll),
+                                              physicsClientId=self.client)
+            for o in near:
+                for point in p.getClosestPoints(self._hull, o.body, clearance, physicsClientId=self.client):
+                    margin = min(margin, point[8] - clearance)
+            p.resetBasePositionAndOrientation(self._hull, [0, 0, 500], [0, 0, 0, 1], physicsClientId=self.client)
+        return margin
+
+    def _collides(self, s: VehicleState) -> bool:
+        return self._margin(s) < 0.0
 
     @staticmethod
     def _quat(yaw: float, pitch: float, roll: float = 0.0):
@@ -186,9 +191,17 @@ class OceanWorld:
     def _advance(self, s: VehicleState, control: Control, water, thrust: float,
                  vertical_rate: float | None = None) -> tuple[VehicleState, bool]:
         new = substep(s, control, self.dt, self.params, water, thrust, vertical_rate)
-        if self._collides(new):  # stay where we were, stopped
-            return replace(s, speed=0.0, vx=0.0, vy=0.0, vz=0.0), True
-        return new, False
+        if self._margin(new) >= 0.0:
+            return new, False
+        # contact: keep the part of the motion that does not push deeper — sliding up or down a face
+        # first (a vehicle pitched up climbs along what it hit), then along the seabed — else stop
+        # where it was (still free to turn and pitch)
+        floor = min(0.0, self._margin(s))
+        for slid in (replace(new, x=s.x, y=s.y, vx=0.0, vy=0.0), replace(new, z=s.z, vz=0.0),
+                     replace(new, x=s.x, y=s.y, z=s.z, speed=0.0, vx=0.0, vy=0.0, vz=0.0)):
+            if self._margin(slid) >= floor:
+                return slid, True
+        return replace(s, speed=0.0, vx=0.0, vy=0.0, vz=0.0), True
 
     def _fire_triggers(self) -> None:
         if not self._pending:
@@ -297,7 +310,11 @@ class OceanWorld:
             self._cameras[key] = Camera(self.client, *key, fov_deg=self.scenario.camera_fov_deg, optics=self.optics)
         return self._cameras[key]
 
-    def _nose(self, yaw: float, pitch: float, ahead: float = 0.9) -> list[float]:
+    def _nose(self, yaw: float, pitch: float, ahead: float | None = None) -> list[float]:
+        """The camera and laser sit at the tip of the nose (the hull probe is parked while they
+        look, so it never hides anything; the collision clearance keeps the nose out of objects)."""
+        if ahead is None:
+            ahead = 0.5 * self.params.length_m
         s = self.state
         return [s.x + ahead * math.cos(pitch) * math.cos(yaw), s.y + ahead * math.cos(pitch) * math.sin(yaw),
                 s.z + ahead * math.sin(pitch)]
@@ -314,7 +331,7 @@ class OceanWorld:
     def laser(self) -> LaserReading:
         s = self.state
         start = self._nose(s.yaw, s.pitch)
-        end = self._nose(s.yaw, s.pitch, 0.9 + LASER_RANGE_M)
+        end = self._nose(s.yaw, s.pitch, 0.5 * self.params.length_m + LASER_RANGE_M)
         hit = p.rayTest(start, end, physicsClientId=self.client)[0]
         if hit[0] < 0:
             return LaserReading(LASER_RANGE_M, LASER_RANGE_M, False)

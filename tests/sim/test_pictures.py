@@ -36,7 +36,7 @@ def test_frames_to_gif_and_mp4(tmp_path):
 
 
 def test_cli_writes_a_map_and_a_gif(tmp_path, capsys):
-    assert main(["tiny", "--seconds", "3", "--out", str(tmp_path)]) == 0
+    assert main(["tiny", "--seconds", "3", "--map-px", "200", "--out", str(tmp_path)]) == 0
     written = capsys.readouterr().out.split()
     assert [p.rsplit("/", 1)[1] for p in written] == ["tiny_map.png", "tiny_camera.gif"]
 

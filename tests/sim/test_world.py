@@ -38,11 +38,12 @@ def test_step_advances_clock_and_moves_along_heading(tiny):
 
 
 def test_collision_with_an_object_is_detected_and_stops_the_vehicle(tiny):
-    # the glider floats 25 m east at the start depth
-    for _ in range(30):
+    tiny.set_pose(118.0, 100.0, -9.0, 0.0)  # head-on toward the glider's hull, 7 m ahead
+    for _ in range(8):
         result = tiny.step(Control(0.0, 0.0, 1.5), 1.0)
-    assert result.collisions == tiny.collisions == 1
-    assert tiny.state.x < 125.0  # it did not pass through
+    assert result.collided and result.collisions == tiny.collisions == 1
+    assert tiny.state.x < 125.0 - 0.2  # it did not pass through
+    assert tiny.sensors().dvl.velocity[0] < 0.05  # pressed against it, not moving forward
     assert tiny.ground_truth().collisions == 1
 
 
@@ -130,3 +131,14 @@ def test_importing_sim_prints_nothing():
 
     done = subprocess.run([sys.executable, "-c", "import sim"], capture_output=True, text=True, check=True)
     assert done.stdout == "" and done.stderr == ""
+
+
+def test_a_vehicle_pitched_up_slides_over_what_it_hit(tiny):
+    tiny.set_pose(118.0, 100.0, -9.0, 0.0)
+    for _ in range(8):  # into the glider, level
+        tiny.step(Control(0.0, 0.0, 1.5), 1.0)
+    stuck = tiny.state
+    assert tiny.collisions == 1 and stuck.x < 125.0
+    tiny.step(Control(0.0, 0.6, 1.5), 4.0)  # nose up: it climbs along the glider's hull
+    tiny.step(Control(0.0, 0.0, 1.5), 4.0)
+    assert tiny.state.z > stuck.z + 0.5 and tiny.state.x > 127.0
