@@ -8,7 +8,8 @@
    loops of 150 m radius around (250 m, 250 m), 8 m above the seabed — in worlds of 0.5, 2 and
    10 km square: within 20 % of each other if terrain streaming works (a whole 10 km seabed at the
    tiles' 2 m spacing would be a 5000^2 heightfield, which TinyRenderer cannot draw interactively).
-3. Resident memory after a long cruise in the 10 km world.
+3. Resident memory after the cruises, and its growth during a cruise in the 10 km world alone
+   (bounded: pybullet is reset every 45 tile loads).
 
     python benchmarks/bench_sim.py [--steps 3000] [--cruise-s 900]
 """
@@ -64,32 +65,41 @@ def bench_navigate(steps: int) -> dict:
             "overhead": t_step / t_raw - 1.0, "episodes": episodes}
 
 
-def cruise_world(size_m: float, cruise_s: float) -> dict:
+class Cruise:
+    """One world and its autopilot: loops of 150 m radius around (250 m, 250 m), 8 m over the seabed."""
+
     centre, radius, speed = 250.0, 150.0, 2.0
-    scen = Scenario(name=f"bench-{size_m:g}", seed=1, size_m=size_m, start=Start(centre + radius, centre, 10.0,
-                                                                                  math.pi / 2))
-    world = OceanWorld(scen)
-    world.step(Control(world.state.yaw, 0.0, speed), 1.0)  # warm-up: first tiles, first camera
-    world.sensors()
-    t0 = time.perf_counter()
-    n = int(cruise_s)
-    for _ in range(n):
-        s = world.state
-        tangent = math.atan2(s.y - centre, s.x - centre) + math.pi / 2
-        drift = math.hypot(s.x - centre, s.y - centre) - radius  # steer back onto the circle
+
+    def __init__(self, size_m: float):
+        c, r = self.centre, self.radius
+        self.size_m = size_m
+        self.world = OceanWorld(Scenario(name=f"bench-{size_m:g}", seed=1, size_m=size_m,
+                                         start=Start(c + r, c, 10.0, math.pi / 2)))
+        self.world.step(Control(self.world.state.yaw, 0.0, self.speed), 1.0)  # warm-up: tiles, camera
+        self.world.sensors()
+        self.seconds = 0.0
+        self.steps = 0
+
+    def step(self) -> None:
+        world, s = self.world, self.world.state
+        t0 = time.perf_counter()
+        tangent = math.atan2(s.y - self.centre, s.x - self.centre) + math.pi / 2
+        drift = math.hypot(s.x - self.centre, s.y - self.centre) - self.radius  # steer back onto the circle
         heading = tangent + max(-0.5, min(0.5, 0.05 * drift))
         ahead = max(world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
                     for d in (0.0, 5.0, 10.0, 15.0, 20.0, 25.0))
         pitch = max(-0.6, min(0.6, 0.2 * (min(ahead + 8.0, -3.0) - s.z)))  # 8 m over what lies ahead
-        world.step(Control(heading, pitch, speed), 1.0)
+        world.step(Control(heading, pitch, self.speed), 1.0)
         world.sensors()
-    dt = time.perf_counter() - t0
-    traj = world.trajectory
-    out = {"size_km": size_m / 1000, "ms_per_step": 1000 * dt / n, "tile_loads": world.tiles.loads,
-           "distance_km": float(np.sum(np.hypot(*np.diff(traj[:, 1:3], axis=0).T))) / 1000,
-           "collisions": world.collisions, "recycles": world.recycles, "rss_mb": rss_mb()}
-    world.close()
-    return out
+        self.seconds += time.perf_counter() - t0
+        self.steps += 1
+
+    def row(self) -> dict:
+        traj = self.world.trajectory
+        return {"size_km": self.size_m / 1000, "ms_per_step": 1000 * self.seconds / self.steps,
+                "tile_loads": self.world.tiles.loads,
+                "distance_km": float(np.sum(np.hypot(*np.diff(traj[:, 1:3], axis=0).T))) / 1000,
+                "collisions": self.world.collisions, "recycles": self.world.recycles}
 
 
 def main() -> int:
@@ -107,19 +117,32 @@ def main() -> int:
     print(f"  {'episodes':<40}{nav['episodes']:>10d}")
     print()
     rss0 = rss_mb()
-    rows = [cruise_world(size, args.cruise_s) for size in (500.0, 2000.0, 10000.0)]
+    cruises = [Cruise(size) for size in (500.0, 2000.0, 10000.0)]
+    for _ in range(int(args.cruise_s)):  # interleaved, so load from other processes hits all alike
+        for cruise in cruises:
+            cruise.step()
+    rows = [cruise.row() for cruise in cruises]
+    rss = rss_mb()
     base = rows[0]["ms_per_step"]
     print("OceanWorld cruise: step(1 s) + sensors(), 64x64 camera")
     print(f"  {'world':>8} {'ms/step':>9} {'vs 0.5 km':>10} {'tile loads':>11} {'km cruised':>11}"
-          f" {'collisions':>11} {'recycles':>9} {'RSS MB':>8}")
+          f" {'collisions':>11} {'recycles':>9}")
     for r in rows:
         print(f"  {r['size_km']:>6g}km {r['ms_per_step']:>9.2f} {100 * (r['ms_per_step'] / base - 1):>+9.1f}%"
-              f" {r['tile_loads']:>11d} {r['distance_km']:>11.2f} {r['collisions']:>11d} {r['recycles']:>9d}"
-              f" {r['rss_mb']:>8.0f}")
+              f" {r['tile_loads']:>11d} {r['distance_km']:>11.2f} {r['collisions']:>11d} {r['recycles']:>9d}")
     spread = max(r["ms_per_step"] for r in rows) / min(r["ms_per_step"] for r in rows) - 1
     print(f"  spread of step cost: {100 * spread:.1f}%   target <= 20%")
-    print(f"  memory: {rows[-1]['rss_mb']:.0f} MB resident after the 10 km world "
-          f"({rows[-1]['rss_mb'] - rss0:+.0f} MB over the process before the cruises)")
+    print(f"  memory: {rss:.0f} MB resident with the three worlds after their cruises "
+          f"({rss - rss0:+.0f} MB over the process before them)")
+    for cruise in cruises:
+        cruise.world.close()
+    solo = Cruise(10000.0)
+    before = rss_mb()
+    for _ in range(int(args.cruise_s)):
+        solo.step()
+    print(f"  memory of one 10 km world: {rss_mb():.0f} MB resident after its cruise "
+          f"(grew {rss_mb() - before:+.0f} MB during {solo.row()['distance_km']:.2f} km, "
+          f"{solo.row()['tile_loads']} tile loads)")
     return 0
 
 

@@ -41,7 +41,7 @@ from sim.tiles import HeightCache, TileStreamer
 from sim.vehicle import Control, VehicleState, substep
 
 LASER_RANGE_M = 20.0
-RECYCLE_TILES = 90
+RECYCLE_TILES = 45
 SURFACE_Z = -0.5
 """Above this z the GPS antenna is out of the water."""
 
