@@ -161,7 +161,8 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
     visibility = world.get("visibility_m", _NUM, 25.0, lambda v: v >= 15, "a visibility >= 15 m")
     world.done()
     st = top.section("start")
-    start = Start(st.get("x", _NUM, size / 2), st.get("y", _NUM, size / 2),
+    inside = dict(check=lambda v: 0 <= v <= size, expected=f"a coordinate inside the {size:g} m world [0, {size:g}]")
+    start = Start(st.get("x", _NUM, size / 2, **inside), st.get("y", _NUM, size / 2, **inside),
                   st.get("depth_m", _NUM, 8.0, lambda v: v >= 0, "a depth >= 0 m"),
                   math.radians(st.get("heading_deg", _NUM, 0.0)))
     st.done()
@@ -178,7 +179,8 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
         kind = sec.get("kind", str, ..., lambda v: v in OBJECT_KINDS, f"one of {list(OBJECT_KINDS)}")
         path = sec.get("path", list, [], lambda v: all(isinstance(q, list) and len(q) == 2 for q in v),
                        "a list of [x, y] waypoints")
-        objects.append(ObjectSpec(kind, sec.get("name", str, f"{kind}{k}"), sec.get("x", _NUM), sec.get("y", _NUM),
+        objects.append(ObjectSpec(kind, sec.get("name", str, f"{kind}{k}"), sec.get("x", _NUM, **inside),
+                                  sec.get("y", _NUM, **inside),
                                   sec.get("z", _NUM, None), math.radians(sec.get("yaw_deg", _NUM, 0.0)),
                                   tuple((float(a), float(b)) for a, b in path),
                                   sec.get("speed_mps", _NUM, 0.3, lambda v: v >= 0, "a speed >= 0 m/s")))
@@ -188,6 +190,10 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
         raise ScenarioError(f"{source}: key 'objects': names must be unique, got {names_seen}")
     faults = tuple(_fault(_Section(source, f"faults[{k}]", f))
                    for k, f in enumerate(top.get("faults", list, [], expected="a list of fault tables")))
+    for k, f in enumerate(faults):
+        if isinstance(f, FAULT_TYPES["moving_obstacle"]) and f.name not in names_seen:
+            raise ScenarioError(f"{source}: key 'faults[{k}].object': expected the name of an object "
+                                f"(one of {names_seen}), got {f.name!r}")
     cur = top.section("current")
     current = CurrentSpec(cur.point("mean", (0.0, 0.0)),
                           cur.get("eddy_mps", _NUM, 0.0, lambda v: 0 <= v <= 3, "a speed in [0, 3] m/s"),

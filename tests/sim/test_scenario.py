@@ -63,6 +63,8 @@ def test_a_valid_file_loads_in_toml_and_json(tmp_path):
     ("[[faults]]\ntype = \"thruster_degradation\"\ntrigger = { x = 3 }", "faults[0].trigger.x", "both x and y"),
     ("[current]\nmean = [1]", "current.mean", "two numbers"),
     ("[[regions]]\nkind = \"hill\"\nx = 1\ny = 1\nradius_m = -5", "regions[0].radius_m", "> 0"),
+    ("[[objects]]\nkind = \"glider\"\nx = 900\ny = 2", "objects[0].x", "inside the 500 m world"),
+    ("[[faults]]\ntype = \"moving_obstacle\"\nobject = \"ghost\"", "faults[0].object", "name of an object"),
 ])
 def test_invalid_files_name_the_file_the_key_and_the_expectation(tmp_path, extra, key, expected):
     path = _write(tmp_path, GOOD + "\n" + extra)
