@@ -38,12 +38,14 @@ NO_NOISE = NoiseSpec(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 @dataclass(frozen=True, eq=False)
 class CameraImage:
     """A forward (or offset) photo: ``rgb`` uint8 (H, W, 3); ``depth`` metres along each ray or None;
-    the heading/pitch it was taken at (rad, world frame, from the compass)."""
+    the heading/pitch it was taken at (rad, world frame, from the compass) and the vertical field of
+    view (degrees; square pixels), so a pixel column maps to a bearing."""
 
     rgb: np.ndarray
     depth: np.ndarray | None
     heading: float
     pitch: float
+    fov_deg: float
 
 
 @dataclass(frozen=True)

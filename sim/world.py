@@ -326,7 +326,7 @@ class OceanWorld:
         yaw, pitch = self.state.yaw + heading_offset, self.state.pitch + pitch_offset
         rgb, dist = self._camera(w, h).capture(self._nose(self.state.yaw, self.state.pitch), yaw, pitch,
                                                self.rng, self.scenario.noise.camera)
-        return CameraImage(rgb, dist if with_depth else None, yaw, pitch)
+        return CameraImage(rgb, dist if with_depth else None, yaw, pitch, self.scenario.camera_fov_deg)
 
     def laser(self) -> LaserReading:
         s = self.state

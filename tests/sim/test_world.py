@@ -67,6 +67,7 @@ def test_sensors_have_the_documented_shapes_and_no_gps_underwater(tiny):
     assert r.dvl.altitude_m == pytest.approx(-9.0 - tiny.ground_truth().seabed_z, abs=0.2)
     photo = tiny.camera(32, 24, heading_offset=math.pi / 2)
     assert photo.rgb.shape == (24, 32, 3) and photo.heading == pytest.approx(math.pi / 2)
+    assert photo.fov_deg == 80.0
 
 
 def test_surface_gives_a_gps_fix_and_dive_returns(tiny):
