@@ -12,7 +12,13 @@ def _solve(argv: list[str]) -> int:
     return main(argv)
 
 
-COMMANDS: dict[str, Callable[[list[str]], int]] = {"solve": _solve}
+def _llm(argv: list[str]) -> int:
+    from oceanplan.llm.__main__ import main
+
+    return main(argv)
+
+
+COMMANDS: dict[str, Callable[[list[str]], int]] = {"solve": _solve, "llm": _llm}
 
 
 def main(argv: list[str] | None = None) -> int:
