@@ -42,7 +42,6 @@ class Camera:
                  optics: WaterOptics = WaterOptics(), near_m: float = 0.1):
         self.client, self.width, self.height, self.optics = client, int(width), int(height), optics
         self.near, self.far = near_m, 2.0 * optics.visibility_m
-        self.fov_deg = fov_deg
         self.proj = p.computeProjectionMatrixFOV(fov_deg, self.width / self.height, self.near, self.far)
         t = math.tan(math.radians(fov_deg) / 2.0)
         xs = (2.0 * (np.arange(self.width) + 0.5) / self.width - 1.0) * t * self.width / self.height

@@ -33,6 +33,7 @@ class NoiseSpec:
 
 
 NO_NOISE = NoiseSpec(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+"""For noise-free runs: ``dataclasses.replace(scenario, noise=NO_NOISE)``."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -34,7 +34,6 @@ class VehicleParams:
     clearance_m: float = 0.25
     """Hull closer than this to the seabed counts as a collision (hull radius plus a margin)."""
     max_speed: float = 2.0
-    cruise_speed: float = 1.5
     surge_tau_s: float = 1.0
     """Time constant of surge speed toward the commanded speed (drag against thrust)."""
     max_yaw_rate: float = math.radians(30.0)
