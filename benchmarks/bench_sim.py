@@ -8,8 +8,8 @@
    loops of 150 m radius around (250 m, 250 m), 8 m above the seabed — in worlds of 0.5, 2 and
    10 km square: within 20 % of each other if terrain streaming works (a whole 10 km seabed at the
    tiles' 2 m spacing would be a 5000^2 heightfield, which TinyRenderer cannot draw interactively).
-3. Resident memory after the cruises, and its growth during a cruise in the 10 km world alone
-   (bounded: pybullet is reset every 45 tile loads).
+3. Memory of one 10 km x 10 km world: the process's resident set before building it, once built,
+   and after a long cruise (bounded: pybullet is reset every 45 tile loads).
 
     python benchmarks/bench_sim.py [--steps 3000] [--cruise-s 900]
 """
@@ -117,12 +117,19 @@ def main() -> int:
     print(f"  {'episodes':<40}{nav['episodes']:>10d}")
     print()
     rss0 = rss_mb()
+    solo = Cruise(10000.0)
+    rss_built = rss_mb()
+    for _ in range(int(args.cruise_s)):
+        solo.step()
+    rss_cruised = rss_mb()
+    solo_row = solo.row()
+    solo.world.close()
+
     cruises = [Cruise(size) for size in (500.0, 2000.0, 10000.0)]
     for _ in range(int(args.cruise_s)):  # interleaved, so load from other processes hits all alike
         for cruise in cruises:
             cruise.step()
     rows = [cruise.row() for cruise in cruises]
-    rss = rss_mb()
     base = rows[0]["ms_per_step"]
     print("OceanWorld cruise: step(1 s) + sensors(), 64x64 camera")
     print(f"  {'world':>8} {'ms/step':>9} {'vs 0.5 km':>10} {'tile loads':>11} {'km cruised':>11}"
@@ -132,17 +139,15 @@ def main() -> int:
               f" {r['tile_loads']:>11d} {r['distance_km']:>11.2f} {r['collisions']:>11d} {r['recycles']:>9d}")
     spread = max(r["ms_per_step"] for r in rows) / min(r["ms_per_step"] for r in rows) - 1
     print(f"  spread of step cost: {100 * spread:.1f}%   target <= 20%")
-    print(f"  memory: {rss:.0f} MB resident with the three worlds after their cruises "
-          f"({rss - rss0:+.0f} MB over the process before them)")
+    print()
+    print("Memory of one 10 km x 10 km world (resident set of this process)")
+    print(f"  {'before building it':<40}{rss0:>8.0f} MB")
+    print(f"  {'built':<40}{rss_built:>8.0f} MB  ({rss_built - rss0:+.0f})")
+    print(f"  {'after a ' + format(solo_row['distance_km'], '.2f') + ' km cruise':<40}{rss_cruised:>8.0f} MB  "
+          f"({rss_cruised - rss_built:+.0f} over {solo_row['tile_loads']} tile loads, "
+          f"{solo_row['recycles']} recycles)")
     for cruise in cruises:
         cruise.world.close()
-    solo = Cruise(10000.0)
-    before = rss_mb()
-    for _ in range(int(args.cruise_s)):
-        solo.step()
-    print(f"  memory of one 10 km world: {rss_mb():.0f} MB resident after its cruise "
-          f"(grew {rss_mb() - before:+.0f} MB during {solo.row()['distance_km']:.2f} km, "
-          f"{solo.row()['tile_loads']} tile loads)")
     return 0
 
 
