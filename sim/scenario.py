@@ -1,5 +1,7 @@
 """Scenario files (TOML or JSON): seed, world size, regions, start, objects, currents, faults.
 
+``python -m sim`` lists the shipped scenarios; ``python -m sim FILE...`` checks scenario files.
+
 Shipped scenarios live in ``sim/scenarios/`` inside the package (found through importlib.resources,
 so an installed wheel has them); :func:`names` lists them, :func:`load` takes a name or a path.
 ``random`` is generated from the seed instead of read from a file. Every key is checked: an unknown
@@ -269,3 +271,4 @@ def random_scenario(seed: int, size_m: float = 2000.0) -> Scenario:
     return Scenario(name=f"random-{seed}", seed=int(seed), size_m=size_m,
                     start=Start(c, c, 8.0, float(rng.uniform(-math.pi, math.pi))),
                     description="seeded random world", regions=regions, objects=objects, current=current)
+

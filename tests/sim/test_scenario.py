@@ -89,3 +89,16 @@ def test_unreadable_and_missing_files(tmp_path):
         parse({"seed": "one"}, "inline")
     with pytest.raises(ScenarioError, match="'seed'"):
         parse({"seed": True}, "inline")
+
+
+def test_cli_lists_and_checks(tmp_path, capsys):
+    from sim.__main__ import main
+
+    assert main([]) == 0
+    listing = capsys.readouterr().out
+    assert "mission1" in listing and "random" in listing
+    good, bad = _write(tmp_path, GOOD), tmp_path / "bad.toml"
+    bad.write_text(GOOD + "\n[world]\nsize_m = 5\n")
+    assert main([str(good)]) == 0 and "ok" in capsys.readouterr().out
+    assert main([str(bad)]) == 2
+    assert "bad.toml" in capsys.readouterr().err
