@@ -79,6 +79,44 @@ class LLMConfig:
     """Seed of the no-task-planner ablation's sampled action sequences."""
 
 
+def _vlm_backend_names() -> tuple[str, ...]:
+    from oceanplan.perception.backends import BACKENDS
+
+    return tuple(BACKENDS)
+
+
+@dataclass(frozen=True)
+class VLMConfig:
+    """Perception (the paper's VLM): camera frame -> objects with position categories + landscape descriptors."""
+
+    backend: str = field(default="embedded", metadata={"choices": _vlm_backend_names})
+    """Backend name: embedded (OpenCV on pixels, default), oracle (simulator ground truth, ablations), openai."""
+    references: str = ""
+    """Folder of reference images; empty means the shipped oceanplan/perception/references."""
+    fov_deg: float = 80.0
+    """Horizontal field of view of the camera (degrees): turns apparent sizes into the 'close' decision."""
+    min_confidence: float = 0.5
+    """Detections below this confidence are dropped."""
+    min_area: float = 0.001
+    """Least object area as a fraction of the frame (and at least 3 pixels); smaller specks are not reported."""
+    base_url: str = "http://127.0.0.1:8000/v1"
+    """OpenAI-compatible vision server (vLLM, Ollama, llama.cpp server) for the openai backend."""
+    model: str = "default"
+    """Vision model name sent to that server."""
+    api_key_env: str = "OPENAI_API_KEY"
+    """Environment variable holding the API key; the key itself is never written to config or logs."""
+    timeout_s: float = 30.0
+    """Seconds to wait for one chat completion."""
+    retries: int = 3
+    """Retries after a timeout, connection error or 5xx, with exponential backoff."""
+    backoff_s: float = 0.5
+    """First backoff delay in seconds; doubled on each retry."""
+    reprompts: int = 1
+    """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
+    image_size: int = 128
+    """Edge (pixels) of the frame and reference images sent to the model."""
+
+
 @dataclass(frozen=True)
 class ReplanConfig:
     """Thresholds of the holistic replanner (oceanplan/replan)."""
@@ -131,6 +169,7 @@ class Config:
 
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     llm: LLMConfig = field(default_factory=LLMConfig)
+    vlm: VLMConfig = field(default_factory=VLMConfig)
     replan: ReplanConfig = field(default_factory=ReplanConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
 

@@ -1,0 +1,76 @@
+"""Perception's one protocol and its backend registry (names -> factories, imported lazily).
+
+    perception = make_perception(config.vlm)                 # embedded: pixels only
+    scene = perception.describe(world.camera().rgb, heading_deg=90.0)   # phase: objects + landscapes
+    targets = perception.detect(frame)                        # approach controller, every step
+
+`oracle` reads the simulator's ground truth instead of the pixels (ablations only) and needs the world.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from oceanplan.config import VLMConfig
+from oceanplan.errors import InputError
+from oceanplan.llm.observations import Observation, SceneDescription
+
+
+class Perception(Protocol):
+    """The paper's VLM role: an RGB frame -> what is where (objects with position categories, landscapes)."""
+
+    name: str
+
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription: ...
+
+    def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]: ...
+
+
+@dataclass(frozen=True)
+class PerceptionContext:
+    """What every backend is built from; `world` is read by the oracle only, `log` gets remote prompts."""
+
+    config: VLMConfig
+    world: object | None = None
+    log: Callable[[str], None] = print
+
+
+def _embedded(ctx: PerceptionContext) -> Perception:
+    from oceanplan.perception.embedded import EmbeddedPerception
+
+    return EmbeddedPerception(ctx.config)
+
+
+def _oracle(ctx: PerceptionContext) -> Perception:
+    if ctx.world is None:
+        raise InputError("the oracle backend reads the simulator's ground truth and needs the world",
+                         where="vlm.backend")
+    from oceanplan.perception.oracle import GroundTruthPerception
+
+    return GroundTruthPerception(ctx.world, ctx.config)
+
+
+def _openai(ctx: PerceptionContext) -> Perception:
+    from oceanplan.perception.openai_vision import OpenAIVision
+
+    return OpenAIVision(ctx.config, log=ctx.log, fallback=lambda: _embedded(ctx))
+
+
+BACKENDS: dict[str, Callable[[PerceptionContext], Perception]] = {
+    "embedded": _embedded,
+    "oracle": _oracle,
+    "openai": _openai,
+}
+
+
+def make_perception(config: VLMConfig, world: object | None = None,
+                    log: Callable[[str], None] = print) -> Perception:
+    """The configured backend; an unknown name is an InputError listing the known ones."""
+    if config.backend not in BACKENDS:
+        raise InputError(f"unknown perception backend {config.backend!r}; expected one of: {', '.join(BACKENDS)}",
+                         where="vlm.backend")
+    return BACKENDS[config.backend](PerceptionContext(config, world, log))

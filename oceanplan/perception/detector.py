@@ -1,0 +1,107 @@
+"""The embedded object detector: one RGB frame -> objects with a position category, from pixels only.
+
+Each pixel gets the label with the highest posterior under the reference colour models (colour.py);
+pixels of one class are dilated so a reef's separate blobs join, split into connected components, and
+the largest component of each class that is big enough becomes that class's detection (the missions
+never show two objects of a class at once, and one observation per class is what the planners use).
+Its box gives the position category (geometry.py) and its size and colour evidence the confidence.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from oceanplan.config import VLMConfig
+from oceanplan.llm.observations import Observation
+from oceanplan.perception.colour import LABELS, ColourModel
+from oceanplan.perception.geometry import close_sizes, is_close, sector
+from oceanplan.perception.references import References
+
+_KERNEL = np.ones((3, 3), np.uint8)
+WARSHIP_FILL = 0.12
+"""Least share of its box a warship's pixels fill: grey specks strewn over far seabed fill less."""
+
+
+PRIORS = (0.03, 0.15, 0.005)
+"""Prior probability that a pixel shows a coral reef, a glider, a warship (grey like far seabed: rarest)."""
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One detected object: class, box (x0, y0, x1, y1, inclusive), pixels, confidence, position category."""
+
+    label: str
+    bbox: tuple[int, int, int, int]
+    pixels: int
+    confidence: float
+    position: str
+
+    def observation(self, heading_deg: float | None = None) -> Observation:
+        return Observation(self.label, self.position, round(self.confidence, 3), heading_deg)
+
+
+class Detector:
+    """Colour-model pixel classifier + connected components; build once, call per frame."""
+
+    def __init__(self, refs: References, config: VLMConfig) -> None:
+        self.config = config
+        self.model = ColourModel.from_references(refs)
+        self.close_sizes = close_sizes(refs)
+        self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
+                                          np.float32))[:, None, None]
+
+    def labels(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per-pixel label index into LABELS and the log-likelihood ratio of that label over 'none'."""
+        scores = self.model.scores(rgb)
+        scores[2] = cv2.blur(scores[2], (3, 3))  # neighbours vote: far grey seabed makes warship specks
+        scores += self._log_prior
+        label = np.argmax(scores, axis=0)
+        ratio = np.take_along_axis(scores, label[None], axis=0)[0] - scores[-1]
+        return label, ratio
+
+    def detect(self, rgb: np.ndarray) -> tuple[Detection, ...]:
+        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+            raise ValueError(f"expected an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
+        h, w = rgb.shape[:2]
+        label, ratio = self.labels(rgb)
+        min_px = max(3, round(self.config.min_area * h * w))
+        candidates = sorted((c for k in range(len(LABELS) - 1) if (c := self._largest(label == k, min_px, k))),
+                            key=lambda c: -c[1].sum())
+        kept: list[tuple[int, np.ndarray]] = []
+        found = []
+        for k, inside in candidates:
+            # a part of a bigger object in another class's colours (a wreck's rust, a reef's orange blob)
+            halo = cv2.dilate(inside.astype(np.uint8), _KERNEL, iterations=2) > 0
+            if any((halo & other).any() for _, other in kept):
+                continue
+            pixels = int(inside.sum())
+            evidence = 1.0 - math.exp(-float(ratio[inside].mean()))
+            confidence = min(1.0, max(0.0, evidence * min(1.0, pixels / (3.0 * min_px))))
+            if confidence < self.config.min_confidence:
+                continue
+            rows, cols = np.nonzero(inside)
+            bbox = (int(cols.min()), int(rows.min()), int(cols.max()), int(rows.max()))
+            kind = LABELS[k]
+            if kind == "warship" and pixels < WARSHIP_FILL * (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1):
+                continue
+            kept.append((k, inside))
+            close = is_close(kind, pixels, bbox, (w, h), self.config.fov_deg, self.close_sizes)
+            found.append(Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))))
+        return tuple(found)
+
+    @staticmethod
+    def _largest(mask: np.ndarray, min_px: int, k: int) -> tuple[int, np.ndarray] | None:
+        """The class's biggest component (of its pixels dilated by one, so a reef's blobs join), if big enough."""
+        if int(mask.sum()) < min_px:
+            return None
+        count, comp = cv2.connectedComponents(cv2.dilate(mask.astype(np.uint8), _KERNEL), connectivity=8)
+        own = np.bincount(comp[mask], minlength=count)
+        best = int(np.argmax(own[1:])) + 1
+        return (k, (comp == best) & mask) if own[best] >= min_px else None
+
+    def observations(self, rgb: np.ndarray, heading_deg: float | None = None) -> tuple[Observation, ...]:
+        return tuple(d.observation(heading_deg) for d in self.detect(rgb))

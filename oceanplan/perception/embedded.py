@@ -1,0 +1,30 @@
+"""The embedded perception backend: the OpenCV detector and the landscape model, from pixels only."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from oceanplan.config import VLMConfig
+from oceanplan.llm.observations import Observation, SceneDescription
+from oceanplan.perception.detector import Detector
+from oceanplan.perception.landscape import LandscapeModel
+from oceanplan.perception.references import REFERENCE_DIR, load_references
+
+
+class EmbeddedPerception:
+    """Offline default: colour models and size thresholds learnt from the shipped reference images."""
+
+    name = "embedded"
+
+    def __init__(self, config: VLMConfig) -> None:
+        refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
+        self.detector = Detector(refs, config)
+        self.landscape = LandscapeModel.from_references(refs, self.detector.model.basis)
+
+    def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]:
+        return self.detector.observations(rgb)
+
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription:
+        return SceneDescription(self.detector.observations(rgb, heading_deg), self.landscape.describe(rgb), heading_deg)

@@ -1,0 +1,159 @@
+"""Render the shipped reference images from the simulator: `python -m oceanplan.perception.make_references`.
+
+The paper gives its VLM reference images of each object and landscape. Ours are rendered here, once,
+and committed: per object class a sheet of 64x64 views (rows: plain, canyon, hill seabed, so sunlight
+and veil vary with depth; columns: ranges and sides) whose alpha channel is the object's mask, found
+by rendering a twin world without the object; and a sheet of bare landscapes. `references.json` records
+each view's true distance and box, the shape model the detector calibrates 'close' from.
+
+Only this script and the oracle touch the simulator; the embedded detector reads the PNGs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from oceanplan.perception.references import CLASSES, REFERENCE_DIR
+from sim import OceanWorld
+from sim.objects import ObjectSpec
+from sim.scenario import Scenario, Start
+from sim.terrain import RegionDisc
+
+LANDSCAPES = ("plain", "canyon", "hill")
+FRAME = (64, 64)
+FOV_DEG = 80.0
+RANGES_M = {"glider": (2.5, 22.0), "coral_reef": (4.0, 26.0), "warship": (12.0, 30.0)}
+"""Ranges (m, from the object's centre) the views are spread over: from close to the visibility limit."""
+VIEWS_PER_LANDSCAPE = 10
+
+
+def views(kind: str) -> list[tuple[float, float, float, float, float]]:
+    """Fixed, evenly spread views of a class: (range m, side deg, image offset right deg, up deg, height m)."""
+    rng = np.random.default_rng(sum(map(ord, kind)))
+    near, far = RANGES_M[kind]
+    return [(near + (far - near) * (k + rng.uniform()) / VIEWS_PER_LANDSCAPE, 360.0 * k / VIEWS_PER_LANDSCAPE,
+             rng.uniform(-30, 30), rng.uniform(-22, 22), rng.uniform(0.5, 4.0)) for k in range(VIEWS_PER_LANDSCAPE)]
+
+
+TARGET_HEIGHT_M = {"glider": 0.0, "coral_reef": 1.0, "warship": 2.5}
+"""Height above an object's origin that the camera aims at (the glider's origin is its axis)."""
+
+
+def aim(world: OceanWorld, target: tuple[float, float, float], range_m: float, side_deg: float,
+        right_deg: float = 0.0, up_deg: float = 0.0, height_m: float = 1.0) -> None:
+    """Put the camera `range_m` from `target` (horizontally, on the side at azimuth `side_deg`, `height_m`
+    above it) so that the target appears `right_deg` right of and `up_deg` above the image centre."""
+    tx, ty, tz = target
+    a = math.radians(side_deg)
+    x, y = tx + range_m * math.cos(a), ty + range_m * math.sin(a)
+    z = min(max(tz + height_m, world.heights.height_at(x, y) + 1.5), -1.0)
+    yaw = math.atan2(ty - y, tx - x) + math.radians(right_deg)
+    pitch = math.atan2(tz - z, range_m) - math.radians(up_deg)
+    world.set_pose(x, y, z, yaw, pitch)
+
+
+def target_point(world: OceanWorld, name: str) -> tuple[float, float, float]:
+    """Where to look at an object: its origin raised by the class's aim height (ground truth)."""
+    o = next(o for o in world.ground_truth().objects if o.name == name)
+    return o.x, o.y, o.z + TARGET_HEIGHT_M[o.kind]
+
+
+def reference_world(kind: str | None, landscape: str, seed: int = 5) -> OceanWorld:
+    """A world of one landscape with one object (or none) at (200, 200). Its twin without the object draws
+    the same camera noise, so the two frames differ exactly where the object is."""
+    objects = () if kind is None else (ObjectSpec(kind, kind, 200.0, 200.0, yaw=0.3),)
+    return OceanWorld(Scenario(name=f"reference-{kind}-{landscape}", seed=seed, size_m=400.0,
+                               start=Start(120.0, 120.0, 1.0), regions=(RegionDisc(landscape, 200.0, 200.0, 900.0),),
+                               objects=objects, camera_size=FRAME, camera_fov_deg=FOV_DEG))
+
+
+def object_sheet(kind: str) -> tuple[np.ndarray, list[dict]]:
+    """RGBA sheet (rows: landscapes, columns: views) and the record of each view."""
+    w, h = FRAME
+    spread = views(kind)
+    sheet = np.zeros((h * len(LANDSCAPES), w * len(spread), 4), np.uint8)
+    records = []
+    for row, landscape in enumerate(LANDSCAPES):
+        world, bare = reference_world(kind, landscape), reference_world(None, landscape)
+        try:
+            target = target_point(world, kind)
+            for col, view in enumerate(spread):
+                for wd in (world, bare):
+                    aim(wd, target, *view)
+                rgb, empty = world.camera().rgb, bare.camera().rgb
+                seen = world.objects_in_view()
+                mask = np.any(rgb != empty, axis=2) & _box_mask(seen, FRAME)
+                sheet[row * h:(row + 1) * h, col * w:(col + 1) * w] = np.dstack([rgb, 255 * mask.astype(np.uint8)])
+                if not seen:
+                    raise RuntimeError(f"reference view {view} of {kind} on {landscape} shows nothing")
+                records.append({"kind": kind, "landscape": landscape, "row": row, "col": col,
+                                "distance_m": round(seen[0].distance_m, 2), "bbox": list(seen[0].bbox),
+                                "pixels": int(mask.sum())})
+        finally:
+            world.close()
+            bare.close()
+    return sheet, records
+
+
+def _box_mask(seen, frame: tuple[int, int]) -> np.ndarray:
+    """Pixels inside the ground-truth box (the object's own pixels within the visibility range)."""
+    mask = np.zeros((frame[1], frame[0]), bool)
+    for v in seen:
+        x0, y0, x1, y1 = v.bbox
+        mask[y0:y1 + 1, x0:x1 + 1] = True
+    return mask
+
+
+LANDSCAPE_VIEWS = 12
+"""Bare views per landscape, at seeded spots over two worlds (two seeds), headings, heights and pitches."""
+
+
+def landscape_sheet() -> np.ndarray:
+    """RGB sheet of bare seabed views (rows: landscapes, columns: views)."""
+    w, h = FRAME
+    sheet = np.zeros((h * len(LANDSCAPES), w * LANDSCAPE_VIEWS, 3), np.uint8)
+    for row, landscape in enumerate(LANDSCAPES):
+        rng = np.random.default_rng(row)
+        for seed in (5, 6):
+            world = reference_world(None, landscape, seed)
+            try:
+                for col in range(seed - 5, LANDSCAPE_VIEWS, 2):
+                    x, y = 200.0 + rng.uniform(-150, 150, size=2)
+                    z = min(world.heights.height_at(x, y) + rng.uniform(1.0, 10.0), -1.0)
+                    world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), math.radians(rng.uniform(-30, 8)))
+                    sheet[row * h:(row + 1) * h, col * w:(col + 1) * w] = world.camera().rgb
+            finally:
+                world.close()
+    return sheet
+
+
+def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASSES) -> dict:
+    """Write `<class>.png`, `landscapes.png` and `references.json` into `out`; returns the record."""
+    out.mkdir(parents=True, exist_ok=True)
+    record = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES), "objects": []}
+    for kind in classes:
+        sheet, seen = object_sheet(kind)
+        cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA))
+        record["objects"] += seen
+    cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR))
+    (out / "references.json").write_text(json.dumps(record, indent=1) + "\n")
+    return record
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=REFERENCE_DIR, help="folder for the PNGs and references.json")
+    args = parser.parse_args(argv)
+    record = write_references(args.out)
+    print(f"wrote {len(record['objects'])} object views and {len(LANDSCAPES)} landscapes to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
