@@ -156,9 +156,16 @@ class OceanWorld:
         return self.sensors()
 
     def close(self) -> None:
+        """Disconnect the pybullet client (also done by ``with OceanWorld(...) as world:``)."""
         if self.client is not None and p.isConnected(self.client):
             p.disconnect(self.client)
         self.client = None
+
+    def __enter__(self) -> OceanWorld:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     # ----------------------------------------------------------------- physics
     def _water(self, x: float, y: float) -> tuple[float, float, float]:

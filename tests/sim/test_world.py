@@ -126,6 +126,14 @@ def test_a_glider_follows_its_scripted_loop():
     world.close()
 
 
+def test_world_is_a_context_manager():
+    with OceanWorld("tiny") as world:
+        client = world.client
+    from sim._bullet import p
+
+    assert world.client is None and not p.isConnected(client)
+
+
 def test_importing_sim_prints_nothing():
     import subprocess
     import sys
