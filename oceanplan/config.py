@@ -164,6 +164,20 @@ class MotionConfig:
 
 
 @dataclass(frozen=True)
+class MissionConfig:
+    """The end-to-end mission (oceanplan/mission)."""
+
+    max_phases: int = 120
+    """LLM phases (heuristic → plan → execution) before the mission gives up."""
+    max_sim_time_s: float = 7200.0
+    """Simulated seconds before the mission gives up."""
+    explored_radius_m: float = 25.0
+    """An area counts as explored when a point sensed before lies this close to where navigating there leads."""
+    video_frames: int = 400
+    """At most this many forward-camera frames go into the mission video (0: no video)."""
+
+
+@dataclass(frozen=True)
 class Config:
     """The whole configuration; every section has working offline defaults."""
 
@@ -172,6 +186,7 @@ class Config:
     vlm: VLMConfig = field(default_factory=VLMConfig)
     replan: ReplanConfig = field(default_factory=ReplanConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
+    mission: MissionConfig = field(default_factory=MissionConfig)
 
     def digest(self) -> str:
         """A short stable hash of the effective configuration, recorded with every result."""
