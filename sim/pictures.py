@@ -27,9 +27,11 @@ def _bgr(rgb) -> tuple[int, int, int]:
     return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
 
 
-def map_image(world, size_px: int = 800, extent: tuple[float, float, float, float] | None = None) -> np.ndarray:
+def map_image(world, size_px: int = 800, extent: tuple[float, float, float, float] | None = None,
+              legend: bool | None = None) -> np.ndarray:
     """RGB uint8 (size_px, size_px, 3) top-down map of ``world`` (an OceanWorld) over ``extent``
-    (x0, y0, x1, y1; default: the scenario's square). North is up."""
+    (x0, y0, x1, y1; default: the scenario's square). North is up. The legend box (default: on maps
+    of 400 px and more) names the colours; smaller maps get only the scale bar."""
     x0, y0, x1, y1 = extent or world.terrain.bounds
     span = max(x1 - x0, y1 - y0)
     px = span / size_px
@@ -79,24 +81,32 @@ def map_image(world, size_px: int = 800, extent: tuple[float, float, float, floa
         labels.append(tuple(at))
         for colour, width in (((255, 255, 255), 3), ((20, 20, 20), 1)):
             cv2.putText(canvas, obj.name, tuple(at), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour, width, cv2.LINE_AA)
-    _legend(canvas, span, px)
+    _legend(canvas, span, px, size_px >= 400 if legend is None else legend)
     return np.ascontiguousarray(canvas[..., ::-1])
 
 
-def _legend(canvas: np.ndarray, span: float, px: float) -> None:
+def _legend(canvas: np.ndarray, span: float, px: float, full: bool) -> None:
+    bar_m = 10 ** math.floor(math.log10(span / 4))
+    bar_px = int(bar_m / px)
+    label = f"{bar_m:g} m" if bar_m < 1000 else f"{bar_m / 1000:g} km"
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    if not full:  # just the scale bar, bottom left
+        y = canvas.shape[0] - 10
+        cv2.line(canvas, (8, y), (8 + bar_px, y), (255, 255, 255), 5)
+        cv2.line(canvas, (8, y), (8 + bar_px, y), (0, 0, 0), 2)
+        for colour, width in (((255, 255, 255), 3), ((0, 0, 0), 1)):
+            cv2.putText(canvas, label, (12 + bar_px, y + 4), font, 0.4, colour, width, cv2.LINE_AA)
+        return
     cv2.rectangle(canvas, (8, 8), (150, 124), (255, 255, 255), -1)
     cv2.rectangle(canvas, (8, 8), (150, 124), (0, 0, 0), 1)
     for k, kind in enumerate(REGION_KINDS):
         y = 24 + 18 * k
         cv2.rectangle(canvas, (16, y - 9), (30, y + 3), _bgr(REGION_RGB[kind]), -1)
-        cv2.putText(canvas, kind, (38, y + 2), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+        cv2.putText(canvas, kind, (38, y + 2), font, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.line(canvas, (16, 80), (30, 80), (40, 40, 230), 2)
-    cv2.putText(canvas, "trajectory", (38, 84), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
-    bar_m = 10 ** math.floor(math.log10(span / 4))
-    bar_px = int(bar_m / px)
+    cv2.putText(canvas, "trajectory", (38, 84), font, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.line(canvas, (16, 108), (16 + bar_px, 108), (0, 0, 0), 3)
-    label = f"{bar_m:g} m" if bar_m < 1000 else f"{bar_m / 1000:g} km"
-    cv2.putText(canvas, label, (22 + bar_px, 112), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(canvas, label, (22 + bar_px, 112), font, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
 
 
 def save_png(path: str | Path, rgb: np.ndarray) -> Path:
