@@ -21,22 +21,18 @@ class Feedback:
     laser_hit: bool
 
 
-def feedback_from(readings, commanded_speed_mps: float) -> Feedback:
-    """Feedback from a simulator `SensorReadings` (body frame FLU, specific force, attitude roll/pitch/yaw).
+def feedback(time_s: float, imu, dvl, laser, commanded_speed_mps: float) -> Feedback:
+    """Feedback from the simulator's IMU, DVL and laser readings (body frame FLU, specific force).
 
     Lateral specific force in a banked turn is g·sin(roll)·cos(pitch) + v·ω_z; what remains is the
     disturbance (a gust). The velocity is the DVL's over ground, forward and lateral together.
     """
-    f_y = readings.imu.linear_accel[1]
-    roll, pitch, _ = readings.imu.attitude
-    v_x = readings.dvl.velocity[0]
-    omega_z = readings.imu.angular_rate[2]
-    disturbance = f_y - GRAVITY * math.sin(roll) * math.cos(pitch) - v_x * omega_z
-    return Feedback(
-        time_s=readings.time_s,
-        speed_mps=readings.dvl.speed,
-        commanded_speed_mps=commanded_speed_mps,
-        lateral_disturbance=disturbance,
-        laser_range_m=readings.laser.range_m,
-        laser_hit=readings.laser.hit,
-    )
+    roll, pitch, _ = imu.attitude
+    banked_turn = GRAVITY * math.sin(roll) * math.cos(pitch) + dvl.velocity[0] * imu.angular_rate[2]
+    disturbance = imu.linear_accel[1] - banked_turn
+    return Feedback(time_s, dvl.speed, commanded_speed_mps, disturbance, laser.range_m, laser.hit)
+
+
+def feedback_from(readings, commanded_speed_mps: float) -> Feedback:
+    """Feedback from a whole `SensorReadings` sample."""
+    return feedback(readings.time_s, readings.imu, readings.dvl, readings.laser, commanded_speed_mps)

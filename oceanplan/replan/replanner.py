@@ -13,36 +13,44 @@ from oceanplan.config import ReplanConfig
 from oceanplan.replan.environment_monitor import mission_progress, obstacle_ahead
 from oceanplan.replan.feedback import Feedback
 from oceanplan.replan.flags import Flag, Trigger
-from oceanplan.replan.status_evaluator import evaluate_status
+from oceanplan.replan.status_evaluator import lateral_push, speed_drop
 
 
 class Replanner:
-    """Keeps a short feedback history and turns each new sample into a flag."""
+    """Keeps a short feedback history and turns the samples since the last decision into a flag.
+
+    The loop may observe several samples per decision (one per dead-reckoning step while an action
+    holds a control); a push or an obstacle in any of them counts.
+    """
 
     def __init__(self, cfg: ReplanConfig | None = None, history_s: float = 10.0) -> None:
         self.cfg = cfg or ReplanConfig()
         self.history_s = history_s
         self.history: deque[Feedback] = deque()
+        self._fresh: list[Feedback] = []
 
     def observe(self, sample: Feedback) -> None:
         self.history.append(sample)
+        self._fresh.append(sample)
         while self.history and self.history[0].time_s < sample.time_s - self.history_s:
             self.history.popleft()
 
     def reset(self) -> None:
         """Forget the history (after a corrective manoeuvre or a new plan, old samples mean nothing)."""
         self.history.clear()
+        self._fresh.clear()
 
     def decide(self, *, mission_done: bool = False, heuristic_exhausted: bool = False,
                approaching: bool = False) -> Trigger:
         """The flag for now: a Trigger, with Flag.NONE when all is normal."""
+        fresh, self._fresh = self._fresh, []
         now = self.history[-1].time_s if self.history else 0.0
-        status = evaluate_status(list(self.history), self.cfg)
-        if status is not None and status.flag is Flag.TASK:
-            return status
-        if self.history:
-            obstacle = obstacle_ahead(self.history[-1], self.cfg, approaching)
-            if status is not None or obstacle is not None:
-                return status or obstacle
+        drop = speed_drop(list(self.history), self.cfg)
+        if drop is not None:
+            return drop
+        for check in (lambda f: lateral_push(f, self.cfg), lambda f: obstacle_ahead(f, self.cfg, approaching)):
+            raised = [t for t in map(check, fresh) if t is not None]
+            if raised:
+                return raised[0]
         progress = mission_progress(mission_done, heuristic_exhausted, now)
         return progress or Trigger(Flag.NONE, "normal", "", now)

@@ -42,9 +42,3 @@ def lateral_push(sample: Feedback, cfg: ReplanConfig) -> Trigger | None:
                    f"radical {side}ward acceleration {abs(a):.2f} m/s^2 (> {cfg.lateral_accel_mps2:.2f})",
                    sample.time_s, direction=side)
 
-
-def evaluate_status(history: Sequence[Feedback], cfg: ReplanConfig) -> Trigger | None:
-    """The evaluator's verdict on the latest feedback; mobility loss outranks a push."""
-    if not history:
-        return None
-    return speed_drop(history, cfg) or lateral_push(history[-1], cfg)
