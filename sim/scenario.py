@@ -24,7 +24,7 @@ from sim.currents import CurrentSpec
 from sim.faults import FAULT_TYPES, Fault, Trigger
 from sim.objects import OBJECT_KINDS, ObjectSpec
 from sim.sensors import NoiseSpec
-from sim.terrain import REGION_KINDS, RegionDisc
+from sim.terrain import REGION_KINDS, RegionDisc, Terrain
 from sim.vehicle import VehicleParams
 
 
@@ -63,7 +63,7 @@ class Scenario:
     camera_fov_deg: float = 80.0
     tile_m: float = 48.0
     tile_samples: int = 25
-    terrain: object | None = field(default=None, compare=False)
+    terrain: Terrain | None = field(default=None, compare=False)
 
 
 _NUM = (int, float)

@@ -16,6 +16,7 @@ negative).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -57,6 +58,20 @@ def fbm(x: np.ndarray, y: np.ndarray, scale: float, seed: int, octaves: int = 4)
         norm += amp
         amp *= 0.5
     return total / norm
+
+
+class Terrain(Protocol):
+    """What the streamer, the collision check and the renderer need from a seabed."""
+
+    finite: bool
+    """Whether heights exist only inside ``bounds`` (then only tiles overlapping it are streamed)."""
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]: ...
+
+    def height(self, x, y) -> np.ndarray: ...
+
+    def region(self, x, y) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ import cv2
 import numpy as np
 
 from sim._bullet import p
-from sim.terrain import REGION_KINDS, value_noise
+from sim.terrain import REGION_KINDS, Terrain, value_noise
 
 SEABED_RGB = {"plain": (0.92, 0.86, 0.66), "hill": (0.46, 0.43, 0.40), "canyon": (0.66, 0.50, 0.40)}
 """Albedo of each landscape: pale sand, dark rock, reddish-brown rock."""
@@ -50,7 +50,7 @@ class HeightCache:
     """Tile sample grids (``grid[iy, ix]``), computed on first use and kept for the last ``keep``
     tiles. :meth:`height_at` is scalar pure Python: it runs a few times per physics sub-step."""
 
-    def __init__(self, terrain, tile_m: float, samples: int, keep: int = 36):
+    def __init__(self, terrain: Terrain, tile_m: float, samples: int, keep: int = 36):
         self.terrain = terrain
         self.tile_m = float(tile_m)
         self.samples = int(samples)
@@ -123,7 +123,7 @@ class TileStreamer:
         self.unloads = 0
 
     def _exists(self, key: tuple[int, int]) -> bool:
-        if not getattr(self.cache.terrain, "finite", False):
+        if not self.cache.terrain.finite:
             return True
         x0, y0, x1, y1 = self.cache.terrain.bounds
         L = self.cache.tile_m
