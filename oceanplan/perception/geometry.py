@@ -40,10 +40,10 @@ def apparent_deg(pixels: int, frame: tuple[int, int], fov_deg: float) -> float:
 
 
 def box_deg(bbox: tuple[int, int, int, int], frame: tuple[int, int], fov_deg: float) -> float:
-    """The box's larger side as an angle (degrees): a big object seen close shows only its edges' colours,
-    so its pixel count understates it while its box does not."""
-    x0, y0, x1, y1 = bbox
-    return max(x1 - x0 + 1, y1 - y0 + 1) * fov_deg / frame[0]
+    """The box's height as an angle (degrees): a big object seen close shows only its edges' colours, so
+    its pixel count understates it while its box does not; heights, unlike lengths, do not change with
+    the object's heading (a wreck broadside spans the frame from far away)."""
+    return (bbox[3] - bbox[1] + 1) * fov_deg / frame[0]
 
 
 def _threshold(sizes: np.ndarray, near: np.ndarray) -> float:

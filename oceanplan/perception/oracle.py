@@ -1,0 +1,60 @@
+"""ORACLE perception: the simulator's ground truth in place of the pixels, for ablations only.
+
+Objects come from `world.objects_in_view` (a segmentation render of the same view, pixels nearer than the
+visibility range) and landscapes from the terrain's region map where each third of the view points. The
+frame passed in only sets the image size; its pixels are never read. Every landscape text and the
+backend's `source` say "ground truth", so no result can pass for the embedded detector's.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from oceanplan.config import VLMConfig
+from oceanplan.llm.observations import LandscapeDescriptor, Observation, SceneDescription
+from oceanplan.perception.geometry import category
+from oceanplan.perception.landscape import KIND_WORDS, THIRDS
+
+LOOK_AHEAD_M = 15.0
+"""How far ahead the landscape of each third is read from the region map."""
+
+
+class GroundTruthPerception:
+    """Reads `world` (a sim.OceanWorld): ground truth, labelled as such."""
+
+    name = "oracle"
+    source = "simulator ground truth"
+
+    def __init__(self, world, config: VLMConfig) -> None:
+        self.world = world
+        self.config = config
+
+    def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]:
+        """The objects a frame of this size taken now shows (heading offset 0), as ground truth."""
+        h, w = rgb.shape[:2]
+        least = max(3, round(self.config.min_area * w * h))
+        seen: dict[str, Observation] = {}
+        for v in self.world.objects_in_view(w, h):  # nearest first: one observation per class
+            if v.pixels >= least and v.kind not in seen:
+                seen[v.kind] = Observation(v.kind, category(v.kind, v.bbox, (w, h), v.distance_m), 1.0)
+        return tuple(seen.values())
+
+    def landscapes(self) -> tuple[LandscapeDescriptor, ...]:
+        from sim.terrain import REGION_KINDS
+
+        x, y, _, _, _, yaw = self.world.ground_truth().pose
+        half = math.radians(self.config.fov_deg) / 3.0  # the centres of the outer thirds
+        out = []
+        for (area, phrase), offset in zip(THIRDS, (half, 0.0, -half)):
+            a = yaw + offset
+            kind = REGION_KINDS[int(self.world.terrain.region(x + LOOK_AHEAD_M * math.cos(a),
+                                                              y + LOOK_AHEAD_M * math.sin(a)))]
+            words = KIND_WORDS[kind]
+            out.append(LandscapeDescriptor(words, area, f"a {words} {phrase} (ground truth)", 1.0))
+        return tuple(out)
+
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription:
+        objects = tuple(Observation(o.label, o.position, o.confidence, heading_deg) for o in self.detect(rgb))
+        return SceneDescription(objects, self.landscapes(), heading_deg)

@@ -1,0 +1,154 @@
+"""The reference-image question-answer prompt for a vision chat model, and the validation of its answers.
+
+As in the paper, the model sees reference images of each object with the answer for each (what, and in
+which position category), then the current frame, and answers in JSON:
+
+    {"objects": [{"label": "glider", "position": "right-far", "confidence": 0.8}],
+     "landscapes": [{"kind": "bright plain", "area": "left"}]}
+
+Answers may come wrapped in chatter or code fences; every label, position, kind and area is checked,
+and the first bad token is named in the error that is sent back to the model.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+
+import cv2
+import numpy as np
+
+from oceanplan.errors import InputError
+from oceanplan.llm.observations import (
+    POSITIONS,
+    LandscapeDescriptor,
+    Observation,
+    SceneDescription,
+    object_name,
+)
+from oceanplan.perception.geometry import category
+from oceanplan.perception.landscape import KIND_WORDS, THIRDS
+from oceanplan.perception.references import CLASSES, References, ReferenceView
+
+SYSTEM = (
+    "You are the vision module of an autonomous underwater vehicle. You look at one camera image and say "
+    f"which of these objects it shows: {', '.join(c.replace('_', ' ') for c in CLASSES)}; for each, its "
+    "position relative to the vehicle: 'close' if it is near (it fills a large part of the image), otherwise "
+    "'left-far', 'right-far', 'center-far', 'top-far' or 'bottom-far' by where it appears in the image. "
+    "Also describe the landscape in the left, front and right of the view as one of: "
+    f"{', '.join(KIND_WORDS.values())}. "
+    'Answer with JSON only: {"objects": [{"label": ..., "position": ..., "confidence": 0..1}], '
+    '"landscapes": [{"kind": ..., "area": "left"|"front"|"right"}]}. '
+    "Report only objects you can see; an empty list is a valid answer."
+)
+QUESTION = "Which objects does this image show, where, and what is the landscape?"
+_FENCE = re.compile(r"```(?:json)?\s*(.*?)```", re.S)
+
+
+def data_url(rgb: np.ndarray, size: int) -> str:
+    """A PNG data URL of the frame resized to size x size."""
+    image = cv2.resize(rgb, (size, size), interpolation=cv2.INTER_AREA if rgb.shape[1] > size else cv2.INTER_NEAREST)
+    ok, png = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    if not ok:
+        raise ValueError("could not encode the frame as PNG")
+    return "data:image/png;base64," + base64.b64encode(png.tobytes()).decode()
+
+
+def _user(rgb: np.ndarray, size: int, text: str = QUESTION) -> dict:
+    return {"role": "user", "content": [{"type": "text", "text": text},
+                                        {"type": "image_url", "image_url": {"url": data_url(rgb, size)}}]}
+
+
+def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceView]:
+    """For each class its nearest and its farthest reference view on the plain (up to `per_class`)."""
+    chosen = []
+    for kind in CLASSES:
+        views = sorted((v for v in refs.of(kind) if v.landscape == "plain"), key=lambda v: v.distance_m)
+        chosen += [views[0], views[-1]][:per_class]
+    return chosen
+
+
+def messages(refs: References, rgb: np.ndarray, size: int) -> list[dict]:
+    """System prompt, one question-answer pair per reference example, then the question on `rgb`."""
+    out: list[dict] = [{"role": "system", "content": SYSTEM}]
+    for view in reference_examples(refs):
+        answer = {"objects": [{"label": view.kind.replace("_", " "),
+                               "position": category(view.kind, view.bbox, refs.frame, view.distance_m),
+                               "confidence": 1.0}],
+                  "landscapes": [{"kind": KIND_WORDS[view.landscape], "area": a} for a in ("left", "front", "right")]}
+        out += [_user(view.rgb, size, f"Reference image. {QUESTION}"),
+                {"role": "assistant", "content": json.dumps(answer)}]
+    out.append(_user(rgb, size))
+    return out
+
+
+def correction(error: InputError) -> dict:
+    return {"role": "user", "content": f"That answer was rejected: {error}. Answer again with the JSON only."}
+
+
+def redact(messages_: list[dict]) -> str:
+    """The messages as JSON for the log, each image replaced by a short placeholder."""
+    text = json.dumps(messages_)
+    return re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "<png>", text)
+
+
+def _json_object(text: str) -> dict:
+    fenced = _FENCE.search(text)
+    body = fenced.group(1) if fenced else text
+    start = body.find("{")
+    if start < 0:
+        raise InputError(f"no JSON object in the answer {text[:80]!r}", where="vision answer")
+    try:
+        value, _ = json.JSONDecoder().raw_decode(body[start:])
+    except json.JSONDecodeError as exc:
+        raise InputError(f"malformed JSON ({exc.msg} at column {exc.colno})", where="vision answer") from None
+    if not isinstance(value, dict):
+        raise InputError("the answer is not a JSON object", where="vision answer")
+    return value
+
+
+def _confidence(item: dict) -> float:
+    value = item.get("confidence", 1.0)
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 0.0 <= value <= 1.0:
+        raise InputError(f"confidence {value!r} is not a number within [0, 1]", where="vision answer")
+    return float(value)
+
+
+def _items(answer: dict, key: str) -> list[dict]:
+    items = answer.get(key, [])
+    if not isinstance(items, list) or not all(isinstance(i, dict) for i in items):
+        raise InputError(f"{key!r} must be a list of objects", where="vision answer")
+    return items
+
+
+_KINDS = {**{v: v for v in KIND_WORDS.values()}, **KIND_WORDS}
+_AREA_WORDS = {"left": "left", "right": "right", "front": "front", "ahead": "front", "center": "front"}
+_PHRASE = dict(THIRDS)
+
+
+def parse_answer(text: str, heading_deg: float | None = None) -> SceneDescription:
+    """A validated SceneDescription from the model's answer; InputError names the first bad token."""
+    answer = _json_object(text)
+    objects: dict[str, Observation] = {}
+    for item in _items(answer, "objects"):
+        label = object_name(str(item.get("label", "")))
+        if label not in CLASSES:
+            raise InputError(f"unknown object label {item.get('label')!r}; expected one of: {', '.join(CLASSES)}",
+                             where="vision answer")
+        position = str(item.get("position", "")).lower()
+        if position not in POSITIONS:
+            raise InputError(f"unknown position {item.get('position')!r}; expected one of: {', '.join(POSITIONS)}",
+                             where="vision answer")
+        objects.setdefault(label, Observation(label, position, _confidence(item), heading_deg))
+    landscapes = []
+    for item in _items(answer, "landscapes"):
+        kind = _KINDS.get(str(item.get("kind", "")).lower().strip())
+        if kind is None:
+            raise InputError(f"unknown landscape {item.get('kind')!r}; expected one of: "
+                             f"{', '.join(KIND_WORDS.values())}", where="vision answer")
+        area = _AREA_WORDS.get(str(item.get("area", "")).lower())
+        if area is None:
+            raise InputError(f"unknown area {item.get('area')!r}; expected left, front or right", where="vision answer")
+        landscapes.append(LandscapeDescriptor(kind, area, f"a {kind} {_PHRASE[area]}", _confidence(item)))
+    return SceneDescription(tuple(objects.values()), tuple(landscapes), heading_deg)
