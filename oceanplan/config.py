@@ -127,6 +127,8 @@ class ReplanConfig:
     """... for at least this long (a turn or a wave does not count)."""
     lateral_accel_mps2: float = 1.0
     """Flag 3 when the lateral acceleration not explained by gravity or the turn exceeds this."""
+    impact_decel_mps2: float = 2.0
+    """Flag 3 (a collision, not a thruster failure) when the vehicle decelerates along its hull faster."""
     obstacle_range_m: float = 6.0
     """Flag 3 when the forward laser sees something closer than this (except the target on approach)."""
 

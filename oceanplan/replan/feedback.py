@@ -19,6 +19,8 @@ class Feedback:
     lateral_disturbance: float
     laser_range_m: float
     laser_hit: bool
+    longitudinal_accel: float = 0.0
+    """Acceleration along the hull (gravity removed); a collision shows as a sharp negative spike."""
 
 
 def feedback(time_s: float, imu, dvl, laser, commanded_speed_mps: float) -> Feedback:
@@ -30,7 +32,8 @@ def feedback(time_s: float, imu, dvl, laser, commanded_speed_mps: float) -> Feed
     roll, pitch, _ = imu.attitude
     banked_turn = GRAVITY * math.sin(roll) * math.cos(pitch) + dvl.velocity[0] * imu.angular_rate[2]
     disturbance = imu.linear_accel[1] - banked_turn
-    return Feedback(time_s, dvl.speed, commanded_speed_mps, disturbance, laser.range_m, laser.hit)
+    along = imu.linear_accel[0] - GRAVITY * math.sin(pitch)
+    return Feedback(time_s, dvl.speed, commanded_speed_mps, disturbance, laser.range_m, laser.hit, along)
 
 
 def feedback_from(readings, commanded_speed_mps: float) -> Feedback:

@@ -13,7 +13,7 @@ from oceanplan.config import ReplanConfig
 from oceanplan.replan.environment_monitor import mission_progress, obstacle_ahead
 from oceanplan.replan.feedback import Feedback
 from oceanplan.replan.flags import Flag, Trigger
-from oceanplan.replan.status_evaluator import lateral_push, speed_drop
+from oceanplan.replan.status_evaluator import impact, lateral_push, speed_drop
 
 
 class Replanner:
@@ -48,7 +48,9 @@ class Replanner:
         drop = speed_drop(list(self.history), self.cfg)
         if drop is not None:
             return drop
-        for check in (lambda f: lateral_push(f, self.cfg), lambda f: obstacle_ahead(f, self.cfg, approaching)):
+        checks = (lambda f: impact(f, self.cfg), lambda f: lateral_push(f, self.cfg),
+                  lambda f: obstacle_ahead(f, self.cfg, approaching))
+        for check in checks:
             raised = [t for t in map(check, fresh) if t is not None]
             if raised:
                 return raised[0]

@@ -48,3 +48,20 @@ def test_each_fault_raises_its_flag_after_it_fires(scenario, flag, cause, after_
 
 def test_leftward_gust_is_reported_as_a_leftward_push():
     assert run("mission3_gust")[0].direction == "left"
+
+
+def test_running_into_an_object_is_an_impact_not_a_speed_drop():
+    world = OceanWorld("tiny")  # the glider sits on the path 25 m east of the start
+    replanner, raised = Replanner(), []
+    try:
+        for _ in range(60):
+            world.step(Control(heading=0.0, pitch=0.0, speed=1.5), 0.5)
+            replanner.observe(feedback_from(world.sensors(), 1.5))
+            trigger = replanner.decide()
+            if trigger.flag is not Flag.NONE:
+                raised.append(trigger)
+        assert world.collisions >= 1
+    finally:
+        world.close()
+    assert raised and raised[0].cause == "impact"
+    assert Flag.TASK not in {t.flag for t in raised}

@@ -77,3 +77,11 @@ def test_progress_flags_and_priorities():
     for i in range(2, 12):
         replanner.observe(Feedback(i * 0.5, 0.1, 1.5, 3.0, 3.0, True))
     assert replanner.decide(mission_done=True).flag is Flag.TASK
+
+
+def test_a_stop_that_starts_with_an_impact_is_a_collision_not_a_rescue():
+    samples = trace(at20={"speed": 0.02}, at30={"speed": 1.5})  # stuck for 5 s, then free again
+    samples[20] = Feedback(samples[20].time_s, 0.02, 1.5, 0.0, 20.0, False, longitudinal_accel=-3.0)
+    result = flags(samples)
+    assert result[20].flag is Flag.MOTION and result[20].cause == "impact"
+    assert Flag.TASK not in {t.flag for t in result}
