@@ -26,10 +26,12 @@ WARSHIP_FILL = 0.12
 """Least share of its box a warship's pixels fill: grey specks strewn over far seabed fill less."""
 
 
-PART_OF = {("coral_reef", "warship"), ("glider", "coral_reef"), ("coral_reef", "glider")}
-"""(smaller, bigger) classes where a smaller detection touching a bigger one is taken for a part of it: a
-wreck's rust is reef-coloured, a reef's orange blobs glider-coloured, a glider's shaded tail reef-coloured.
-A glider touching a wreck is kept (Mission 2 shows one beside the warship); of a glider and a reef that
+PART_OF = {("coral_reef", "warship"): 0.0, ("glider", "coral_reef"): 0.0, ("coral_reef", "glider"): 0.0,
+           ("glider", "warship"): 0.12}
+"""(smaller, bigger) classes where a smaller detection is taken for a part of a bigger one when more than
+this share of the ring around it shows the bigger one: a wreck's rust is reef- or glider-coloured, a
+reef's orange blobs glider-coloured, a glider's shaded tail reef-coloured. A glider must be mostly
+enclosed by a wreck to be dropped (Mission 2 shows one beside the warship); of a glider and a reef that
 touch in the image only the bigger is reported."""
 PRIORS = (0.03, 0.15, 0.005)
 """Prior probability that a pixel shows a coral reef, a glider, a warship (grey like far seabed: rarest)."""
@@ -80,8 +82,9 @@ class Detector:
         found = []
         for k, inside in candidates:
             # a part of a bigger object in another class's colours: a wreck's rust, a reef's orange blob
-            halo = cv2.dilate(inside.astype(np.uint8), _KERNEL, iterations=2) > 0
-            if any((LABELS[k], LABELS[j]) in PART_OF and (halo & other).any() for j, other in kept):
+            ring = (cv2.dilate(inside.astype(np.uint8), _KERNEL, iterations=2) > 0) & ~inside
+            if any(np.count_nonzero(ring & other) > PART_OF.get((LABELS[k], LABELS[j]), 1.0) * np.count_nonzero(ring)
+                   for j, other in kept):
                 continue
             pixels = int(inside.sum())
             evidence = 1.0 - math.exp(-float(ratio[inside].mean()))

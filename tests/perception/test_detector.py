@@ -1,0 +1,83 @@
+"""The embedded detector on rendered frames: each object at each position category, empty water, speed."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from oceanplan.perception.geometry import category, sector
+from oceanplan.perception.make_references import aim, target_point
+
+OFFSETS = {"center-far": (0, 0), "left-far": (-28, 0), "right-far": (28, 0), "top-far": (0, 22),
+           "bottom-far": (0, -22), "close": (0, 0)}
+# (range from the object's centre in m, side it is seen from in degrees), far and close
+RANGES = {"glider": ((8.0, 200), (2.5, 200)), "reef": ((13.0, 200), (5.0, 200)),
+          "warship": ((32.0, 10), (13.0, 100))}
+KIND = {"glider": "glider", "reef": "coral_reef", "warship": "warship"}
+
+
+def _frame(world, name, where, size=64):
+    (far, far_side), (near, near_side) = RANGES[name]
+    rng, side = (near, near_side) if where == "close" else (far, far_side)
+    aim(world, target_point(world, name), rng, side, *OFFSETS[where], 1.0)
+    truth = [v for v in world.objects_in_view(size, size) if v.name == name]
+    assert truth, f"{name} not in view"
+    assert category(truth[0].kind, truth[0].bbox, (size, size), truth[0].distance_m) == where, "bad test view"
+    return world.camera(size, size).rgb
+
+
+@pytest.mark.parametrize("where", list(OFFSETS))
+@pytest.mark.parametrize("name", list(RANGES))
+def test_each_object_at_each_position(embedded, tiny, name, where):
+    found = {o.label: o for o in embedded.detect(_frame(tiny, name, where))}
+    assert KIND[name] in found, f"missed: {found}"
+    assert found[KIND[name]].position == where
+    assert 0.5 <= found[KIND[name]].confidence <= 1.0
+
+
+def test_mission2_first_view_shows_the_warship_and_the_glider_on_its_right(embedded):
+    from sim import OceanWorld
+
+    world = OceanWorld("mission2")
+    try:
+        scene = embedded.describe(world.camera().rgb, heading_deg=90.0)
+    finally:
+        world.close()
+    assert {(o.label, o.position) for o in scene.objects} == {("warship", "center-far"), ("glider", "right-far")}
+    assert all(o.heading_deg == 90.0 for o in scene.objects)
+
+
+def test_open_water_shows_nothing(embedded, tiny):
+    tiny.set_pose(60.0, 150.0, -3.0, 2.5, 0.5)  # looking up and away from every object
+    assert tiny.objects_in_view() == ()
+    assert embedded.detect(tiny.camera().rgb) == ()
+
+
+def test_detect_is_fast_enough_for_every_control_step(embedded, tiny):
+    aim(tiny, target_point(tiny, "glider"), 8.0, 200, 0, 0, 1.0)
+    for size in (64, 128):
+        rgb = tiny.camera(size, size).rgb
+        embedded.detect(rgb)
+        times = []
+        for _ in range(10):
+            t0 = time.perf_counter()
+            embedded.detect(rgb)
+            times.append(time.perf_counter() - t0)
+        assert np.median(times) < 0.015, f"{size}px: {1000 * np.median(times):.1f} ms"
+
+
+def test_rejects_what_is_not_an_rgb_frame(embedded):
+    with pytest.raises(ValueError, match="RGB uint8"):
+        embedded.detect(np.zeros((64, 64), np.uint8))
+    with pytest.raises(ValueError, match="RGB uint8"):
+        embedded.detect(np.zeros((64, 64, 3), np.float32))
+
+
+@pytest.mark.parametrize(("bbox", "expected"), [
+    ((28, 28, 35, 35), "center-far"), ((0, 28, 8, 35), "left-far"), ((56, 28, 63, 35), "right-far"),
+    ((28, 0, 35, 8), "top-far"), ((28, 56, 35, 63), "bottom-far"), ((0, 0, 6, 20), "left-far"),
+    ((0, 0, 20, 6), "top-far")])
+def test_sector_geometry(bbox, expected):
+    assert sector(bbox, (64, 64)) == expected

@@ -1,0 +1,63 @@
+"""The shipped reference images: what make_references writes, and what the detector learns from them."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from oceanplan.config import VLMConfig, load_config
+from oceanplan.errors import InputError
+from oceanplan.perception import make_references
+from oceanplan.perception.embedded import EmbeddedPerception
+from oceanplan.perception.geometry import CLOSE_M, close_sizes
+from oceanplan.perception.references import CLASSES, REFERENCE_DIR, load_references
+
+
+def test_make_references_reproduces_the_shipped_glider_sheet(tmp_path):
+    for kind in CLASSES:  # the other sheets, unchanged, so the folder loads
+        shutil.copy(REFERENCE_DIR / f"{kind}.png", tmp_path)
+    record = make_references.write_references(tmp_path, classes=("glider",))
+    made = load_references(tmp_path)
+    shipped = load_references()
+    assert [v.distance_m for v in made.of("glider")] == [v.distance_m for v in shipped.of("glider")]
+    for a, b in zip(made.of("glider"), shipped.of("glider")):
+        assert np.array_equal(a.mask, b.mask)
+        assert np.abs(a.rgb.astype(int) - b.rgb.astype(int)).mean() < 1.0
+    for (kind_a, a), (kind_b, b) in zip(made.landscapes, shipped.landscapes):
+        assert kind_a == kind_b and np.abs(a.astype(int) - b.astype(int)).mean() < 1.0
+    shipped_record = json.loads((REFERENCE_DIR / "references.json").read_text())
+    assert record["objects"] == [o for o in shipped_record["objects"] if o["kind"] == "glider"]
+
+
+def test_shipped_references_are_small_and_complete():
+    refs = load_references()
+    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_000_000
+    for kind in CLASSES:
+        views = refs.of(kind)
+        assert len(views) >= 20 and all(v.mask.any() for v in views)
+        assert any(v.distance_m <= CLOSE_M[kind] for v in views) and any(v.distance_m > CLOSE_M[kind] for v in views)
+    assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
+
+
+def test_close_thresholds_come_from_the_reference_views():
+    sizes = close_sizes(load_references())
+    # apparent sizes at the close distance: the 36 m wreck looks biggest, the 2 m glider smallest
+    assert sizes["glider"][0] < sizes["coral_reef"][0] < sizes["warship"][0]
+
+
+def test_a_references_folder_without_the_images_is_a_clear_error(tmp_path):
+    shutil.copy(REFERENCE_DIR / "references.json", tmp_path / "references.json")
+    with pytest.raises(InputError, match="make_references"):
+        EmbeddedPerception(VLMConfig(references=str(tmp_path)))
+
+
+def test_vlm_config_section(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_text('[vlm]\nbackend = "oracle"\nmin_confidence = 0.7\n')
+    assert load_config(path).vlm == VLMConfig(backend="oracle", min_confidence=0.7)
+    path.write_text('[vlm]\nbackend = "sonar"\n')
+    with pytest.raises(InputError, match="embedded, oracle, openai"):
+        load_config(path)
