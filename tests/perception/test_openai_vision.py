@@ -1,0 +1,127 @@
+"""The OpenAI-compatible vision backend against a loopback server replaying chat-completion responses."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from oceanplan.config import VLMConfig
+from oceanplan.errors import InputError
+from oceanplan.perception.backends import make_perception
+from oceanplan.perception.vision_prompt import parse_answer, reference_examples
+
+RESPONSES = json.loads((Path(__file__).parent / "data" / "vision_responses.json").read_text())
+KEY = "sk-test-VISION-0123456789"
+FRAME = np.full((64, 64, 3), (20, 90, 110), np.uint8)
+
+
+@pytest.fixture()
+def make(vision_server, monkeypatch, embedded):
+    """A backend on the test server; returns it, its log lines and the backoff sleeps it asked for."""
+    monkeypatch.setenv("OCEANPLAN_VISION_KEY", KEY)
+
+    def build(*script, **overrides):
+        vision_server.script = list(script)
+        logs, sleeps = [], []
+        settings = {"backend": "openai", "base_url": f"http://127.0.0.1:{vision_server.server_port}/v1",
+                    "model": "vision-test", "api_key_env": "OCEANPLAN_VISION_KEY", "timeout_s": 2.0,
+                    "backoff_s": 0.01, **overrides}
+        config = VLMConfig(**settings)
+        backend = make_perception(config, log=logs.append)
+        backend._sleep = sleeps.append
+        backend._fallback_factory = lambda: embedded
+        return backend, logs, sleeps
+
+    return build
+
+
+def test_valid_answer_becomes_the_scene(make, vision_server):
+    backend, logs, _ = make(("answer", RESPONSES["valid"]))
+    scene = backend.describe(FRAME, heading_deg=90.0)
+    assert [(o.label, o.position, o.confidence) for o in scene.objects] == [
+        ("warship", "center-far", 0.9), ("glider", "right-far", 0.7)]
+    assert [d.text for d in scene.landscapes] == ["a dark rocky hill on the left", "a dark rocky hill ahead",
+                                                  "a bright plain on the right"]
+    assert scene.heading_deg == 90.0 and backend.last_source.startswith("openai")
+    request = vision_server.requests[0]
+    assert request["path"] == "/v1/chat/completions" and request["auth"] == f"Bearer {KEY}"
+    images = [part for m in request["body"]["messages"] if isinstance(m["content"], list)
+              for part in m["content"] if part["type"] == "image_url"]
+    assert len(images) == len(reference_examples(backend.refs)) + 1  # the references, then the frame
+    assert all(p["image_url"]["url"].startswith("data:image/png;base64,") for p in images)
+    answers = [json.loads(m["content"]) for m in request["body"]["messages"] if m["role"] == "assistant"]
+    assert {a["objects"][0]["label"] for a in answers} == {"coral reef", "glider", "warship"}
+    assert {a["objects"][0]["position"] for a in answers} >= {"close"}
+    assert all(KEY not in line for line in logs) and all("base64" not in line for line in logs)
+
+
+def test_chatter_code_fences_and_case_are_tolerated(make):
+    backend, _, _ = make(("answer", RESPONSES["chatty_fenced"]))
+    scene = backend.describe(FRAME)
+    assert [(o.label, o.position) for o in scene.objects] == [("warship", "center-far")]
+    assert [d.kind for d in scene.landscapes] == ["dark rocky hill"]
+
+
+def test_an_empty_answer_is_valid(make):
+    backend, _, _ = make(("answer", RESPONSES["nothing"]))
+    assert backend.detect(FRAME) == ()
+
+
+@pytest.mark.parametrize(("name", "token"), [
+    ("unknown_label", "submarine"), ("unknown_position", "upper-left"), ("bad_confidence", "7"),
+    ("unknown_landscape", "volcano"), ("truncated", "malformed JSON"), ("prose", "no JSON object")])
+def test_every_invalid_answer_names_its_bad_token(name, token):
+    with pytest.raises(InputError, match=token):
+        parse_answer(RESPONSES[name])
+
+
+def test_an_invalid_answer_is_sent_back_with_the_error_then_accepted(make, vision_server):
+    backend, logs, _ = make(("answer", RESPONSES["unknown_label"]), ("answer", RESPONSES["valid"]))
+    scene = backend.describe(FRAME)
+    assert [o.label for o in scene.objects] == ["warship", "glider"]
+    assert backend.last_source.endswith("attempt 2")
+    correction = vision_server.requests[1]["body"]["messages"][-1]["content"]
+    assert "submarine" in correction and any("rejected answer 1" in line for line in logs)
+
+
+def test_repeated_invalid_answers_fall_back_to_the_embedded_backend(make, embedded):
+    backend, logs, _ = make(("answer", RESPONSES["prose"]), ("answer", RESPONSES["truncated"]), reprompts=1)
+    assert backend.describe(FRAME) == embedded.describe(FRAME)
+    assert backend.last_source.startswith("embedded (fallback from openai: invalid answer")
+    assert any("falling back" in line for line in logs)
+
+
+def test_5xx_is_retried_with_exponential_backoff(make):
+    backend, _, sleeps = make(("status", 500), ("status", 503), ("answer", RESPONSES["valid"]), retries=3)
+    assert len(backend.describe(FRAME).objects) == 2
+    assert sleeps == [0.01, 0.02]
+
+
+def test_timeouts_are_retried(make):
+    backend, _, sleeps = make(("delay", 1.0, RESPONSES["valid"]), ("answer", RESPONSES["nothing"]), timeout_s=0.3)
+    assert backend.describe(FRAME).objects == ()
+    assert sleeps == [0.01]
+
+
+def test_a_server_that_keeps_failing_gives_the_embedded_answer(make, embedded):
+    backend, _, sleeps = make(("status", 500), ("status", 500), ("status", 502), retries=2)
+    assert backend.describe(FRAME) == embedded.describe(FRAME)
+    assert "InternalServerError after 3 attempts" in backend.last_source and len(sleeps) == 2
+
+
+def test_a_reply_that_is_not_a_chat_completion_falls_back(make):
+    backend, _, _ = make(("raw", "{\"hello\": 1}"))
+    backend.describe(FRAME)
+    assert backend.last_source.startswith("embedded (fallback from openai")
+
+
+def test_no_server_at_all_falls_back(monkeypatch, embedded):
+    monkeypatch.setenv("NO_PROXY", "127.0.0.1")
+    backend = make_perception(VLMConfig(backend="openai", base_url="http://127.0.0.1:9/v1", retries=0,
+                                        timeout_s=1.0), log=lambda _: None)
+    backend._fallback_factory = lambda: embedded
+    assert backend.describe(FRAME) == embedded.describe(FRAME)
+    assert "APIConnectionError" in backend.last_source
