@@ -70,10 +70,17 @@ def _no_task_planner(ctx: PlannerContext) -> LLMPlanner:
     return NoTaskPlanner(embedded, ctx.problem, proposer)
 
 
+def _no_llm(ctx: PlannerContext) -> LLMPlanner:
+    from oceanplan.llm.no_llm import RandomExplorer
+
+    return RandomExplorer(ctx.problem, ctx.knowledge, ctx.config)
+
+
 BACKENDS: dict[str, Callable[[PlannerContext], LLMPlanner]] = {
     "embedded": _embedded,
     "openai": _openai,
     "no-task-planner": _no_task_planner,
+    "no-llm": _no_llm,
 }
 
 

@@ -1,0 +1,34 @@
+"""The no-LLM ablation: survey when the target is in view, a random unexplored direction otherwise."""
+
+from __future__ import annotations
+
+import pytest
+
+from oceanplan.config import LLMConfig
+from oceanplan.llm.grounding import UngroundableCommand
+from oceanplan.llm.observations import Observation, SceneDescription
+from oceanplan.llm.planner import make_planner
+from oceanplan.llm.semantic_map import SemanticMap
+
+
+@pytest.fixture
+def planner():
+    return make_planner(LLMConfig(backend="no-llm", seed=3))
+
+
+def test_target_in_view_is_surveyed(planner):
+    scene = SceneDescription((Observation("warship", "center-far"),))
+    h = planner.plan("Search the aborted warship", scene, SemanticMap())
+    assert (h.target, h.s_goal) == ("warship", "(reported warship)")
+
+
+def test_directions_are_random_among_unexplored_areas(planner):
+    explored = SemanticMap(explored=frozenset({"back", "left"}))
+    areas = {planner.plan("Search the aborted warship", SceneDescription(), explored).area for _ in range(40)}
+    assert areas == {"front", "right"}
+
+
+def test_only_exact_names_ground(planner):
+    assert planner.plan("find the glider", SceneDescription(), SemanticMap()).target == "glider"
+    with pytest.raises(UngroundableCommand):
+        planner.plan("look for the underwater drone", SceneDescription(), SemanticMap())
