@@ -4,7 +4,8 @@
 
 Frames come from random worlds (seeded) and the mission scenarios, the camera placed with `aim` at
 random ranges, sides, heights and image offsets around each object (so every position category and
-depth appears), plus a share of frames in random directions. Labels: `objects_in_view` (pixels nearer
+depth appears; placements within 1 m of an object, where the hull would touch it, are skipped), plus a
+share of frames in random directions. Labels: `objects_in_view` (pixels nearer
 than the scene's visibility range); an object counts as visible when it covers at least the detector's
 least component area (0.1 % of the frame, 3 px) — smaller specks are neither required nor penalised.
 Prints detection precision and recall, position-category accuracy, both confusion tables and timing.
@@ -29,22 +30,24 @@ from oceanplan.perception.references import load_references
 from sim import OceanWorld
 
 SIZES = (64, 96, 128)
+STANDOFF_M = 1.0
+"""Placements with the camera nearer than this to an object are skipped: the hull would touch it."""
 
 
-def frames(count: int, seeds: int, rng: np.random.Generator):
+def frames(count: int, seeds: range, rng: np.random.Generator):
     """Yield (scenario name, rgb, ground truth in view, kinds in view beyond visibility) for `count` frames."""
-    names = [("random", s) for s in range(seeds)] + [("mission1", None), ("mission2", None), ("tiny", None)]
-    per_world = math.ceil(count / len(names))
+    names = [("random", s) for s in seeds] + [("mission1", None), ("mission2", None), ("tiny", None)]
+    per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
     made = 0
-    for name, seed in names:
+    for (name, seed), quota in zip(names, per_world):
         world = OceanWorld(name, seed=seed)
         try:
-            objects = [o for o in world.ground_truth().objects]
-            for k in range(per_world):
-                if made == count:
-                    return
+            objects = list(world.ground_truth().objects)
+            k = here = 0
+            while here < quota:
+                k += 1
                 size = SIZES[made % len(SIZES)]
-                if k % 5 == 4:  # a random direction near a random object: often nothing in view
+                if k % 5 == 0:  # a random direction near a random object: often nothing in view
                     o = objects[rng.integers(len(objects))]
                     x, y = o.x + rng.uniform(-40, 40), o.y + rng.uniform(-40, 40)
                     z = min(world.heights.height_at(x, y) + rng.uniform(1.5, 8), -1.0)
@@ -54,9 +57,12 @@ def frames(count: int, seeds: int, rng: np.random.Generator):
                     reach = world.scenario.visibility_m + 0.6 * o.radius_m
                     aim(world, target_point(world, o.name), rng.uniform(1.5 + 0.2 * o.radius_m, reach),
                         rng.uniform(0, 360), rng.uniform(-36, 36), rng.uniform(-30, 30), rng.uniform(0.3, 4.0))
-                rgb = world.camera(size, size).rgb
-                yield name, rgb, world.objects_in_view(size, size), _beyond(world)
+                seen = world.objects_in_view(size, size)
+                if seen and seen[0].distance_m < STANDOFF_M:
+                    continue
+                yield name, world.camera(size, size).rgb, seen, _beyond(world)
                 made += 1
+                here += 1
         finally:
             world.close()
 
@@ -84,7 +90,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=360)
     parser.add_argument("--seeds", type=int, default=8, help="random worlds (the missions and tiny are added)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the camera placements")
+    parser.add_argument("--first-seed", type=int, default=100,
+                        help="seed of the first random world (the detector was tuned on worlds 0-3)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
     args = parser.parse_args(argv)
     config = VLMConfig()
     detector = Detector(load_references(), config)
@@ -96,7 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     seconds = []
     n = 0
     beyond_hits = 0
-    for _, rgb, seen, beyond in frames(args.frames, args.seeds, np.random.default_rng(args.seed)):
+    for _, rgb, seen, beyond in frames(args.frames, range(args.first_seed, args.first_seed + args.seeds),
+                                          np.random.default_rng(args.seed)):
         n += 1
         h, w = rgb.shape[:2]
         t0 = time.perf_counter()
@@ -127,7 +136,8 @@ def main(argv: list[str] | None = None) -> int:
     precision, recall = tp / max(1, tp + fp), tp / max(1, tp + fn)
     right = sum(c for (a, b), c in pos_table.items() if a == b)
     accuracy = right / max(1, sum(pos_table.values()))
-    print(f"frames: {n} ({args.seeds} random worlds + mission1, mission2, tiny; sizes {SIZES})")
+    print(f"frames: {n} (random worlds {args.first_seed}..{args.first_seed + args.seeds - 1} + mission1, mission2, "
+          f"tiny; sizes {SIZES}; camera seed {args.seed})")
     print(f"visible objects: {tp + fn}; specks below the least area (ignored): {specks}")
     print(f"detections of objects beyond the visibility range, in view (not scored): {beyond_hits}")
     print(f"detection precision: {precision:.3f} ({tp}/{tp + fp})   target >= 0.95")

@@ -2,8 +2,9 @@
 
 Each pixel gets the label with the highest posterior under the reference colour models (colour.py);
 pixels of one class are dilated so a reef's separate blobs join, split into connected components, and
-the largest component of each class that is big enough becomes that class's detection (the missions
-never show two objects of a class at once, and one observation per class is what the planners use).
+the biggest component of each class, with the others of comparable size, becomes that class's detection
+(the missions never show two objects of a class at once, and one observation per class is what the
+planners use).
 Its box gives the position category (geometry.py) and its size and colour evidence the confidence.
 """
 
@@ -33,6 +34,8 @@ this share of the ring around it shows the bigger one: a wreck's rust is reef- o
 reef's orange blobs glider-coloured, a glider's shaded tail reef-coloured. A glider must be mostly
 enclosed by a wreck to be dropped (Mission 2 shows one beside the warship); of a glider and a reef that
 touch in the image only the bigger is reported."""
+MERGE = 0.25
+"""Components of a class at least this share of its biggest one belong to the same object."""
 PRIORS = (0.03, 0.15, 0.005)
 """Prior probability that a pixel shows a coral reef, a glider, a warship (grey like far seabed: rarest)."""
 
@@ -49,6 +52,15 @@ class Detection:
 
     def observation(self, heading_deg: float | None = None) -> Observation:
         return Observation(self.label, self.position, round(self.confidence, 3), heading_deg)
+
+
+def _box(mask: np.ndarray) -> tuple[int, int, int, int]:
+    rows, cols = np.nonzero(mask)
+    return int(cols.min()), int(rows.min()), int(cols.max()), int(rows.max())
+
+
+def _box_area(bbox: tuple[int, int, int, int]) -> int:
+    return (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1)
 
 
 class Detector:
@@ -76,40 +88,43 @@ class Detector:
         h, w = rgb.shape[:2]
         label, ratio = self.labels(rgb)
         min_px = max(3, round(self.config.min_area * h * w))
-        candidates = sorted((c for k in range(len(LABELS) - 1) if (c := self._largest(label == k, min_px, k))),
+        candidates = sorted((c for k in range(len(LABELS) - 1) if (c := self._components(label == k, min_px, k))),
                             key=lambda c: -c[1].sum())
         kept: list[tuple[int, np.ndarray]] = []
         found = []
-        for k, inside in candidates:
+        for k, core, whole in candidates:
             # a part of a bigger object in another class's colours: a wreck's rust, a reef's orange blob
-            ring = (cv2.dilate(inside.astype(np.uint8), _KERNEL, iterations=2) > 0) & ~inside
+            ring = (cv2.dilate(core.astype(np.uint8), _KERNEL, iterations=2) > 0) & ~core
             if any(np.count_nonzero(ring & other) > PART_OF.get((LABELS[k], LABELS[j]), 1.0) * np.count_nonzero(ring)
                    for j, other in kept):
                 continue
-            pixels = int(inside.sum())
-            evidence = 1.0 - math.exp(-float(ratio[inside].mean()))
-            confidence = min(1.0, max(0.0, evidence * min(1.0, pixels / (3.0 * min_px))))
+            core_px = int(core.sum())
+            evidence = 1.0 - math.exp(-float(ratio[core].mean()))
+            confidence = min(1.0, max(0.0, evidence * min(1.0, core_px / (3.0 * min_px))))
             if confidence < self.config.min_confidence:
                 continue
-            rows, cols = np.nonzero(inside)
-            bbox = (int(cols.min()), int(rows.min()), int(cols.max()), int(rows.max()))
             kind = LABELS[k]
-            if kind == "warship" and pixels < WARSHIP_FILL * (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1):
+            if kind == "warship" and core_px < WARSHIP_FILL * _box_area(_box(core)):
                 continue
-            kept.append((k, inside))
+            kept.append((k, whole))
+            bbox, pixels = _box(whole), int(whole.sum())
             close = is_close(kind, pixels, bbox, (w, h), self.config.fov_deg, self.close_sizes)
             found.append(Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))))
         return tuple(found)
 
     @staticmethod
-    def _largest(mask: np.ndarray, min_px: int, k: int) -> tuple[int, np.ndarray] | None:
-        """The class's biggest component (of its pixels dilated by one, so a reef's blobs join), if big enough."""
+    def _components(mask: np.ndarray, min_px: int, k: int) -> tuple[int, np.ndarray, np.ndarray] | None:
+        """The class's biggest component (of its pixels dilated by one, so a reef's blobs join), and it with
+        every other component at least a MERGE share of its size (a reef's far blobs), if big enough."""
         if int(mask.sum()) < min_px:
             return None
         count, comp = cv2.connectedComponents(cv2.dilate(mask.astype(np.uint8), _KERNEL), connectivity=8)
         own = np.bincount(comp[mask], minlength=count)
-        best = int(np.argmax(own[1:])) + 1
-        return (k, (comp == best) & mask) if own[best] >= min_px else None
+        own[0] = 0
+        if own.max() < min_px:
+            return None
+        keep = own >= max(min_px, MERGE * own.max())
+        return k, (comp == int(np.argmax(own))) & mask, keep[comp] & mask
 
     def observations(self, rgb: np.ndarray, heading_deg: float | None = None) -> tuple[Observation, ...]:
         return tuple(d.observation(heading_deg) for d in self.detect(rgb))
