@@ -30,6 +30,7 @@ from oceanplan.perception.references import load_references
 from sim import OceanWorld
 
 SIZES = (64, 96, 128)
+BANDS = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m")
 STANDOFF_M = 1.0
 """Placements with the camera nearer than this to an object are skipped: the hull would touch it."""
 
@@ -100,6 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     cls_table: Counter = Counter()
     pos_table: Counter = Counter()
     tp = fp = fn = 0
+    bands = [[0, 0] for _ in BANDS]
     specks = 0
     seconds = []
     n = 0
@@ -121,6 +123,10 @@ def main(argv: list[str] | None = None) -> int:
         present = {v.kind for v in seen}
         for kind in classes:
             truth, det = visible.get(kind), found.get(kind)
+            if truth is not None:
+                band = min(int(truth.distance_m / 5.0), len(BANDS) - 1)
+                bands[band][0] += det is not None
+                bands[band][1] += 1
             if truth is not None and det is not None:
                 tp += 1
                 cls_table[kind, kind] += 1
@@ -143,6 +149,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"detection precision: {precision:.3f} ({tp}/{tp + fp})   target >= 0.95")
     print(f"detection recall:    {recall:.3f} ({tp}/{tp + fn})   target >= 0.95")
     print(f"position accuracy:   {accuracy:.3f} ({right}/{sum(pos_table.values())})   target >= 0.90")
+    print("recall by distance: " + ", ".join(f"{b}: {f / max(1, n):.3f} ({f}/{n})" for b, (f, n) in zip(BANDS, bands)))
     print("\nclass confusion (rows: truth, columns: detected)")
     _table(cls_table, LABELS)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")

@@ -25,7 +25,24 @@ import numpy as np
 from oceanplan.perception.references import CLASSES, References
 
 BINS = (24, 12, 8)
+CAMERA_NOISE = 2.0
+"""Standard deviation (0-255 units) of the pixel noise of the camera the models are for."""
 LABELS = (*CLASSES, "none")
+
+
+@dataclass(frozen=True)
+class PixelFeatures:
+    """What the colour models and the close model read of each pixel."""
+
+    own: np.ndarray
+    diff: np.ndarray
+    texture: np.ndarray
+    sat: np.ndarray
+    along: np.ndarray
+
+    @property
+    def bins(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.own, self.diff, self.texture
 
 
 @dataclass(frozen=True)
@@ -49,8 +66,9 @@ class WaterBasis:
     def _split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return x @ self.water, x @ self.e1, x @ self.e2
 
-    def bins(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Flat histogram bin indices per pixel: (own colour, difference from the background, texture)."""
+    def features(self, rgb: np.ndarray) -> PixelFeatures:
+        """Per pixel: histogram bins of the own colour, the difference from the background and the texture,
+        and the saturation and brightness (the close model reads those)."""
         x = cv2.blur(rgb, (3, 3)).astype(np.float32)  # pixel noise on dark water has random hues
         h, w = rgb.shape[:2]
         small = cv2.resize(rgb, (max(8, w // 4), max(8, h // 4)), interpolation=cv2.INTER_AREA)
@@ -68,7 +86,7 @@ class WaterBasis:
         b_along = background @ self.water
         diff = _index(np.arctan2(d2, d1), np.arctan2(d_along, np.hypot(d1, d2) + 1.0) / math.pi + 0.5,
                       np.sqrt(d_along**2 + d1**2 + d2**2) / (b_along + 8.0), 1.0, 0.8)
-        return own, diff, texture
+        return PixelFeatures(own, diff, texture, sat, along)
 
 
 def _index(angle: np.ndarray, second: np.ndarray, third: np.ndarray, second_max: float,
@@ -89,23 +107,33 @@ class ColourModel:
     """(feature, label, bin) log-likelihoods."""
 
     @classmethod
-    def from_references(cls, refs: References, floor: float = 1e-5) -> ColourModel:
+    def from_references(cls, refs: References, floor: float = 1e-5, noise: float = CAMERA_NOISE,
+                        copies: int = 2) -> ColourModel:
         """`floor` is added to every bin's probability, the same for all labels, so a colour no reference
-        showed is decided by the priors (that is, 'none') rather than by which class has fewer pixels."""
+        showed is decided by the priors (that is, 'none') rather than by which class has fewer pixels.
+        The references are noise-free; each is learnt from `copies` seeded copies with the camera's noise."""
         tops = np.concatenate([v.rgb[:3] for v in refs.views] + [img[:3] for _, img in refs.landscapes])
         basis = WaterBasis.from_pixels(tops)
         size = int(np.prod(BINS))
         counts = np.zeros((3, len(LABELS), size))
+        rng = np.random.default_rng(0)
+
+        def noisy(rgb: np.ndarray):
+            for _ in range(copies):
+                yield np.clip(rgb + rng.normal(0.0, noise, rgb.shape), 0, 255).astype(np.uint8)
+
         for view in refs.views:
-            for f, b in enumerate(basis.bins(view.rgb)):
-                counts[f, LABELS.index(view.kind)] += np.bincount(b[view.mask], minlength=size)
-                counts[f, -1] += np.bincount(b[~view.mask], minlength=size)
+            for rgb in noisy(view.rgb):
+                for f, b in enumerate(basis.features(rgb).bins):
+                    counts[f, LABELS.index(view.kind)] += np.bincount(b[view.mask], minlength=size)
+                    counts[f, -1] += np.bincount(b[~view.mask], minlength=size)
         for _, img in refs.landscapes:
-            for f, b in enumerate(basis.bins(img)):
-                counts[f, -1] += np.bincount(b.ravel(), minlength=size)
+            for rgb in noisy(img):
+                for f, b in enumerate(basis.features(rgb).bins):
+                    counts[f, -1] += np.bincount(b.ravel(), minlength=size)
         return cls(basis, np.log(counts / counts.sum(axis=2, keepdims=True) + floor).astype(np.float32))
 
-    def scores(self, rgb: np.ndarray) -> np.ndarray:
+    def scores(self, features: PixelFeatures) -> np.ndarray:
         """Per-pixel log-likelihood of each label, shape (len(LABELS), H, W)."""
-        own, diff, texture = self.basis.bins(rgb)
+        own, diff, texture = features.bins
         return self.tables[0][:, own] + self.tables[1][:, diff] + self.tables[2][:, texture]

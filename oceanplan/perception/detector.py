@@ -18,11 +18,14 @@ import numpy as np
 
 from oceanplan.config import VLMConfig
 from oceanplan.llm.observations import Observation
-from oceanplan.perception.colour import LABELS, ColourModel
-from oceanplan.perception.geometry import close_sizes, is_close, sector
+from oceanplan.perception.colour import CAMERA_NOISE, LABELS, ColourModel, PixelFeatures
+from oceanplan.perception.geometry import CLOSE_M, CloseModel, sector
 from oceanplan.perception.references import References
 
 _KERNEL = np.ones((3, 3), np.uint8)
+WARSHIP_AREA = 0.006
+"""Least share of the frame a warship covers: a 36 m wreck within the visibility range is never a speck,
+while grey specks of far seabed are."""
 WARSHIP_FILL = 0.12
 """Least share of its box a warship's pixels fill: grey specks strewn over far seabed fill less."""
 
@@ -69,13 +72,29 @@ class Detector:
     def __init__(self, refs: References, config: VLMConfig) -> None:
         self.config = config
         self.model = ColourModel.from_references(refs)
-        self.close_sizes = close_sizes(refs)
         self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
                                           np.float32))[:, None, None]
+        self.close_model: CloseModel | None = None
+        self.close_model = CloseModel.fit(self._calibration(refs))
+
+    def _calibration(self, refs: References) -> dict[str, list]:
+        """What the detector finds of each reference view's object (with the camera's noise added), and
+        whether the view is truly nearer than CLOSE_M: the samples the 'close' thresholds are fitted on."""
+        rng = np.random.default_rng(1)
+        samples: dict[str, list] = {kind: [] for kind in LABELS[:-1]}
+        for view in refs.views:
+            noisy = np.clip(view.rgb + rng.normal(0.0, CAMERA_NOISE, view.rgb.shape), 0, 255).astype(np.uint8)
+            for d, cues in self._found(noisy):
+                if d.label == view.kind:
+                    samples[d.label].append((view.distance_m <= CLOSE_M[d.label], cues))
+        return samples
 
     def labels(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per-pixel label index into LABELS and the log-likelihood ratio of that label over 'none'."""
-        scores = self.model.scores(rgb)
+        return self._labels(self.model.basis.features(rgb))
+
+    def _labels(self, features: PixelFeatures) -> tuple[np.ndarray, np.ndarray]:
+        scores = self.model.scores(features)
         scores[2] = cv2.blur(scores[2], (3, 3))  # neighbours vote: far grey seabed makes warship specks
         scores += self._log_prior
         label = np.argmax(scores, axis=0)
@@ -85,8 +104,13 @@ class Detector:
     def detect(self, rgb: np.ndarray) -> tuple[Detection, ...]:
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
             raise ValueError(f"expected an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
+        return tuple(d for d, _ in self._found(rgb))
+
+    def _found(self, rgb: np.ndarray) -> list[tuple[Detection, np.ndarray]]:
+        """Detections with their close-model cues (positions need the fitted close model)."""
         h, w = rgb.shape[:2]
-        label, ratio = self.labels(rgb)
+        features = self.model.basis.features(rgb)
+        label, ratio = self._labels(features)
         min_px = max(3, round(self.config.min_area * h * w))
         candidates = sorted((c for k in range(len(LABELS) - 1) if (c := self._components(label == k, min_px, k))),
                             key=lambda c: -c[1].sum())
@@ -104,13 +128,18 @@ class Detector:
             if confidence < self.config.min_confidence:
                 continue
             kind = LABELS[k]
-            if kind == "warship" and core_px < WARSHIP_FILL * _box_area(_box(core)):
+            if kind == "warship" and (core_px < WARSHIP_FILL * _box_area(_box(core))
+                                      or core_px < WARSHIP_AREA * h * w):
                 continue
             kept.append((k, whole))
             bbox, pixels = _box(whole), int(whole.sum())
-            close = is_close(kind, pixels, bbox, (w, h), self.config.fov_deg, self.close_sizes)
-            found.append(Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))))
-        return tuple(found)
+            cues = CloseModel.features(pixels, bbox, float(np.median(features.sat[core])),
+                                       float(np.percentile(features.along[core], 90)) / 255.0, (w, h),
+                                       self.config.fov_deg)
+            close = self.close_model is not None and self.close_model.close(kind, cues)
+            found.append((Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))),
+                          cues))
+        return found
 
     @staticmethod
     def _components(mask: np.ndarray, min_px: int, k: int) -> tuple[int, np.ndarray, np.ndarray] | None:

@@ -1,7 +1,7 @@
 """Where an object is: the paper's relative-position categories, from a box in the image.
 
-'close' means nearer than CLOSE_M for the object's class; the detector judges it from the object's apparent
-size, with a threshold per class fitted on the reference views. Otherwise the box
+'close' means nearer than CLOSE_M for the object's class; the detector judges it with a small logistic
+model per class (CloseModel) fitted on its own detections in the reference views. Otherwise the box
 centre's offset (u, v) from the image centre, each in [-1, 1], picks the sector: within the central
 third on both axes is 'center-far'; outside it the larger offset decides left/right or top/bottom.
 """
@@ -9,10 +9,9 @@ third on both axes is 'center-far'; outside it the larger offset decides left/ri
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
-
-from oceanplan.perception.references import CLASSES, References
 
 CLOSE_M = {"coral_reef": 6.0, "glider": 4.0, "warship": 10.0}
 """Distance (to the nearest visible surface) within which an object counts as 'close': a few vehicle
@@ -46,34 +45,41 @@ def box_deg(bbox: tuple[int, int, int, int], frame: tuple[int, int], fov_deg: fl
     return (bbox[3] - bbox[1] + 1) * fov_deg / frame[0]
 
 
-def _threshold(sizes: np.ndarray, near: np.ndarray) -> float:
-    """The cut that misclassifies fewest views, at the middle of the widest such gap."""
-    order = np.argsort(sizes)
-    sizes, near = sizes[order], near[order]
-    cuts = (sizes[:-1] + sizes[1:]) / 2
-    errors = [int(np.sum((sizes >= c) != near)) for c in cuts]
-    gaps = [(sizes[i + 1] - sizes[i], cuts[i]) for i, e in enumerate(errors) if e == min(errors)]
-    return float(max(gaps)[1])
+@dataclass(frozen=True)
+class CloseModel:
+    """Per class, a logistic model of P(nearer than CLOSE_M) from what a detection shows: apparent size,
+    box height (both log degrees), and its colour's strength and brightness. Water fades colours and the
+    vehicle's lamp lights only the near few metres, so colour tells distance where size cannot (a wreck
+    broadside looks big from afar; one seen end-on looks small up close)."""
 
+    weights: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
+    """kind -> (feature mean, feature scale, coefficients with the bias last)."""
 
-def close_sizes(refs: References) -> dict[str, tuple[float, float]]:
-    """Per class, the (apparent size, box size) thresholds in degrees that best separate the reference
-    views nearer than CLOSE_M from the others."""
-    out = {}
-    for kind in CLASSES:
-        views = refs.of(kind)
-        near = np.array([v.distance_m <= CLOSE_M[kind] for v in views])
-        area = np.array([apparent_deg(int(v.mask.sum()), refs.frame, refs.fov_deg) for v in views])
-        box = np.array([box_deg(v.bbox, refs.frame, refs.fov_deg) for v in views])
-        out[kind] = (_threshold(area, near), _threshold(box, near))
-    return out
+    @staticmethod
+    def features(pixels: int, bbox: tuple[int, int, int, int], sat: float, bright: float,
+                 frame: tuple[int, int], fov_deg: float) -> np.ndarray:
+        return np.array([math.log(apparent_deg(pixels, frame, fov_deg)), math.log(box_deg(bbox, frame, fov_deg)),
+                         sat, bright])
 
+    @classmethod
+    def fit(cls, samples: dict[str, list[tuple[bool, np.ndarray]]], l2: float = 0.01, steps: int = 500) -> CloseModel:
+        """Gradient descent on the logistic loss over (truly close, features) samples per class."""
+        weights = {}
+        for kind, rows in samples.items():
+            y = np.array([r[0] for r in rows], float)
+            x = np.stack([r[1] for r in rows])
+            mean, scale = x.mean(axis=0), x.std(axis=0) + 1e-6
+            z = np.hstack([(x - mean) / scale, np.ones((len(x), 1))])
+            w = np.zeros(z.shape[1])
+            for _ in range(steps):
+                p = 1.0 / (1.0 + np.exp(-z @ w))
+                w -= 0.5 * (z.T @ (p - y) / len(y) + l2 * np.r_[w[:-1], 0.0])
+            weights[kind] = (mean, scale, w)
+        return cls(weights)
 
-def is_close(kind: str, pixels: int, bbox: tuple[int, int, int, int], frame: tuple[int, int], fov_deg: float,
-             thresholds: dict[str, tuple[float, float]]) -> bool:
-    """Close when either the apparent size or the box passes the class's threshold."""
-    area, box = thresholds[kind]
-    return apparent_deg(pixels, frame, fov_deg) >= area or box_deg(bbox, frame, fov_deg) >= box
+    def close(self, kind: str, features: np.ndarray) -> bool:
+        mean, scale, w = self.weights[kind]
+        return float(np.r_[(features - mean) / scale, 1.0] @ w) > 0.0
 
 
 def category(kind: str, bbox: tuple[int, int, int, int], frame: tuple[int, int], distance_m: float) -> str:

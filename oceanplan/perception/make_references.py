@@ -23,6 +23,7 @@ from oceanplan.perception.references import CLASSES, REFERENCE_DIR
 from sim import OceanWorld
 from sim.objects import ObjectSpec
 from sim.scenario import Scenario, Start
+from sim.sensors import NO_NOISE
 from sim.terrain import RegionDisc
 
 LANDSCAPES = ("plain", "canyon", "hill")
@@ -30,7 +31,7 @@ FRAME = (64, 64)
 FOV_DEG = 80.0
 RANGES_M = {"glider": (2.5, 22.0), "coral_reef": (4.0, 26.0), "warship": (12.0, 30.0)}
 """Ranges (m, from the object's centre) the views are spread over: from close to the visibility limit."""
-VIEWS_PER_LANDSCAPE = 10
+VIEWS_PER_LANDSCAPE = 16
 
 
 def views(kind: str) -> list[tuple[float, float, float, float, float]]:
@@ -41,6 +42,7 @@ def views(kind: str) -> list[tuple[float, float, float, float, float]]:
              rng.uniform(-30, 30), rng.uniform(-22, 22), rng.uniform(0.5, 4.0)) for k in range(VIEWS_PER_LANDSCAPE)]
 
 
+_PNG = [cv2.IMWRITE_PNG_COMPRESSION, 9]
 TARGET_HEIGHT_M = {"glider": 0.0, "coral_reef": 1.0, "warship": 2.5}
 """Height above an object's origin that the camera aims at (the glider's origin is its axis)."""
 
@@ -65,12 +67,13 @@ def target_point(world: OceanWorld, name: str) -> tuple[float, float, float]:
 
 
 def reference_world(kind: str | None, landscape: str, seed: int = 5) -> OceanWorld:
-    """A world of one landscape with one object (or none) at (200, 200). Its twin without the object draws
-    the same camera noise, so the two frames differ exactly where the object is."""
+    """A noise-free world of one landscape with one object (or none) at (200, 200): its twin without the
+    object renders the same pixels exactly where the object is not, and noise-free PNGs stay small (the
+    colour models add the camera's noise when they learn)."""
     objects = () if kind is None else (ObjectSpec(kind, kind, 200.0, 200.0, yaw=0.3),)
     return OceanWorld(Scenario(name=f"reference-{kind}-{landscape}", seed=seed, size_m=400.0,
                                start=Start(120.0, 120.0, 1.0), regions=(RegionDisc(landscape, 200.0, 200.0, 900.0),),
-                               objects=objects, camera_size=FRAME, camera_fov_deg=FOV_DEG))
+                               objects=objects, noise=NO_NOISE, camera_size=FRAME, camera_fov_deg=FOV_DEG))
 
 
 def object_sheet(kind: str) -> tuple[np.ndarray, list[dict]]:
@@ -110,8 +113,8 @@ def _box_mask(seen, frame: tuple[int, int]) -> np.ndarray:
     return mask
 
 
-LANDSCAPE_VIEWS = 12
-"""Bare views per landscape, at seeded spots over two worlds (two seeds), headings, heights and pitches."""
+LANDSCAPE_VIEWS = 48
+"""Bare views per landscape, at seeded spots over four worlds (seeds), headings, heights and pitches."""
 
 
 def landscape_sheet() -> np.ndarray:
@@ -120,10 +123,10 @@ def landscape_sheet() -> np.ndarray:
     sheet = np.zeros((h * len(LANDSCAPES), w * LANDSCAPE_VIEWS, 3), np.uint8)
     for row, landscape in enumerate(LANDSCAPES):
         rng = np.random.default_rng(row)
-        for seed in (5, 6):
+        for seed in (5, 6, 7, 8):
             world = reference_world(None, landscape, seed)
             try:
-                for col in range(seed - 5, LANDSCAPE_VIEWS, 2):
+                for col in range(seed - 5, LANDSCAPE_VIEWS, 4):
                     x, y = 200.0 + rng.uniform(-150, 150, size=2)
                     z = min(world.heights.height_at(x, y) + rng.uniform(1.0, 10.0), -1.0)
                     world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), math.radians(rng.uniform(-30, 8)))
@@ -139,9 +142,9 @@ def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASS
     record = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES), "objects": []}
     for kind in classes:
         sheet, seen = object_sheet(kind)
-        cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA))
+        cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA), _PNG)
         record["objects"] += seen
-    cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR))
+    cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR), _PNG)
     (out / "references.json").write_text(json.dumps(record, indent=1) + "\n")
     return record
 

@@ -12,7 +12,7 @@ from oceanplan.config import VLMConfig, load_config
 from oceanplan.errors import InputError
 from oceanplan.perception import make_references
 from oceanplan.perception.embedded import EmbeddedPerception
-from oceanplan.perception.geometry import CLOSE_M, close_sizes
+from oceanplan.perception.geometry import CLOSE_M
 from oceanplan.perception.references import CLASSES, REFERENCE_DIR, load_references
 
 
@@ -42,10 +42,17 @@ def test_shipped_references_are_small_and_complete():
     assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
 
 
-def test_close_thresholds_come_from_the_reference_views():
-    sizes = close_sizes(load_references())
-    # apparent sizes at the close distance: the 36 m wreck looks biggest, the 2 m glider smallest
-    assert sizes["glider"][0] < sizes["coral_reef"][0] < sizes["warship"][0]
+def test_the_close_model_is_fitted_on_the_reference_views(embedded):
+    refs = load_references()
+    model = embedded.detector.close_model
+    for kind in CLASSES:  # it separates the reference views it was fitted on, nearly always
+        right = total = 0
+        for view in refs.of(kind):
+            for d, cues in embedded.detector._found(view.rgb):
+                if d.label == kind:
+                    right += model.close(kind, cues) == (view.distance_m <= CLOSE_M[kind])
+                    total += 1
+        assert total >= 0.8 * len(refs.of(kind)) and right >= 0.9 * total, (kind, right, total)
 
 
 def test_a_references_folder_without_the_images_is_a_clear_error(tmp_path):
