@@ -1,0 +1,107 @@
+"""navigate(auv, area): the DQN camera policy (or the scripted laser fallback) toward an area.
+
+The area is relative to the heading when the action starts: front 0, left +90, right -90, back 180
+degrees. The vehicle first turns to that direction, then applies the policy's control inputs
+exactly as in training (``sim.envs``: turns of 30 degrees, "up" at 35 degrees, 2 s at 1.5 m/s).
+The policy was trained on courses whose goal lies straight ahead of the start, and it sees only
+images: in an open mission world nothing in the picture says which way the area is, so the
+executor keeps its turns within 60 degrees of the area's direction and brings it back on course
+when the way ahead is clear (measured: without this it wandered off on 6 of 8 open-water runs).
+The area counts as **reached** when dead reckoning has carried the vehicle ``navigate_distance_m``
+along that direction (36 m, the length of a training course); FAILURE when the policy's step
+budget is spent first.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from oceanplan.errors import InputError
+from oceanplan.motion.executor import Executor, Status
+from policies.scripted import FORWARD, TURN_LEFT, TURN_RIGHT, ScriptedNavigator
+from sim import Control
+from sim.envs import ACTION_S, SPEED, TURN_RAD, UP_PITCH_RAD
+
+AREA_OFFSETS = {"front": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "back": math.pi}
+FACING_RAD = math.radians(20.0)
+TURN_SPEED = 1.0
+MAX_OFFSET_TURNS = 2
+"""The policy may swerve up to 2 turns (60 degrees) either side of the area's direction."""
+CLEAR_M = 15.0
+MAX_TURN_STEPS = 5
+"""Enough for 180 degrees at the vehicle's 30 deg/s yaw rate, in 2 s control inputs."""
+
+
+@dataclass(frozen=True)
+class NavigateResult:
+    area: str
+    direction: float
+    """World heading of the area (rad)."""
+    distance_m: float
+    """Dead-reckoned distance made good along it."""
+    policy_steps: int
+    collisions: int
+
+
+def wrap(angle: float) -> float:
+    return math.remainder(angle, 2 * math.pi)
+
+
+class NavigateExecutor(Executor):
+    action = "navigate"
+
+    def _begin(self) -> None:
+        self.area = self.args[-1] if self.args else "front"
+        if self.area not in AREA_OFFSETS:
+            raise InputError(f"unknown area {self.area!r}; expected one of: {', '.join(AREA_OFFSETS)}",
+                             where="navigate")
+        self.direction = wrap(self.ctx.heading() + AREA_OFFSETS[self.area])
+        self.origin = self.ctx.estimator.position
+        self.heading_cmd = self.direction
+        self.scripted = ScriptedNavigator() if self.ctx.navigate_policy is None else None
+        self.facing = False
+        self.policy_steps = 0
+        self.collisions0 = self.ctx.world.collisions
+
+    def course(self) -> float:
+        return self.heading_cmd
+
+    def made_good(self) -> float:
+        x, y, _ = self.ctx.estimator.position
+        return (x - self.origin[0]) * math.cos(self.direction) + (y - self.origin[1]) * math.sin(self.direction)
+
+    def _action(self) -> int:
+        """The policy's action, kept within MAX_OFFSET_TURNS of the area's direction (turns further
+        out are masked and the best remaining Q value wins), and steered back toward it when the
+        policy goes forward with nothing on the laser within CLEAR_M."""
+        policy, laser = self.ctx.navigate_policy, self.ctx.world.laser()
+        if policy is None:
+            return self.scripted.act(laser.range_m, laser.hit)
+        offset = round(wrap(self.heading_cmd - self.direction) / TURN_RAD)
+        w, h = policy.image_size
+        q = policy.q_values(self.ctx.world.camera(w, h).rgb)[0]
+        allowed = [a for a in range(4) if not ((a == 0 and offset >= MAX_OFFSET_TURNS)
+                                               or (a == 1 and offset <= -MAX_OFFSET_TURNS))]
+        action = max(allowed, key=lambda a: q[a])
+        if action == FORWARD and offset != 0 and not (laser.hit and laser.range_m < CLEAR_M):
+            return TURN_RIGHT if offset > 0 else TURN_LEFT
+        return action
+
+    def _tick(self) -> Status:
+        cfg = self.ctx.config
+        if not self.facing:
+            self.facing = abs(wrap(self.ctx.heading() - self.direction)) < FACING_RAD
+            if not self.facing:
+                self.ctx.drive(Control(self.direction, 0.0, TURN_SPEED), ACTION_S)
+                return Status.FAILURE if self.steps > MAX_TURN_STEPS else Status.RUNNING
+        action = self._action()
+        if action in (TURN_LEFT, TURN_RIGHT):
+            self.heading_cmd += TURN_RAD if action == TURN_LEFT else -TURN_RAD
+        self.ctx.drive(Control(self.heading_cmd, UP_PITCH_RAD if action == 3 else 0.0, SPEED), ACTION_S)
+        self.policy_steps += 1
+        self.result = NavigateResult(self.area, self.direction, self.made_good(), self.policy_steps,
+                                     self.ctx.world.collisions - self.collisions0)
+        if self.result.distance_m >= cfg.navigate_distance_m:
+            return Status.SUCCESS
+        return Status.FAILURE if self.policy_steps >= cfg.navigate_max_steps else Status.RUNNING

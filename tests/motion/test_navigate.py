@@ -1,0 +1,55 @@
+"""navigate: toward the named area by the camera DQN or the scripted fallback; budget and errors."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from oceanplan.config import MotionConfig
+from oceanplan.errors import InputError
+from oceanplan.motion import EXECUTORS, Status, make_context
+from tests.motion.detectors import GroundTruthDetector
+
+
+def navigate(ctx, area, limit=60):
+    ex = EXECUTORS["navigate"](("auv", area))
+    ex.start(ctx)
+    status = Status.RUNNING
+    for _ in range(limit):
+        status = ex.step()
+        if status is not Status.RUNNING:
+            break
+    return ex, status
+
+
+@pytest.mark.parametrize("policy", ["scripted", ""])
+def test_navigate_reaches_the_area_behind(tiny, tmp_path, policy):
+    """Scripted and the shipped DQN ('' = the default policy)."""
+    ctx = make_context(tiny, GroundTruthDetector(tiny), tmp_path, MotionConfig(policy=policy))
+    x0 = tiny.ground_truth().pose[0]
+    ex, status = navigate(ctx, "back")  # west; the start heading is east
+    assert status is Status.SUCCESS
+    assert x0 - tiny.ground_truth().pose[0] > 0.9 * ctx.config.navigate_distance_m  # really went west, by ground truth
+    assert abs(math.remainder(ex.result.direction - math.pi, 2 * math.pi)) < 0.05
+    assert ex.result.policy_steps <= ctx.config.navigate_max_steps
+    assert tiny.ground_truth().collisions == 0
+
+
+def test_left_is_relative_to_the_heading_at_start(context, tiny):
+    _, status = navigate(context, "left")  # north
+    assert status is Status.SUCCESS
+    assert tiny.ground_truth().pose[1] - 100 > 30
+
+
+def test_navigate_fails_when_the_budget_is_spent(tiny, tmp_path):
+    ctx = make_context(tiny, GroundTruthDetector(tiny), tmp_path, MotionConfig(policy="scripted",
+                                                                                navigate_max_steps=3))
+    ex, status = navigate(ctx, "back")
+    assert status is Status.FAILURE
+    assert ex.result.policy_steps == 3 and ex.result.distance_m < ctx.config.navigate_distance_m
+
+
+def test_unknown_area_is_an_input_error(context):
+    with pytest.raises(InputError, match="front"):
+        EXECUTORS["navigate"](("auv", "up")).start(context)

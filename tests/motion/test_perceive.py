@@ -1,0 +1,93 @@
+"""sense and approach in the tiny world, with the ground-truth detector."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from oceanplan.config import MotionConfig
+from oceanplan.motion import EXECUTORS, DeadReckoner, ExecutionContext, Status
+from sim import OceanWorld
+from tests.motion.detectors import GroundTruthDetector
+
+EMPTY = Path(__file__).parent / "data" / "empty.toml"
+
+
+def run(executor, ctx, limit=400):
+    executor.start(ctx)
+    status = Status.RUNNING
+    for _ in range(limit):
+        status = executor.step()
+        if status is not Status.RUNNING:
+            break
+    return status
+
+
+def test_sense_sweeps_around_and_finds_the_glider(context):
+    ex = EXECUTORS["sense"](("auv", "glider"))
+    assert run(ex, context) is Status.SUCCESS
+    views = ex.result.views
+    assert len(views) == context.config.sense_views
+    headings = sorted(round(math.degrees(v.heading)) % 360 for v in views)
+    assert headings == list(range(0, 360, 360 // len(views)))
+    glider = ex.result.seen("glider")
+    assert glider and glider[0].heading_deg == 0.0  # the glider is due east, the start heading
+    assert all(v.rgb.shape == (context.config.detect_size,) * 2 + (3,) for v in views)
+
+
+def test_sense_fails_when_the_target_is_nowhere(context):
+    ex = EXECUTORS["sense"](("auv", "warship"))  # 40 m away, beyond the 25 m visibility
+    assert run(ex, context) is Status.FAILURE
+    assert ex.result.seen("glider")  # the sweep is still there for the LLM planner
+
+
+def approach_context(world, tmp_path, size=64):
+    s = world.state
+    return ExecutionContext(world, GroundTruthDetector(world), DeadReckoner(s.x, s.y, s.z, world.time), tmp_path,
+                            None, MotionConfig(policy="scripted", detect_size=size))
+
+
+def test_approach_stops_close_without_collisions_in_10_seeded_runs(tiny, tmp_path):
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        tiny.reset(seed=seed)
+        dist, bearing = rng.uniform(10, 20), rng.uniform(-0.8, 0.8)
+        tiny.set_pose(125 - dist * math.cos(bearing), 100 - dist * math.sin(bearing), -9 + rng.uniform(-2, 2),
+                      bearing + rng.uniform(-0.6, 0.6))
+        ctx = approach_context(tiny, tmp_path)
+        ex = EXECUTORS["approach"](("glider",))
+        assert run(ex, ctx) is Status.SUCCESS, f"seed {seed}"
+        truth = tiny.ground_truth()
+        glider = next(o for o in truth.objects if o.name == "glider")
+        assert truth.collisions == 0, f"seed {seed}"
+        assert math.dist(truth.pose[:3], (glider.x, glider.y, glider.z)) < 6.0, f"seed {seed}"
+        # laser range (or 4 m when the laser misses it) along the heading: within the glider's size
+        assert math.dist(ex.result.position, (glider.x, glider.y, glider.z)) < 3.0, f"seed {seed}"
+        assert ctx.estimator.targets["glider"] == ex.result.position
+
+
+def test_approach_turns_to_a_target_behind(tiny, tmp_path):
+    tiny.set_pose(112, 100, -9, math.pi)  # the glider 13 m behind
+    ex = EXECUTORS["approach"](("glider",))
+    assert run(ex, approach_context(tiny, tmp_path)) is Status.SUCCESS
+    assert tiny.ground_truth().collisions == 0
+
+
+def test_approach_fails_when_the_target_is_never_seen(tmp_path):
+    world = OceanWorld(EMPTY)
+    try:
+        ex = EXECUTORS["approach"](("warship",))
+        ctx = approach_context(world, tmp_path)
+        assert run(ex, ctx) is Status.FAILURE
+        assert ex.steps == ctx.config.approach_search_steps
+        assert "warship" not in ctx.estimator.targets
+    finally:
+        world.close()
+
+
+def test_step_before_start_is_an_error():
+    with pytest.raises(RuntimeError, match="before start"):
+        EXECUTORS["approach"](("glider",)).step()
