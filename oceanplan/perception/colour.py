@@ -38,7 +38,10 @@ class PixelFeatures:
     diff: np.ndarray
     texture: np.ndarray
     sat: np.ndarray
-    along: np.ndarray
+    brightness: np.ndarray
+    """Relative to the frame's bright water."""
+    contrast: np.ndarray
+    """Difference from the local background over its brightness: fades as exp(-distance / range)."""
 
     @property
     def bins(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -84,9 +87,10 @@ class WaterBasis:
         texture = _index(hue, sat, spread, 1.2, 0.16)
         d_along, d1, d2 = self._split(x - background)
         b_along = background @ self.water
-        diff = _index(np.arctan2(d2, d1), np.arctan2(d_along, np.hypot(d1, d2) + 1.0) / math.pi + 0.5,
-                      np.sqrt(d_along**2 + d1**2 + d2**2) / (b_along + 8.0), 1.0, 0.8)
-        return PixelFeatures(own, diff, texture, sat, along)
+        contrast = np.sqrt(d_along**2 + d1**2 + d2**2) / (b_along + 8.0)
+        diff = _index(np.arctan2(d2, d1), np.arctan2(d_along, np.hypot(d1, d2) + 1.0) / math.pi + 0.5, contrast,
+                      1.0, 0.8)
+        return PixelFeatures(own, diff, texture, sat, along / bright, contrast)
 
 
 def _index(angle: np.ndarray, second: np.ndarray, third: np.ndarray, second_max: float,

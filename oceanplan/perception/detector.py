@@ -134,8 +134,8 @@ class Detector:
             kept.append((k, whole))
             bbox, pixels = _box(whole), int(whole.sum())
             cues = CloseModel.features(pixels, bbox, float(np.median(features.sat[core])),
-                                       float(np.percentile(features.along[core], 90)) / 255.0, (w, h),
-                                       self.config.fov_deg)
+                                       float(np.percentile(features.brightness[core], 90)),
+                                       float(np.median(features.contrast[core])), (w, h), self.config.fov_deg)
             close = self.close_model is not None and self.close_model.close(kind, cues)
             found.append((Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))),
                           cues))

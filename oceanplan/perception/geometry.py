@@ -48,18 +48,19 @@ def box_deg(bbox: tuple[int, int, int, int], frame: tuple[int, int], fov_deg: fl
 @dataclass(frozen=True)
 class CloseModel:
     """Per class, a logistic model of P(nearer than CLOSE_M) from what a detection shows: apparent size,
-    box height (both log degrees), and its colour's strength and brightness. Water fades colours and the
-    vehicle's lamp lights only the near few metres, so colour tells distance where size cannot (a wreck
+    box height (both log degrees), its colour's strength, brightness and contrast with its surroundings.
+    Water fades colours and contrast with distance and the vehicle's lamp lights only the near few metres,
+    so these tell distance where size cannot (a wreck
     broadside looks big from afar; one seen end-on looks small up close)."""
 
     weights: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
     """kind -> (feature mean, feature scale, coefficients with the bias last)."""
 
     @staticmethod
-    def features(pixels: int, bbox: tuple[int, int, int, int], sat: float, bright: float,
+    def features(pixels: int, bbox: tuple[int, int, int, int], sat: float, bright: float, contrast: float,
                  frame: tuple[int, int], fov_deg: float) -> np.ndarray:
         return np.array([math.log(apparent_deg(pixels, frame, fov_deg)), math.log(box_deg(bbox, frame, fov_deg)),
-                         sat, bright])
+                         sat, bright, contrast])
 
     @classmethod
     def fit(cls, samples: dict[str, list[tuple[bool, np.ndarray]]], l2: float = 0.01, steps: int = 500) -> CloseModel:
