@@ -74,12 +74,12 @@ class Detector:
         self.model = ColourModel.from_references(refs)
         self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
                                           np.float32))[:, None, None]
-        self.close_model: CloseModel | None = None
+        self.close_model: CloseModel | None = None  # calibration runs the detector before it has one
         self.close_model = CloseModel.fit(self._calibration(refs))
 
     def _calibration(self, refs: References) -> dict[str, list]:
         """What the detector finds of each reference view's object (with the camera's noise added), and
-        whether the view is truly nearer than CLOSE_M: the samples the 'close' thresholds are fitted on."""
+        whether the view is truly nearer than CLOSE_M: the samples the close model is fitted on."""
         rng = np.random.default_rng(1)
         samples: dict[str, list] = {kind: [] for kind in LABELS[:-1]}
         for view in refs.views:
@@ -89,11 +89,8 @@ class Detector:
                     samples[d.label].append((view.distance_m <= CLOSE_M[d.label], cues))
         return samples
 
-    def labels(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Per-pixel label index into LABELS and the log-likelihood ratio of that label over 'none'."""
-        return self._labels(self.model.basis.features(rgb))
-
     def _labels(self, features: PixelFeatures) -> tuple[np.ndarray, np.ndarray]:
+        """Per-pixel label index into LABELS and the log-likelihood ratio of that label over 'none'."""
         scores = self.model.scores(features)
         scores[2] = cv2.blur(scores[2], (3, 3))  # neighbours vote: far grey seabed makes warship specks
         scores += self._log_prior

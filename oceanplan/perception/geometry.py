@@ -64,7 +64,8 @@ class CloseModel:
 
     @classmethod
     def fit(cls, samples: dict[str, list[tuple[bool, np.ndarray]]], l2: float = 0.01, steps: int = 500) -> CloseModel:
-        """Gradient descent on the logistic loss over (truly close, features) samples per class."""
+        """Gradient descent on the class-balanced logistic loss over (truly close, features) samples per class:
+        how many reference views happen to be close must not move the boundary."""
         weights = {}
         for kind, rows in samples.items():
             y = np.array([r[0] for r in rows], float)
@@ -72,9 +73,10 @@ class CloseModel:
             mean, scale = x.mean(axis=0), x.std(axis=0) + 1e-6
             z = np.hstack([(x - mean) / scale, np.ones((len(x), 1))])
             w = np.zeros(z.shape[1])
+            balance = np.where(y > 0, 0.5 / max(y.mean(), 1e-6), 0.5 / max(1.0 - y.mean(), 1e-6))
             for _ in range(steps):
                 p = 1.0 / (1.0 + np.exp(-z @ w))
-                w -= 0.5 * (z.T @ (p - y) / len(y) + l2 * np.r_[w[:-1], 0.0])
+                w -= 0.5 * (z.T @ (balance * (p - y)) / len(y) + l2 * np.r_[w[:-1], 0.0])
             weights[kind] = (mean, scale, w)
         return cls(weights)
 
