@@ -8,7 +8,8 @@ depth appears; placements within 1 m of an object, where the hull would touch it
 share of frames in random directions. Labels: `objects_in_view` (pixels nearer
 than the scene's visibility range); an object counts as visible when it covers at least the detector's
 least component area (0.1 % of the frame, 3 px) — smaller specks are neither required nor penalised.
-Prints detection precision and recall, position-category accuracy, both confusion tables and timing.
+Prints detection precision and recall (overall and by distance), position-category accuracy, landscape
+accuracy per image third against the region map, the confusion tables and timing.
 """
 
 from __future__ import annotations
@@ -25,7 +26,9 @@ from oceanplan.llm.observations import POSITIONS
 from oceanplan.perception.colour import LABELS
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.geometry import category
+from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel
 from oceanplan.perception.make_references import aim, target_point
+from oceanplan.perception.oracle import GroundTruthPerception
 from oceanplan.perception.references import load_references
 from sim import OceanWorld
 
@@ -36,7 +39,8 @@ STANDOFF_M = 1.0
 
 
 def frames(count: int, seeds: range, rng: np.random.Generator):
-    """Yield (scenario name, rgb, ground truth in view, kinds in view beyond visibility) for `count` frames."""
+    """Yield (scenario name, rgb, ground truth in view, kinds in view beyond visibility, true landscape kinds of
+    the left, front and right thirds) for `count` frames."""
     names = [("random", s) for s in seeds] + [("mission1", None), ("mission2", None), ("tiny", None)]
     per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
     made = 0
@@ -61,7 +65,8 @@ def frames(count: int, seeds: range, rng: np.random.Generator):
                 seen = world.objects_in_view(size, size)
                 if seen and seen[0].distance_m < STANDOFF_M:
                     continue
-                yield name, world.camera(size, size).rgb, seen, _beyond(world)
+                truth = tuple(d.kind for d in GroundTruthPerception(world, VLMConfig()).landscapes())
+                yield name, world.camera(size, size).rgb, seen, _beyond(world), truth
                 made += 1
                 here += 1
         finally:
@@ -96,7 +101,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
     args = parser.parse_args(argv)
     config = VLMConfig()
-    detector = Detector(load_references(), config)
+    refs = load_references()
+    detector = Detector(refs, config)
+    landscape = LandscapeModel.from_references(refs, detector.model.basis)
+    land_table: Counter = Counter()
     classes = LABELS[:-1]
     cls_table: Counter = Counter()
     pos_table: Counter = Counter()
@@ -106,12 +114,14 @@ def main(argv: list[str] | None = None) -> int:
     seconds = []
     n = 0
     beyond_hits = 0
-    for _, rgb, seen, beyond in frames(args.frames, range(args.first_seed, args.first_seed + args.seeds),
+    for _, rgb, seen, beyond, land in frames(args.frames, range(args.first_seed, args.first_seed + args.seeds),
                                           np.random.default_rng(args.seed)):
         n += 1
         h, w = rgb.shape[:2]
         t0 = time.perf_counter()
         found = {d.label: d for d in detector.detect(rgb)}
+        for truth, described in zip(land, landscape.describe(rgb)):
+            land_table[truth, described.kind] += 1
         seconds.append((w, time.perf_counter() - t0))
         min_px = max(3, round(config.min_area * h * w))
         visible = {}
@@ -150,10 +160,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"detection recall:    {recall:.3f} ({tp}/{tp + fn})   target >= 0.95")
     print(f"position accuracy:   {accuracy:.3f} ({right}/{sum(pos_table.values())})   target >= 0.90")
     print("recall by distance: " + ", ".join(f"{b}: {f / max(1, n):.3f} ({f}/{n})" for b, (f, n) in zip(BANDS, bands)))
+    land_right = sum(c for (a, b), c in land_table.items() if a == b)
+    print(f"landscape per third: {land_right / max(1, sum(land_table.values())):.3f} "
+          f"({land_right}/{sum(land_table.values())}; truth: the region map 15 m ahead in that third)")
     print("\nclass confusion (rows: truth, columns: detected)")
     _table(cls_table, LABELS)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")
     _table(pos_table, POSITIONS)
+    print("\nlandscape confusion per third (rows: truth, columns: described)")
+    _table(land_table, tuple(KIND_WORDS.values()))
     for size in SIZES:
         times = [s for w, s in seconds if w == size]
         print(f"detect {size}x{size}: median {1000 * np.median(times):.2f} ms over {len(times)} frames")

@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from oceanplan.llm.observations import LandscapeDescriptor
-from oceanplan.perception.colour import WaterBasis
+from oceanplan.perception.colour import CAMERA_NOISE, WaterBasis
 from oceanplan.perception.references import References
 
 KIND_WORDS = {"plain": "bright plain", "hill": "dark rocky hill", "canyon": "narrow canyon"}
@@ -52,11 +52,15 @@ class LandscapeModel:
     scale: np.ndarray
 
     @classmethod
-    def from_references(cls, refs: References, basis: WaterBasis) -> LandscapeModel:
+    def from_references(cls, refs: References, basis: WaterBasis, copies: int = 2) -> LandscapeModel:
+        """Learnt from `copies` seeded copies of each noise-free reference with the camera's noise."""
         kinds = tuple(dict.fromkeys(kind for kind, _ in refs.landscapes))
-        samples = {kind: [] for kind in kinds}
+        samples: dict[str, list] = {kind: [] for kind in kinds}
+        rng = np.random.default_rng(2)
         for kind, img in refs.landscapes:
-            samples[kind].extend(cues(img, basis))
+            for _ in range(copies):
+                noisy = np.clip(img + rng.normal(0.0, CAMERA_NOISE, img.shape), 0, 255).astype(np.uint8)
+                samples[kind].extend(cues(noisy, basis))
         everything = np.concatenate([np.array(v) for v in samples.values()])
         scale = everything.std(axis=0) + 1e-6
         centroids = np.stack([np.mean(samples[k], axis=0) for k in kinds]) / scale
