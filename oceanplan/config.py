@@ -95,7 +95,7 @@ class VLMConfig:
     """Folder of reference images; empty means the shipped oceanplan/perception/references."""
     fov_deg: float = 80.0
     """Horizontal field of view of the camera (degrees): turns apparent sizes into the 'close' decision."""
-    min_confidence: float = 0.5
+    min_confidence: float = 0.4
     """Detections below this confidence are dropped."""
     min_area: float = 0.001
     """Least object area as a fraction of the frame (and at least 3 pixels); smaller specks are not reported."""
