@@ -27,6 +27,7 @@ from sim.scenario import Scenario
 from sim.sensors import (
     GRAVITY,
     CameraImage,
+    DepthReading,
     DvlReading,
     GpsFix,
     ImuReading,
@@ -362,6 +363,9 @@ class OceanWorld:
         v = to_body((s.vx, s.vy, s.vz), s.roll, s.pitch, s.yaw)
         return DvlReading(noisy(v, n.dvl, self.rng), max(0.0, s.z - self.heights.height_at(s.x, s.y)))
 
+    def depth(self) -> DepthReading:
+        return depth_reading(self.state.z, self.rng, self.scenario.noise)
+
     def sensors(self, with_depth: bool = False) -> SensorReadings:
         """All readings now (one camera frame of the scenario's camera size)."""
         s, n = self.state, self.scenario.noise
@@ -370,7 +374,7 @@ class OceanWorld:
             gx, gy = noisy((s.x, s.y), n.gps, self.rng)
             gps = GpsFix(gx, gy)
         return SensorReadings(self.time, self.camera(with_depth=with_depth), self.imu(), self.dvl(),
-                              self.laser(), depth_reading(s.z, self.rng, n), gps)
+                              self.laser(), self.depth(), gps)
 
     # ----------------------------------------------------------------- ground truth (not for planners)
     def ground_truth(self) -> GroundTruth:

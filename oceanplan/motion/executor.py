@@ -44,6 +44,8 @@ class ExecutionContext:
     output_dir: Path
     navigate_policy: NavigatePolicy | None = None
     config: MotionConfig = field(default_factory=MotionConfig)
+    monitor: Callable[[Control], None] | None = None
+    """Called after every dead-reckoning step with the control held: the replanner's feedback tap."""
 
     def drive(self, control: Control, duration_s: float) -> bool:
         """Hold ``control`` for ``duration_s``, updating dead reckoning every ``dr_step_s``; True on a collision."""
@@ -52,13 +54,15 @@ class ExecutionContext:
             chunk = min(self.config.dr_step_s, left)
             collided |= self.world.step(control, chunk).collided
             self.sense_motion()
+            if self.monitor is not None:
+                self.monitor(control)
             left -= chunk
         return collided
 
     def sense_motion(self) -> None:
         """Feed the estimator the DVL, attitude and depth now."""
-        r = self.world.sensors()
-        self.estimator.update(r.time_s, r.dvl, r.imu, r.depth)
+        w = self.world
+        self.estimator.update(w.time, w.dvl(), w.imu(), w.depth())
 
     def heading(self) -> float:
         """Compass heading (rad) from the IMU's AHRS."""
