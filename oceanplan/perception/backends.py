@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -18,6 +19,8 @@ import numpy as np
 from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
 from oceanplan.llm.observations import Observation, SceneDescription
+
+LOG = logging.getLogger("oceanplan.perception")
 
 
 class Perception(Protocol):
@@ -36,7 +39,7 @@ class PerceptionContext:
 
     config: VLMConfig
     world: object | None = None
-    log: Callable[[str], None] = print
+    log: Callable[[str], None] = LOG.info
 
 
 def _embedded(ctx: PerceptionContext) -> Perception:
@@ -68,7 +71,7 @@ BACKENDS: dict[str, Callable[[PerceptionContext], Perception]] = {
 
 
 def make_perception(config: VLMConfig, world: object | None = None,
-                    log: Callable[[str], None] = print) -> Perception:
+                    log: Callable[[str], None] = LOG.info) -> Perception:
     """The configured backend; an unknown name is an InputError listing the known ones."""
     if config.backend not in BACKENDS:
         raise InputError(f"unknown perception backend {config.backend!r}; expected one of: {', '.join(BACKENDS)}",
