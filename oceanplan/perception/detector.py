@@ -1,12 +1,13 @@
 """The embedded object detector: one RGB frame -> objects with a position category, from pixels only.
 
-Each pixel gets the label with the highest posterior under the reference colour models (colour.py);
-pixels of one class are dilated so a reef's separate blobs join, split into connected components, and
-the biggest component of each class, with the others of comparable size, becomes that class's detection
+Each pixel gets the label with the highest posterior under the reference colour models (colour.py; the
+warship's scores are averaged over 3x3 neighbours, as grey specks of far seabed look like it). Pixels
+of one class are dilated so a reef's separate blobs join and split into connected components; the
+biggest component of each class, with the others of comparable size, becomes that class's detection
 (the missions never show two objects of a class at once, and one observation per class is what the
-planners use).
-Its box gives the position category (geometry.py) and its size and colour evidence the confidence.
-"""
+planners use). A detection that is a part of a bigger one in another class's colours (PART_OF) is
+dropped. Confidence: 1 - exp(-mean log-likelihood ratio over 'none'), scaled down for specks near the
+least area. The box gives the sector and the close model (geometry.py) decides 'close'."""
 
 from __future__ import annotations
 
