@@ -97,7 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", type=int, default=360)
     parser.add_argument("--seeds", type=int, default=8, help="random worlds (the missions and tiny are added)")
     parser.add_argument("--first-seed", type=int, default=100,
-                        help="seed of the first random world (the detector was tuned on worlds 0-3)")
+                        help="seed of the first random world (the detector was tuned on worlds 0-3 and 100-107; "
+                             "use 200 with --seed 2 for worlds and placements it never saw)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
     args = parser.parse_args(argv)
     config = VLMConfig()
