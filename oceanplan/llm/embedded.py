@@ -28,6 +28,8 @@ from oceanplan.llm.observations import AREA_PHRASE, AREAS, SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
 
 OPPOSITE = {"left": "right", "right": "left", "front": "back", "back": "front"}
+SEARCH_ORDER = ("left", "front", "right", "back")
+"""Tie order among areas: turning left whenever the left is unexplored walks an expanding square."""
 # Below any real similarity difference: only breaks ties between equally scored unseen areas.
 _TIE = 1e-3
 
@@ -79,7 +81,9 @@ class EmbeddedPlanner:
         mismatched = frozenset(o.area for o in in_view)
         candidates = self.candidates(g, scene, semantic_map, mismatched)
         probs = self._softmax([c.score for c in candidates])
-        ranked = sorted(zip(candidates, probs), key=lambda cp: -cp[1])
+        # Equal evidence is broken by an expanding-square search: keep the explored ground on the left.
+        ranked = sorted(zip(candidates, probs),
+                        key=lambda cp: (-round(float(cp[1]), 6), SEARCH_ORDER.index(cp[0].area)))
         best = ranked[0][0]
         s_init, s_goal = explore_text(target, best.area, tuple(a for a in AREAS if a in semantic_map.explored))
         why = best.hint or "no knowledge hint favours a seen place over an unseen one"

@@ -5,6 +5,8 @@
   ground returns to its original direction; once the push is gone the same rule turns back.
 * ``avoid_obstacle`` — something close on the forward laser (Situation 3: a glider ahead): slow
   down, turn away and climb, harder the closer it is.
+* ``back_away`` — the vehicle ran into something the laser did not see (an impact in the IMU):
+  climb and turn a right angle away at low speed, so the next control starts from open water.
 """
 
 from __future__ import annotations
@@ -54,8 +56,15 @@ def avoid_obstacle(laser: LaserReading, imu: ImuReading, course: float | None = 
                    CRUISE_MPS * (1.0 - 0.6 * near))
 
 
+def back_away(imu: ImuReading, side: str = "left") -> Control:
+    """After an impact: a right angle away from the bow, climbing, at low speed."""
+    sign = 1.0 if side == "left" else -1.0
+    return Control(imu.attitude[2] + sign * math.pi / 2, AVOID_PITCH_RAD, 0.5 * CRUISE_MPS)
+
+
 CORRECTIONS: dict[str, Callable[[SensorReadings, float | None], Control]] = {
     "lateral_acceleration": lambda r, course: counter_lateral_acceleration(r.imu, r.dvl, course),
     "obstacle_ahead": lambda r, course: avoid_obstacle(r.laser, r.imu, course),
+    "impact": lambda r, course: back_away(r.imu),
 }
 """Flag-3 causes (the replanner's Trigger.cause names) -> control from (SensorReadings, course to keep)."""

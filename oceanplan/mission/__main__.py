@@ -1,0 +1,80 @@
+"""`python -m oceanplan.mission "Search the aborted warship" --scenario mission1`: one whole mission.
+
+Writes to the output folder: events.jsonl (flushed per event), report.json, trajectory.png (the
+trajectory over the top-down map), camera.gif (the forward camera), photos/ and the report and
+rescue records of the actions. Exit codes: 0 mission done, 1 mission ended without success,
+2 bad input (an unknown scenario, a bad config value, a command naming nothing groundable).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from oceanplan.config import load_config
+from oceanplan.errors import OceanPlanError
+from oceanplan.mission.console import Console
+from sim.scenario import ScenarioError
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m oceanplan.mission", description=__doc__.splitlines()[0])
+    parser.add_argument("command", help='the pilot\'s command, e.g. "Search the aborted warship"')
+    parser.add_argument("--scenario", default="mission1", help="a shipped scenario name or a TOML/JSON file")
+    parser.add_argument("--config", type=Path, help="TOML configuration file")
+    parser.add_argument("--seed", type=int, help="world seed (default: the scenario's)")
+    parser.add_argument("--out", type=Path, help="output folder (default: runs/<scenario>-<seed>)")
+    parser.add_argument("--quiet", action="store_true", help="no live console view")
+    parser.add_argument("--json", action="store_true", help="print report.json on stdout")
+    return parser
+
+
+def run_mission(command: str, scenario: str, config_path: Path | None = None, seed: int | None = None,
+                out: Path | None = None, console: Console | None = None, config=None) -> dict:
+    """Run one mission and write its outputs; returns the report."""
+    from oceanplan.mission.loop import Mission
+    from oceanplan.mission.report import build_report, write_media
+
+    started = time.perf_counter()
+    config = config or load_config(config_path)
+    out = out or Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
+    mission = Mission(command, scenario, config, seed, out, on_event=console.event if console else None)
+    startup_s = time.perf_counter() - started
+    try:
+        outcome = mission.run()
+        report = build_report(mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s)
+        write_media(mission, report)
+    finally:
+        mission.close()
+    return report
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    console = None if args.quiet or args.json else Console()
+    try:
+        report = run_mission(args.command, args.scenario, args.config, args.seed, args.out, console)
+    except OceanPlanError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except ScenarioError as exc:
+        print(f"error: scenario {exc}", file=sys.stderr)
+        return 2
+    finally:
+        if console:
+            console.close()
+    if args.json:
+        print(json.dumps(report, indent=2, sort_keys=True))
+    else:
+        verdict = "DONE" if report["success"] else f"ENDED ({report['end']})"
+        print(f"{verdict}: sim {report['sim_time_s']:.0f} s, wall {report['wall_time_s']:.1f} s, "
+              f"{report['distance_m']:.0f} m, {report['collisions']} collisions, replans {report['replans']}; "
+              f"outputs in {report['out_dir']}")
+    return 0 if report["success"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,269 @@
+"""The one place that wires the loop: command → heuristic → plan → executors → sensors → flag → planner.
+
+Each phase: the latest sense sweep is folded into a scene, the semantic map is updated, the LLM
+planner gives a heuristic (s_init/s_goal), the task planner a validated plan, and the motion
+planner executes it action by action while the holistic replanner reads the IMU, laser and DVL
+after every dead-reckoning step:
+
+- flag 3 → the running executor applies a corrective control and carries on;
+- flag 2 → the executor is stopped, the state is rewritten with `replanned` and re-solved (rescue),
+  or, for a violated precondition, re-solved from the perceived state;
+- flag 1 → the phase ends and the LLM planner re-assesses (a missing effect, a failed action, or
+  the heuristic's plan ran out without reaching the goal);
+- flag 0 → the goal holds: the mission is done.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from oceanplan.config import Config
+from oceanplan.errors import NoPlanError
+from oceanplan.llm.planner import make_planner
+from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.mission.events import EventLog
+from oceanplan.mission.outputs import FrameRecorder
+from oceanplan.mission.scene import ExploredMemory, fold
+from oceanplan.motion import EXECUTORS, Executor, Status, make_context
+from oceanplan.perception.backends import make_perception
+from oceanplan.replan.conditions import check_effects, check_preconditions
+from oceanplan.replan.feedback import feedback
+from oceanplan.replan.flags import Flag, Trigger
+from oceanplan.replan.replanner import Replanner
+from oceanplan.task import pddl_io
+from oceanplan.task.problem import rescue_task
+from oceanplan.task.session import PlanningSession
+from oceanplan.types import Literal, Plan, PlanningTask, PlanStep
+from sim import Control, OceanWorld
+
+LASTING = frozenset({"approached", "captured", "reported", "replanned", "rescued"})
+"""Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings."""
+MAX_TASK_REPLANS = 3
+"""Re-solves from the perceived state within one phase before the LLM planner is asked instead."""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """How a phase ended: the trigger that ended it and, for the last phase, the mission's end."""
+
+    trigger: Trigger
+    finished: bool = False
+    success: bool = False
+
+
+class Mission:
+    """A whole mission on one simulated world; `run()` returns the report's raw material."""
+
+    def __init__(self, command: str, scenario: str, config: Config, seed: int | None, out_dir: Path,
+                 on_event: Callable[[dict], None] | None = None) -> None:
+        self.command, self.config, self.out_dir = command, config, Path(out_dir)
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        self.events = EventLog(self.out_dir / "events.jsonl")
+        self.on_event = on_event or (lambda event: None)
+        self.world = OceanWorld(scenario, seed)
+        self.problem = pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
+        self.session = PlanningSession(self.problem, config.planner.engine, config.planner.htn)
+        self.perception = make_perception(config.vlm, self.world, log=lambda text: self.log("vlm", text=text))
+        self.llm = make_planner(config.llm, self.problem, log=lambda text: self.log("llm", text=text))
+        self.context = make_context(self.world, self.perception.detect, self.out_dir, config.motion)
+        self.context = dataclasses.replace(self.context, monitor=self._monitor)
+        self.replanner = Replanner(config.replan)
+        self.memory = ExploredMemory(config.motion.navigate_distance_m, config.mission.explored_radius_m)
+        self.map = SemanticMap()
+        self.state: set[Literal] = set()
+        self.flags: dict[str, int] = {str(f): 0 for f in Flag}
+        self.phases: list[dict] = []
+        self.frames = FrameRecorder(config.mission.video_frames)
+        self.proposals = 0
+        self.invalid_plans = 0
+        self._last_views: tuple = ()
+        self.target = ""
+
+    # ---- logging ---------------------------------------------------------------------------------
+    def log(self, kind: str, **data) -> dict:
+        event = self.events.write(kind, self.world.time, **data)
+        self.on_event(event)
+        return event
+
+    def _flag(self, trigger: Trigger, handler: str) -> None:
+        self.flags[str(trigger.flag)] += 1
+        self.log("flag", flag=str(trigger.flag), cause=trigger.cause, detail=trigger.detail,
+                 direction=trigger.direction, handled_by=handler)
+
+    def _monitor(self, control: Control) -> None:
+        """Called by the motion context after every dead-reckoning step: feed the replanner."""
+        w = self.world
+        self.replanner.observe(feedback(w.time, w.imu(), w.dvl(), w.laser(), control.speed))
+        self.frames.offer(lambda: w.camera(96, 96).rgb)
+
+    # ---- the loop --------------------------------------------------------------------------------
+    def run(self) -> Outcome:
+        self.log("mission", command=self.command, scenario=self.world.scenario.name, seed=self.world.seed,
+                 config_hash=self.config.digest())
+        cfg = self.config.mission
+        views = self._sweep()
+        outcome = Outcome(Trigger(Flag.NONE, "start"))
+        for phase in range(1, cfg.max_phases + 1):
+            if self.world.time >= cfg.max_sim_time_s:
+                outcome = Outcome(Trigger(Flag.NONE, "time_budget", f"{cfg.max_sim_time_s:.0f} s spent"), True)
+                break
+            outcome = self._phase(phase, views)
+            if outcome.finished:
+                break
+            views = self._last_views or self._sweep()
+        else:
+            outcome = Outcome(Trigger(Flag.NONE, "phase_budget", f"{cfg.max_phases} phases spent"), True)
+        self.log("end", success=outcome.success, cause=outcome.trigger.cause, detail=outcome.trigger.detail)
+        return outcome
+
+    def _sweep(self) -> tuple:
+        """A sense sweep outside any plan (mission start, or a phase whose plan sensed nothing)."""
+        executor = EXECUTORS["sense"](("ecomapper",))
+        self._run_action(executor, PlanStep("sense", ("ecomapper",)))
+        return executor.result.views if executor.result else ()
+
+    def _phase(self, phase: int, views) -> Outcome:
+        x, y, _ = self.context.estimator.position
+        heading = self.context.heading()
+        self.memory.add(x, y)
+        described = [(math.remainder(v.heading - heading, 2 * math.pi),
+                      self.perception.describe(v.rgb, math.degrees(v.heading))) for v in views]
+        scene = fold(described, math.degrees(heading))
+        explored = self.memory.explored(x, y, heading)
+        # Facts about targets persist; what is relative to the vehicle (areas, having navigated or
+        # sensed here) starts afresh each phase, from the scene and the explored memory.
+        self.state = {lit for lit in self.state if lit.predicate in LASTING} | {
+            Literal("detected", (o.label,)) for o in scene.objects} | {Literal("explored", (a,)) for a in explored}
+        self.map = dataclasses.replace(self.map, explored=frozenset()).update(scene, explored)
+        heuristic = self.llm.plan(self.command, scene, self.map)
+        self.target = heuristic.target
+        self.log("phase", phase=phase, heuristic=heuristic.text, target=heuristic.target,
+                 s_init=heuristic.s_init, s_goal=heuristic.s_goal, explanation=heuristic.explanation,
+                 scene=[o.text for o in scene.objects] + [d.text for d in scene.landscapes],
+                 explored=sorted(explored), semantic_map=str(self.map))
+        self._last_views = ()
+        if heuristic.proposal is not None:  # the no-task-planner ablation: the model's own sequence
+            self.proposals += 1
+            self.invalid_plans += not heuristic.proposal.valid
+            self.log("proposal", plan=str(heuristic.proposal), valid=heuristic.proposal.valid,
+                     reason=heuristic.proposal.reason)
+            plan = Plan(heuristic.proposal.steps, self.llm.name, heuristic.proposal.valid)
+        else:
+            try:
+                plan = self.session.solve(heuristic.task)
+            except NoPlanError as exc:
+                trigger = Trigger(Flag.LLM, "no_plan", str(exc), self.world.time)
+                self._flag(trigger, "llm planner")
+                return Outcome(trigger)
+        self.phases.append({"phase": phase, "heuristic": heuristic.text, "s_init": heuristic.s_init,
+                            "s_goal": heuristic.s_goal, "plan": [str(s) for s in plan.steps],
+                            "start_s": round(self.world.time, 1)})
+        return self._execute(plan, heuristic.task)
+
+    def _execute(self, plan: Plan, task: PlanningTask) -> Outcome:
+        self.log("plan", plan=[str(s) for s in plan.steps], planner=plan.engine, methods=list(plan.methods))
+        replans = 0
+        steps = list(plan.steps)
+        checked = plan.engine == self.session.planner  # a model's own sequence runs unchecked (ablation)
+        while steps:
+            step = steps.pop(0)
+            violated = check_preconditions(self.problem, step, frozenset(self.state)) if checked else None
+            if violated is not None:
+                self._flag(violated, "task planner")
+                replans += 1
+                if replans > MAX_TASK_REPLANS:
+                    return Outcome(Trigger(Flag.LLM, "replans_exhausted", violated.detail))
+                try:
+                    steps = list(self.session.solve(PlanningTask(tuple(self.state), task.s_goal)).steps)
+                except NoPlanError as exc:
+                    return Outcome(Trigger(Flag.LLM, "no_plan", str(exc)))
+                self.log("plan", plan=[str(s) for s in steps], planner=self.session.planner, cause=violated.cause)
+                continue
+            ended = self._dispatch(step, checked)
+            if ended is not None:
+                return ended
+        if Literal("reported", (self.target,)) in self.state:
+            done = Trigger(Flag.DONE, "mission_done", f"(reported {self.target}) holds", self.world.time)
+            self._flag(done, "mission")
+            return Outcome(done, True, True)
+        reached = all((Literal(g.predicate, g.args) in self.state) == g.positive for g in task.s_goal)
+        why = "the heuristic's goal holds but" if reached else "the plan ended and"
+        exhausted = Trigger(Flag.LLM, "heuristic_exhausted", f"{why} the target is not reported yet",
+                            self.world.time)
+        self._flag(exhausted, "llm planner")
+        return Outcome(exhausted)
+
+    def _dispatch(self, step: PlanStep, checked: bool = True) -> Outcome | None:
+        """Run one action; an Outcome when it ends the phase (or the mission), None to go on."""
+        executor = EXECUTORS[step.action](step.args)
+        status = self._run_action(executor, step)
+        if isinstance(status, Outcome):
+            return status
+        if step.action == "sense" and executor.result is not None:
+            self._last_views = executor.result.views
+            self.state.discard(Literal("detected", (step.args[-1],)))
+            self.state |= {Literal("detected", (o.label,)) for o in executor.result.observations}
+            self.state.add(Literal("env_sensed"))
+        elif status is Status.SUCCESS:
+            self._apply_effects(step)
+        missing = check_effects(self.problem, step, frozenset(self.state)) if checked else None
+        if status is Status.FAILURE or missing is not None:
+            trigger = missing or Trigger(Flag.LLM, "action_failed", f"{step} ended in FAILURE", self.world.time)
+            self._flag(trigger, "llm planner")
+            return Outcome(trigger)
+        return None
+
+    def _apply_effects(self, step: PlanStep) -> None:
+        action = self.problem.action(step.action)
+        binding = dict(zip((p.name for p in action.parameters), step.args))
+        for effect in action.effects:
+            fluent = effect.fluent
+            args = tuple(binding[a.parameter().name] for a in fluent.args)
+            lit = Literal(fluent.fluent().name, args)
+            if effect.value.bool_constant_value():
+                self.state.add(lit)
+            else:
+                self.state.discard(lit)
+
+    def _run_action(self, executor: Executor, step: PlanStep) -> Status | Outcome:
+        """Start, step until done, stop; the replanner decides after every step."""
+        self.log("action", action=str(step))
+        self.replanner.reset()
+        executor.start(self.context)
+        status = Status.RUNNING
+        while status is Status.RUNNING:
+            status = executor.step()
+            trigger = self.replanner.decide(approaching=step.action == "approach")
+            if trigger.flag is Flag.MOTION:
+                before = self.context.heading()
+                control = executor.correct(trigger.cause)
+                turn = math.degrees(math.remainder(control.heading - before, 2 * math.pi))
+                side = "turn left" if turn > 1 else "turn right" if turn < -1 else "hold heading"
+                self._flag(trigger, f"motion planner: {side} ({turn:+.0f} deg)")
+                self.replanner.reset()
+            elif trigger.flag is Flag.TASK and step.action != "rescue":
+                executor.stop()
+                self._flag(trigger, "task planner")
+                return self._rescue(trigger)
+        self.log("action_end", action=str(step), status=status.value)
+        return status
+
+    def _rescue(self, trigger: Trigger) -> Outcome:
+        """Flag 2: rewrite the state with `replanned`, re-solve, execute what the task planner gives."""
+        plan = self.session.solve(rescue_task(self.state))
+        self.log("plan", plan=[str(s) for s in plan.steps], planner=plan.engine, cause=trigger.cause)
+        for step in plan.steps:
+            executor = EXECUTORS[step.action](step.args, cause=trigger.detail)
+            self._run_action(executor, step)
+            self._apply_effects(step)
+        return Outcome(trigger, finished=True, success=False)
+
+    def close(self) -> None:
+        self.session.close()
+        self.world.close()
+        self.events.close()
+

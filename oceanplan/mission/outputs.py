@@ -1,0 +1,49 @@
+"""What a mission leaves in its output folder besides the event log: report.json, map, video."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import json
+import platform
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+VERSIONED = ("oceanplan", "unified-planning", "up-pyperplan", "pybullet", "torch", "gymnasium",
+             "stable-baselines3", "opencv-python-headless", "sentence-transformers", "numpy")
+
+
+class FrameRecorder:
+    """Keeps at most `limit` evenly spaced frames of a run of unknown length: when full, it drops every
+    other frame and doubles its stride. Frames are only rendered when they will be kept."""
+
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
+        self.frames: list[np.ndarray] = []
+        self.stride = 1
+        self._offered = 0
+
+    def offer(self, render: Callable[[], np.ndarray]) -> None:
+        self._offered += 1
+        if self.limit <= 0 or (self._offered - 1) % self.stride:
+            return
+        self.frames.append(render())
+        if len(self.frames) > self.limit:
+            self.frames = self.frames[::2]
+            self.stride *= 2
+
+
+def versions() -> dict[str, str]:
+    found = {"python": platform.python_version()}
+    for name in VERSIONED:
+        try:
+            found[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            continue
+    return found
+
+
+def write_report(path: Path, report: dict) -> Path:
+    path.write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
+    return path

@@ -1,0 +1,91 @@
+"""The mission's report.json and its pictures, built from what the loop recorded.
+
+Energy is an estimate from the trajectory: a hotel load plus propulsion power growing with the cube
+of speed, sized for an EcoMapper-class vehicle (about 45 W at 1.5 m/s cruise); the report says so.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+
+import numpy as np
+
+from oceanplan.mission.outputs import versions, write_report
+from sim.pictures import map_image, save_png, save_video
+
+HOTEL_W = 15.0
+PROPULSION_W_AT_CRUISE = 30.0
+CRUISE_MPS = 1.5
+
+
+def energy_wh(trajectory: np.ndarray) -> float:
+    """Hotel load over the whole time plus k·v³ propulsion, from the ground-truth trajectory."""
+    if len(trajectory) < 2:
+        return 0.0
+    dt = np.diff(trajectory[:, 0])
+    speed = np.linalg.norm(np.diff(trajectory[:, 1:4], axis=0), axis=1) / np.maximum(dt, 1e-9)
+    k = PROPULSION_W_AT_CRUISE / CRUISE_MPS**3
+    joules = float(np.sum((HOTEL_W + k * np.minimum(speed, 3.0) ** 3) * dt))
+    return joules / 3600.0
+
+
+def distance_m(trajectory: np.ndarray) -> float:
+    if len(trajectory) < 2:
+        return 0.0
+    return float(np.sum(np.linalg.norm(np.diff(trajectory[:, 1:4], axis=0), axis=1)))
+
+
+def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict:
+    world, estimator = mission.world, mission.context.estimator
+    traj = world.trajectory
+    truth = {o.name: o for o in world.ground_truth().objects}
+    kinds = {o.name: o.kind for o in world.ground_truth().objects}
+    targets = {}
+    for name, (x, y, z) in estimator.targets.items():
+        nearest = min((o for o in truth.values() if o.kind == name), default=None,
+                      key=lambda o: math.hypot(o.x - x, o.y - y))
+        error = None if nearest is None else round(math.hypot(nearest.x - x, nearest.y - y), 2)
+        targets[name] = {"estimate": [round(x, 2), round(y, 2), round(z, 2)], "error_m": error,
+                         "nearest_object": None if nearest is None else nearest.name}
+    return {
+        "command": mission.command,
+        "scenario": world.scenario.name,
+        "seed": world.seed,
+        "success": outcome.success,
+        "end": outcome.trigger.cause,
+        "end_detail": outcome.trigger.detail,
+        "target": mission.target,
+        "sim_time_s": round(world.time, 2),
+        "wall_time_s": round(wall_time_s, 2),
+        "startup_s": round(startup_s, 2),
+        "distance_m": round(distance_m(traj), 2),
+        "energy_wh": round(energy_wh(traj), 3),
+        "energy_model": f"{HOTEL_W:.0f} W hotel + propulsion {PROPULSION_W_AT_CRUISE:.0f} W at "
+                        f"{CRUISE_MPS} m/s, scaling with speed cubed (estimate)",
+        "collisions": world.collisions,
+        "replans": {flag: n for flag, n in mission.flags.items() if flag != "∅"},
+        "phases": mission.phases,
+        "proposed_plans": mission.proposals,
+        "invalid_plans": mission.invalid_plans,
+        "actions": dict(Counter(e.split("(")[0] for p in mission.phases for e in p["plan"])),
+        "targets": targets,
+        "object_kinds": kinds,
+        "gps_fixes": [{"time_s": round(f.time_s, 1), "drift_m": round(f.drift_m, 2)} for f in estimator.fixes],
+        "versions": versions(),
+        "config_hash": mission.config.digest(),
+        "out_dir": str(mission.out_dir),
+    }
+
+
+def write_media(mission, report: dict) -> None:
+    out = mission.out_dir
+    write_report(out / "report.json", report)
+    traj = mission.world.trajectory
+    if len(traj):
+        x0, y0 = traj[:, 1].min(), traj[:, 2].min()
+        x1, y1 = traj[:, 1].max(), traj[:, 2].max()
+        pad = max(40.0, 0.15 * max(x1 - x0, y1 - y0))
+        save_png(out / "trajectory.png", map_image(mission.world, 800, (x0 - pad, y0 - pad, x1 + pad, y1 + pad)))
+    if mission.frames.frames:
+        save_video(out / "camera.gif", mission.frames.frames, fps=8.0, scale=2)

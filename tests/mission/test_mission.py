@@ -1,0 +1,97 @@
+"""Whole missions on small scenarios: end to end, determinism, flag 2, kills, config swaps, bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+import time
+
+import pytest
+
+from oceanplan.config import Config, MissionConfig, MotionConfig
+from oceanplan.mission.__main__ import main, run_mission
+from oceanplan.mission.events import read_events
+from oceanplan.task.engines import ENGINES
+
+COMMAND = "Search the aborted warship"
+
+
+def short(**sections) -> Config:
+    """The defaults with a small phase budget and the given sections replaced."""
+    return dataclasses.replace(Config(), mission=MissionConfig(max_phases=2, video_frames=20), **sections)
+
+
+def test_tiny_mission_end_to_end(tmp_path):
+    report = run_mission(COMMAND, "tiny", seed=3, out=tmp_path)
+    assert report["success"], report["end_detail"]
+    assert report["collisions"] == 0
+    assert report["phases"][-1]["plan"] == ["approach(warship)", "capture(warship)", "report(warship)"]
+    for key in ("sim_time_s", "wall_time_s", "distance_m", "energy_wh", "replans", "versions", "config_hash"):
+        assert key in report
+    for name in ("events.jsonl", "report.json", "trajectory.png", "camera.gif", "report_warship.json"):
+        assert (tmp_path / name).is_file(), name
+    assert len(list((tmp_path / "photos").glob("warship_*.png"))) == 3
+    kinds = [e["kind"] for e in read_events(tmp_path / "events.jsonl")]
+    assert kinds[0] == "mission" and kinds[-1] == "end" and "flag" in kinds
+
+
+def test_same_seed_and_config_give_the_same_report(tmp_path):
+    reports = [run_mission(COMMAND, "tiny", seed=5, out=tmp_path / str(i), config=short()) for i in range(2)]
+    for r in reports:
+        for key in ("wall_time_s", "startup_s", "out_dir"):
+            r.pop(key)
+    assert reports[0] == reports[1]
+
+
+def test_speed_drop_ends_in_rescue_through_a_re_solve(tmp_path):
+    report = run_mission(COMMAND, "mission3_speed_drop", out=tmp_path)
+    assert not report["success"] and report["end"] == "speed_drop"
+    assert report["replans"]["2"] == 1
+    events = read_events(tmp_path / "events.jsonl")
+    replans = [e for e in events if e["kind"] == "plan" and e.get("cause") == "speed_drop"]
+    assert replans and replans[0]["plan"] == ["rescue(ecomapper)"]
+    assert json.loads((tmp_path / "rescue.json").read_text())
+
+
+SWAPS = {
+    "planner aries": {"planner": dataclasses.replace(Config().planner, engine="aries", htn=True)},
+    "planner fast-downward": {"planner": dataclasses.replace(Config().planner, engine="fast-downward")},
+    "llm no-llm": {"llm": dataclasses.replace(Config().llm, backend="no-llm")},
+    "vlm oracle": {"vlm": dataclasses.replace(Config().vlm, backend="oracle")},
+    "scripted navigate": {"motion": MotionConfig(policy="scripted")},
+}
+
+
+@pytest.mark.parametrize("swap", list(SWAPS))
+def test_config_swaps_each_run_a_short_mission(tmp_path, swap):
+    engine = SWAPS[swap].get("planner")
+    if engine is not None and not ENGINES[engine.engine].available():
+        pytest.skip(f"{engine.engine} not installed")
+    report = run_mission(COMMAND, "tiny", seed=3, out=tmp_path, config=short(**SWAPS[swap]))
+    events = read_events(tmp_path / "events.jsonl")
+    assert [e for e in events if e["kind"] == "plan"], "no plan was made"
+    assert report["end"] != "error"
+
+
+def test_a_killed_mission_leaves_a_readable_log(tmp_path):
+    proc = subprocess.Popen([sys.executable, "-m", "oceanplan.mission", COMMAND, "--scenario", "tiny",
+                             "--out", str(tmp_path), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    path, deadline = tmp_path / "events.jsonl", time.time() + 120
+    while time.time() < deadline and (not path.exists() or len(read_events(path)) < 6):
+        time.sleep(0.2)
+    proc.kill()
+    proc.wait()
+    events = read_events(path)
+    assert len(events) >= 6 and events[0]["kind"] == "mission"
+    assert [e["seq"] for e in events] == list(range(len(events)))
+
+
+@pytest.mark.parametrize(("argv", "fragment"), [
+    ([COMMAND, "--scenario", "atlantis"], "scenario"),
+    (["bake a cake", "--scenario", "tiny"], "cake"),
+])
+def test_bad_input_exits_2_with_a_message(capsys, tmp_path, argv, fragment):
+    assert main([*argv, "--out", str(tmp_path), "--quiet"]) == 2
+    assert fragment in capsys.readouterr().err
