@@ -69,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(report, indent=2, sort_keys=True))
     else:
-        verdict = "DONE" if report["success"] else f"ENDED ({report['end']})"
+        verdict = ("DONE" if report["success"] else "REPORTED, BUT NOT VERIFIED AGAINST GROUND TRUTH"
+                   if report["reported"] else f"ENDED ({report['end']})")
         print(f"{verdict}: sim {report['sim_time_s']:.0f} s, wall {report['wall_time_s']:.1f} s, "
               f"{report['distance_m']:.0f} m, {report['collisions']} collisions, replans {report['replans']}; "
               f"outputs in {report['out_dir']}")

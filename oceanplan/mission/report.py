@@ -14,6 +14,9 @@ import numpy as np
 from oceanplan.mission.outputs import versions, write_report
 from sim.pictures import map_image, save_png, save_video
 
+VERIFY_RADIUS_M = 25.0
+"""Evaluation only: a report counts as a success when its target estimate lies this close to a real
+object of that class (ground truth). Reporting a target that was never found is not a success."""
 HOTEL_W = 15.0
 PROPULSION_W_AT_CRUISE = 30.0
 CRUISE_MPS = 1.5
@@ -48,11 +51,15 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict
         error = None if nearest is None else round(math.hypot(nearest.x - x, nearest.y - y), 2)
         targets[name] = {"estimate": [round(x, 2), round(y, 2), round(z, 2)], "error_m": error,
                          "nearest_object": None if nearest is None else nearest.name}
+    found = targets.get(mission.target, {}).get("error_m")
+    verified = found is not None and found <= VERIFY_RADIUS_M
     return {
         "command": mission.command,
         "scenario": world.scenario.name,
         "seed": world.seed,
-        "success": outcome.success,
+        "success": outcome.success and verified,
+        "reported": outcome.success,
+        "verified": verified,
         "end": outcome.trigger.cause,
         "end_detail": outcome.trigger.detail,
         "target": mission.target,
