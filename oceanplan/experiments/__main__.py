@@ -1,0 +1,103 @@
+"""`python -m oceanplan.experiments {mission1,mission2,mission3,ablation}`: the paper's experiments.
+
+    python -m oceanplan.experiments mission1 --seeds 100-119
+    python -m oceanplan.experiments mission2 --seeds 100-119
+    python -m oceanplan.experiments mission3 --seeds 100-119
+    python -m oceanplan.experiments ablation --mission 1 --runs 10 [--seeds A-B] [--json]
+
+Runs are independent processes (`--jobs`, default the CPU count; `--runner ray` for a cluster).
+Each run writes its own folder under `--out` (default runs/experiments/<name>); the summary table is
+printed and saved as summary.json (and ablation.png for the ablation).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from oceanplan.errors import InputError, OceanPlanError
+from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
+from oceanplan.experiments.summary import ablation_chart, mission3_checks, summarize
+
+COMMANDS = {1: ("Search the aborted warship", "mission1"), 2: ("Search the glider near coral reef", "mission2")}
+SITUATIONS = {"speed_drop": "mission3_speed_drop", "gust": "mission3_gust", "obstacle": "mission3_obstacle"}
+VARIANTS = {
+    "full": (),
+    "no-llm": (("llm", "backend", "no-llm"),),
+    "no-task-planner": (("llm", "backend", "no-task-planner"),),
+}
+MISSION3_BUDGET = (("mission", "max_sim_time_s", 120.0),)
+
+
+def seed_range(text: str) -> list[int]:
+    try:
+        if "-" in text:
+            first, last = (int(x) for x in text.split("-", 1))
+            return list(range(first, last + 1))
+        return [int(x) for x in text.split(",")]
+    except ValueError:
+        raise InputError(f"seeds {text!r}: expected A-B or a comma list of integers", where="--seeds") from None
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m oceanplan.experiments", description=__doc__.splitlines()[0])
+    parser.add_argument("experiment", choices=["mission1", "mission2", "mission3", "ablation"])
+    parser.add_argument("--mission", type=int, choices=[1, 2], default=1, help="ablation: which mission")
+    parser.add_argument("--runs", type=int, default=10, help="ablation: runs per variant (seeds from --seeds)")
+    parser.add_argument("--seeds", default="100-119", help="world seeds, A-B or a,b,c (held out from training)")
+    parser.add_argument("--config", help="TOML configuration applied to every run")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--runner", choices=list(RUNNERS), default="process")
+    parser.add_argument("--out", type=Path)
+    parser.add_argument("--json", action="store_true")
+    return parser
+
+
+def specs_for(args) -> list[RunSpec]:
+    seeds = seed_range(args.seeds)
+    out = args.out
+    if args.experiment in ("mission1", "mission2"):
+        command, scenario = COMMANDS[int(args.experiment[-1])]
+        return [RunSpec("full", command, scenario, s, str(out / f"full-{s}"), args.config) for s in seeds]
+    if args.experiment == "mission3":
+        return [RunSpec(name, "Search the aborted warship", scenario, s, str(out / f"{name}-{s}"), args.config,
+                        MISSION3_BUDGET) for name, scenario in SITUATIONS.items() for s in seeds]
+    if args.runs > len(seeds):
+        raise InputError(f"--runs {args.runs} needs as many seeds, got {len(seeds)}", where="--seeds")
+    command, scenario = COMMANDS[args.mission]
+    return [RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config, overrides)
+            for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    name = args.experiment if args.experiment != "ablation" else f"ablation-mission{args.mission}"
+    args.out = args.out or Path("runs") / "experiments" / name
+    try:
+        specs = specs_for(args)
+
+        def progress(report: dict) -> None:
+            verdict = "ok" if report.get("success") else report.get("end")
+            print(f"  {report['label']:<16} seed {report['seed']:<5} {verdict:<20} "
+                  f"sim {report.get('sim_time_s')} s", file=sys.stderr)
+
+        reports = run_all(specs, args.jobs, args.runner, progress)
+    except OceanPlanError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    args.out.mkdir(parents=True, exist_ok=True)
+    summary = summarize(reports)
+    if args.experiment == "mission3":
+        summary["checks"] = mission3_checks(reports)
+    if args.experiment == "ablation":
+        summary["chart"] = str(ablation_chart(summary, args.mission, args.out / "ablation.png"))
+    (args.out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
+    print(json.dumps(summary, indent=2) if args.json else summary["table"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

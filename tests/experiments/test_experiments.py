@@ -1,0 +1,71 @@
+"""The experiments harness: seeds, run specs, summaries, Mission 3 checks, and a real parallel batch."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import pytest
+
+from oceanplan.errors import InputError
+from oceanplan.experiments.__main__ import main, seed_range, specs_for
+from oceanplan.experiments.runner import RunSpec, run_all
+from oceanplan.experiments.summary import recovered, summarize
+from oceanplan.mission.events import EventLog
+
+
+def test_seed_ranges():
+    assert seed_range("5-7") == [5, 6, 7] and seed_range("1,4") == [1, 4]
+    with pytest.raises(InputError, match="expected A-B"):
+        seed_range("a-b")
+
+
+def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):
+    args = argparse.Namespace(experiment="ablation", mission=2, runs=3, seeds="10-19", config=None, out=tmp_path)
+    specs = specs_for(args)
+    assert {s.label for s in specs} == {"full", "no-llm", "no-task-planner"}
+    assert {s.label: [x.seed for x in specs if x.label == s.label] for s in specs}["no-llm"] == [10, 11, 12]
+    assert all(s.scenario == "mission2" for s in specs)
+    no_llm = next(s for s in specs if s.label == "no-llm").config()
+    assert no_llm.llm.backend == "no-llm"
+
+
+def test_summary_ratios_and_invalid_plan_counts():
+    reports = [{"label": "full", "seed": 1, "success": True, "sim_time_s": 100.0, "wall_time_s": 5.0,
+                "collisions": 0, "replans": {"1": 2}, "invalid_plans": 0},
+               {"label": "no-llm", "seed": 1, "success": True, "sim_time_s": 300.0, "wall_time_s": 9.0,
+                "collisions": 1, "replans": {"1": 7}, "invalid_plans": 0},
+               {"label": "no-task-planner", "seed": 1, "success": False, "sim_time_s": 50.0, "wall_time_s": 2.0,
+                "collisions": 0, "replans": {}, "invalid_plans": 2}]
+    rows = summarize(reports)["variants"]
+    assert rows["no-llm"]["time_ratio_vs_full"] == 3.0
+    assert rows["no-task-planner"]["runs_with_invalid_plan"] == 1 and rows["no-task-planner"]["success_rate"] == 0
+
+
+def test_mission3_recovery_reads_the_event_log(tmp_path):
+    with EventLog(tmp_path / "events.jsonl") as log:
+        log.write("flag", 15.5, flag="3", cause="lateral_acceleration", detail="", direction="left",
+                  handled_by="motion planner: turn right (-35 deg)")
+    report = {"out_dir": str(tmp_path), "collisions": 0}
+    assert recovered("gust", report)
+    assert not recovered("obstacle", report)
+
+
+def test_a_parallel_batch_of_real_missions(tmp_path):
+    config = tmp_path / "short.toml"
+    config.write_text("[mission]\nmax_phases = 2\nvideo_frames = 0\n")
+    specs = [RunSpec("full", "Search the aborted warship", "tiny", seed, str(tmp_path / str(seed)), str(config))
+             for seed in (1, 2)]
+    reports = run_all(specs, jobs=2)
+    assert [r["seed"] for r in reports] == [1, 2]
+    assert all(r["end"] != "error" for r in reports), [r.get("end_detail") for r in reports]
+
+
+def test_cli_writes_the_summary(tmp_path, capsys):
+    config = tmp_path / "short.toml"
+    config.write_text("[mission]\nmax_phases = 1\nvideo_frames = 0\n")
+    assert main(["mission1", "--seeds", "3-3", "--config", str(config), "--jobs", "1", "--out", str(tmp_path)]) == 0
+    summary = json.loads(Path(tmp_path / "summary.json").read_text())
+    assert summary["summary"]["variants"]["full"]["runs"] == 1
+    assert "variant" in capsys.readouterr().out
