@@ -71,10 +71,14 @@ class ExploredMemory:
         self.points.append((x, y))
 
     def explored(self, x: float, y: float, heading: float) -> frozenset[str]:
-        areas = set()
+        """Areas whose leg ends near a sensed point; when all four do, the one ending farthest from
+        any stays open, so there is always somewhere to go (a second look at the least-seen side)."""
+        gaps = {}
         for area, offset in AREA_OFFSETS.items():
             tx = x + self.leg_m * math.cos(heading + offset)
             ty = y + self.leg_m * math.sin(heading + offset)
-            if any(math.hypot(tx - px, ty - py) < self.radius_m for px, py in self.points):
-                areas.add(area)
+            gaps[area] = min((math.hypot(tx - px, ty - py) for px, py in self.points), default=math.inf)
+        areas = {a for a, gap in gaps.items() if gap < self.radius_m}
+        if len(areas) == len(AREA_OFFSETS):
+            areas.discard(max(gaps, key=gaps.get))
         return frozenset(areas)

@@ -1,0 +1,37 @@
+"""Folding a sweep into the vehicle's frame, and remembering where the vehicle has looked."""
+
+from __future__ import annotations
+
+import math
+
+from oceanplan.llm.observations import LandscapeDescriptor, Observation, SceneDescription
+from oceanplan.mission.scene import ExploredMemory, area_of, fold
+
+
+def test_view_offsets_map_to_vehicle_areas():
+    assert [area_of(math.radians(d)) for d in (0, 30, 90, 135, 180, -90, -45)] == [
+        "front", "front", "left", "back", "back", "right", "front"]
+
+
+def test_fold_puts_side_views_in_the_vehicle_frame():
+    views = [(0.0, SceneDescription((), (LandscapeDescriptor("bright plain", "front"),))),
+             (math.pi / 2, SceneDescription((Observation("warship", "center-far", 0.9),),
+                                            (LandscapeDescriptor("dark rocky hill", "front"),))),
+             (math.pi, SceneDescription((Observation("glider", "center-far"),), ()))]
+    scene = fold(views, 0.0)
+    assert [(o.label, o.position) for o in scene.objects] == [("warship", "left-far")]
+    assert {(d.kind, d.area) for d in scene.landscapes} == {("bright plain", "front"), ("dark rocky hill", "left")}
+
+
+def test_explored_follows_the_world_not_the_heading():
+    memory = ExploredMemory(leg_m=36.0, radius_m=25.0)
+    memory.add(0.0, 0.0)
+    assert memory.explored(36.0, 0.0, 0.0) == {"back"}  # came east: the start is behind
+    assert memory.explored(36.0, 0.0, math.pi / 2) == {"left"}  # same place facing north
+
+
+def test_a_fully_explored_neighbourhood_leaves_its_least_seen_side_open():
+    memory = ExploredMemory(leg_m=36.0, radius_m=25.0)
+    for x, y in ((36, 0), (-36, 0), (0, 36), (0, -30)):
+        memory.add(x, y)
+    assert memory.explored(0.0, 0.0, 0.0) == {"front", "back", "left"}
