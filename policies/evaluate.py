@@ -124,10 +124,10 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def table(results: dict[str, dict]) -> str:
-    lines = [f"{'policy':<18} {'success':>8} {'collision':>10} {'mean steps':>11}"]
+    lines = [f"{'policy':<22} {'success':>8} {'collision':>10} {'mean steps':>11}"]
     for name, m in results.items():
         label = f"{name} (k={m['k']})" if "k" in m else name
-        lines.append(f"{label:<18} {m['success_rate']:>8.0%} {m['collision_rate']:>10.0%} {m['mean_steps']:>11.1f}")
+        lines.append(f"{label:<22} {m['success_rate']:>8.0%} {m['collision_rate']:>10.0%} {m['mean_steps']:>11.1f}")
     return "\n".join(lines)
 
 

@@ -1,6 +1,6 @@
 """Train the navigate DQN on ``OceanNavigate-v0`` camera images (stable-baselines3 DQN, our CNN).
 
-    python -m policies.train_navigate                    # the working default, ~25 min on 2 cores
+    python -m policies.train_navigate                    # the working default, 10-17 min on 2 shared cores
     python -m policies.train_navigate --preset paper     # the paper's table and reward
     python -m policies.train_navigate --smoke            # seconds: a test that the loop runs
     python -m policies.train_navigate --ship             # also copy the selected policy into policies/
@@ -87,9 +87,10 @@ class TrainConfig:
     explore_probs: tuple[float, float, float, float] = (0.2, 0.2, 0.45, 0.15)
     """Random-action probabilities (left, right, forward, up): biased forward, so random courses end
     near the goal plane more often than a uniform walk does."""
-    demo_episodes: int = 150
-    """Oracle episodes (sim.oracle, ground truth) put in the replay memory before training; they
-    show the goal reward on every layout. 0 for pure DQN. The trained policy sees images only."""
+    demo_episodes: int = 0
+    """Oracle episodes (sim.oracle, ground truth) put in the replay memory before training. Off by
+    default: with the progress reward and forward-biased exploration DQN learns as fast without them
+    (policies/README.md); the option stays for harder envs."""
     eval_every: int = 8000
     """Environment steps between validation runs (checkpoint selection)."""
     validation_episodes: int = len(VALIDATION_SEEDS)
@@ -109,7 +110,7 @@ class TrainConfig:
 PRESETS = {
     "default": {},
     "paper": {"reward": "paper", "learning_rate": 0.005, "target_update": 500, "n_steps": 1,
-              "explore_probs": (0.25, 0.25, 0.25, 0.25), "demo_episodes": 0, "eps_fraction": 0.1},
+              "explore_probs": (0.25, 0.25, 0.25, 0.25), "eps_fraction": 0.1},
     "smoke": {"episodes": 6, "learning_starts": 64, "batch_size": 16, "train_freq": 1, "target_update": 50,
               "demo_episodes": 1, "eval_every": 100, "validation_episodes": 2, "test_episodes": 2, "buffer_size": 1000,
               "time_budget_min": 2.0},
