@@ -20,7 +20,7 @@ from sim.sensors import GRAVITY, DvlReading, ImuReading, LaserReading, SensorRea
 CRUISE_MPS = 1.5
 MAX_CRAB_RAD = math.radians(60.0)
 AVOID_TURN_RAD = math.radians(60.0)
-AVOID_PITCH_RAD = math.radians(30.0)
+AVOID_PITCH_RAD = math.radians(35.0)
 
 
 def lateral_disturbance(imu: ImuReading, forward_speed: float) -> float:
@@ -52,8 +52,10 @@ def avoid_obstacle(laser: LaserReading, imu: ImuReading, course: float | None = 
         return Control(yaw if course is None else course, 0.0, CRUISE_MPS)
     near = 1.0 - min(laser.range_m, laser.max_range_m) / laser.max_range_m
     sign = -1.0 if side == "right" else 1.0
-    return Control(yaw + sign * AVOID_TURN_RAD * (0.5 + 0.5 * near), AVOID_PITCH_RAD * near,
-                   CRUISE_MPS * (1.0 - 0.6 * near))
+    # A moving obstacle (the gliding glider of Situation 3) may cross the way the vehicle turns:
+    # climbing and nearly stopping as well lets it pass below and ahead.
+    return Control(yaw + sign * AVOID_TURN_RAD * (0.5 + 0.5 * near), AVOID_PITCH_RAD * min(1.0, 2.0 * near),
+                   CRUISE_MPS * max(0.2, 1.0 - 1.2 * near))
 
 
 def back_away(imu: ImuReading, side: str = "left") -> Control:
