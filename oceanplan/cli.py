@@ -18,7 +18,24 @@ def _llm(argv: list[str]) -> int:
     return main(argv)
 
 
-COMMANDS: dict[str, Callable[[list[str]], int]] = {"solve": _solve, "llm": _llm}
+def _mission(argv: list[str]) -> int:
+    from oceanplan.mission.__main__ import main
+
+    return main(argv)
+
+
+def _experiments(argv: list[str]) -> int:
+    from oceanplan.experiments.__main__ import main
+
+    return main(argv)
+
+
+COMMANDS: dict[str, Callable[[list[str]], int]] = {
+    "solve": _solve,
+    "llm": _llm,
+    "mission": _mission,
+    "experiments": _experiments,
+}
 
 
 def main(argv: list[str] | None = None) -> int:
