@@ -9,6 +9,7 @@ import pytest
 from oceanplan.config import MotionConfig
 from oceanplan.errors import InputError
 from oceanplan.motion import EXECUTORS, Status, avoid_obstacle, counter_lateral_acceleration, make_context
+from oceanplan.motion.corrections import back_away
 from sim import Control, OceanWorld
 from sim.sensors import GRAVITY, DvlReading, ImuReading, LaserReading
 
@@ -86,3 +87,10 @@ def test_unknown_correction_is_an_input_error(context):
     with pytest.raises(InputError, match="obstacle_ahead"):
         ex.correct("tsunami")
     assert ex.step() in (Status.RUNNING, Status.SUCCESS)
+
+
+def test_back_away_after_an_impact_turns_a_right_angle_and_climbs_slowly():
+    control = back_away(imu(0.0))
+    assert control.heading == pytest.approx(YAW + math.pi / 2)
+    assert control.pitch > 0 and control.speed < 1.5
+    assert back_away(imu(0.0), side="right").heading == pytest.approx(YAW - math.pi / 2)
