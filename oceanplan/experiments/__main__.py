@@ -92,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
     summary = summarize(reports)
     if args.experiment == "mission3":
         summary["checks"] = mission3_checks(reports)
+        summary["table"] += "\n\nrecovered (paper's Mission 3 behaviour):\n" + "\n".join(
+            f"  {name:<12} {row['recovered']}/{row['runs']}" for name, row in summary["checks"].items())
     if args.experiment == "ablation":
         summary["chart"] = str(ablation_chart(summary, args.mission, args.out / "ablation.png"))
     (args.out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
