@@ -76,7 +76,7 @@ class ExecutionContext:
 
 
 class Executor:
-    """Base of the six action executors; subclasses implement ``_begin``, ``_tick`` and may ``_end``."""
+    """Base of the six action executors; subclasses implement ``_tick`` and usually ``_begin``."""
 
     action: ClassVar[str]
 
@@ -106,15 +106,12 @@ class Executor:
             return self.status
         self.steps += 1
         self.status = self._tick()
-        if self.status is not Status.RUNNING:
-            self._end()
         return self.status
 
     def stop(self) -> None:
         """Pre-empt: a running action ends as FAILURE (the next action's controls take over)."""
         if self.status is Status.RUNNING:
             self.status = Status.FAILURE
-            self._end()
 
     def correct(self, cause: str) -> Control:
         """Flag 3: drive the corrective control for ``cause`` (a key of CORRECTIONS) from the sensors now;
@@ -135,9 +132,6 @@ class Executor:
 
     def _tick(self) -> Status:
         raise NotImplementedError
-
-    def _end(self) -> None:
-        """Clean up after SUCCESS, FAILURE or a pre-emption (default: nothing)."""
 
     def target(self) -> str:
         """The action's target argument (the last one, as in approach(warship))."""

@@ -91,3 +91,11 @@ def test_approach_fails_when_the_target_is_never_seen(tmp_path):
 def test_step_before_start_is_an_error():
     with pytest.raises(RuntimeError, match="before start"):
         EXECUTORS["approach"](("glider",)).step()
+
+
+def test_stop_pre_empts_a_running_action(context):
+    ex = EXECUTORS["approach"](("glider",))
+    ex.start(context)
+    assert ex.step() is Status.RUNNING
+    ex.stop()
+    assert ex.status is Status.FAILURE and ex.step() is Status.FAILURE
