@@ -30,12 +30,12 @@ from oceanplan.config import LLMConfig
 from oceanplan.llm.embedded import EmbeddedPlanner
 from oceanplan.llm.grounding import Grounder, UngroundableCommand
 from oceanplan.llm.knowledge import load_knowledge
-from oceanplan.llm.observations import LandscapeDescriptor as Land
-from oceanplan.llm.observations import Observation as Obs
-from oceanplan.llm.observations import SceneDescription as Scene
 from oceanplan.llm.planner import default_problem
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.task.session import PlanningSession
+from oceanplan.types import LandscapeDescriptor as Land
+from oceanplan.types import Observation as Obs
+from oceanplan.types import SceneDescription as Scene
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEN_W = Scene((Obs("warship", "center-far", 0.9),))

@@ -22,7 +22,6 @@ from collections import Counter
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.llm.observations import POSITIONS
 from oceanplan.perception.colour import LABELS
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.geometry import category
@@ -30,6 +29,7 @@ from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import GroundTruthPerception
 from oceanplan.perception.references import load_references
+from oceanplan.types import POSITIONS
 from sim import OceanWorld
 
 SIZES = (64, 96, 128)

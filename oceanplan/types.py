@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from oceanplan.errors import InputError
+
 
 @dataclass(frozen=True)
 class Literal:
@@ -71,3 +73,75 @@ class Plan:
 
     def __str__(self) -> str:
         return "[" + ", ".join(map(str, self.steps)) + "]"
+
+
+# ---- what perception reports: objects with the paper's position categories, and landscapes ----
+
+POSITIONS = ("left-far", "right-far", "center-far", "top-far", "bottom-far", "close")
+AREAS = ("left", "right", "front", "back")
+# Where an object in each position category lies, as a navigable area.
+POSITION_AREA = {"left-far": "left", "right-far": "right", "center-far": "front", "top-far": "front",
+                 "bottom-far": "front", "close": "front"}
+AREA_PHRASE = {"left": "on the left", "right": "on the right", "front": "in front", "back": "behind"}
+
+
+def object_name(label: str) -> str:
+    """The domain object for a label as people write it: 'coral reef' -> 'coral_reef'."""
+    return "_".join(label.lower().replace("-", " ").split())
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One detected object: its class (a domain target; 'coral reef' is stored as 'coral_reef'), position
+    category, and detector confidence."""
+
+    label: str
+    position: str
+    confidence: float = 1.0
+    heading_deg: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "label", object_name(self.label))
+        if self.position not in POSITIONS:
+            raise InputError(f"unknown position {self.position!r}; expected one of: {', '.join(POSITIONS)}",
+                             where="observation")
+        if not 0.0 <= self.confidence <= 1.0:
+            raise InputError(f"confidence {self.confidence!r} is not within [0, 1]", where="observation")
+
+    @property
+    def area(self) -> str:
+        return POSITION_AREA[self.position]
+
+    @property
+    def text(self) -> str:
+        return f"a {self.label.replace('_', ' ')} {self.position}"
+
+
+@dataclass(frozen=True)
+class LandscapeDescriptor:
+    """One landscape in view, e.g. kind 'bright plain', area 'left', text 'a bright plain on the left'."""
+
+    kind: str
+    area: str
+    text: str = ""
+    confidence: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.area not in AREAS:
+            raise InputError(f"unknown area {self.area!r}; expected one of: {', '.join(AREAS)}", where="landscape")
+        if not self.kind.strip():
+            raise InputError("a landscape needs a kind such as 'bright plain'", where="landscape")
+        if not self.text:
+            object.__setattr__(self, "text", f"a {self.kind} {AREA_PHRASE[self.area]}")
+
+
+@dataclass(frozen=True)
+class SceneDescription:
+    """Everything perception reports for one phase."""
+
+    objects: tuple[Observation, ...] = ()
+    landscapes: tuple[LandscapeDescriptor, ...] = ()
+    heading_deg: float | None = None
+
+    def seen(self, label: str) -> tuple[Observation, ...]:
+        return tuple(o for o in self.objects if o.label == label)

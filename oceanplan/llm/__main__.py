@@ -41,9 +41,10 @@ def _parser() -> argparse.ArgumentParser:
 def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     """Ground the command as the arguments say; returns the JSON-ready result."""
     from oceanplan.config import load_config
-    from oceanplan.llm.observations import SceneDescription, parse_landscape, parse_seen
+    from oceanplan.llm.observations import parse_landscape, parse_seen
     from oceanplan.llm.planner import default_problem, make_planner
     from oceanplan.llm.semantic_map import SemanticMap
+    from oceanplan.types import SceneDescription
 
     if not args.text.strip():
         raise InputError("the command is empty; expected e.g. 'Search the aborted warship'", where="COMMAND")

@@ -24,8 +24,8 @@ from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.grounding import Grounder, Grounding
 from oceanplan.llm.heuristic import Heuristic, explore_text, structured, survey_text
 from oceanplan.llm.knowledge import Hint, Knowledge, check_against
-from oceanplan.llm.observations import AREA_PHRASE, AREAS, SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import AREA_PHRASE, AREAS, SceneDescription
 
 OPPOSITE = {"left": "right", "right": "left", "front": "back", "back": "front"}
 SEARCH_ORDER = ("left", "front", "right", "back")

@@ -17,8 +17,8 @@ from oceanplan.config import LLMConfig
 from oceanplan.llm.grounding import UngroundableCommand
 from oceanplan.llm.heuristic import Heuristic, explore_text, structured, survey_text
 from oceanplan.llm.knowledge import Knowledge
-from oceanplan.llm.observations import AREAS, SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import AREAS, SceneDescription
 
 
 class RandomExplorer:

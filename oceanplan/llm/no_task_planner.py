@@ -27,11 +27,10 @@ from unified_planning.shortcuts import PlanValidator
 from oceanplan.errors import InputError
 from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.heuristic import Heuristic, Proposal
-from oceanplan.llm.observations import AREAS, SceneDescription
 from oceanplan.llm.openai_backend import ChatClient
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.task.problem import with_task
-from oceanplan.types import PlanStep
+from oceanplan.types import AREAS, PlanStep, SceneDescription
 
 _CONTENT = re.compile(r"[a-z]{3,}")
 _STEP = re.compile(r"^\s*([A-Za-z_][\w-]*)\s*(?:\((.*)\))?\s*$")

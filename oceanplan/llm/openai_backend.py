@@ -23,8 +23,8 @@ from oceanplan.llm import prompts
 from oceanplan.llm.answer import parse_answer
 from oceanplan.llm.heuristic import Heuristic
 from oceanplan.llm.knowledge import Knowledge
-from oceanplan.llm.observations import SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import SceneDescription
 
 RETRYABLE = (openai.APITimeoutError, openai.APIConnectionError, openai.InternalServerError, openai.RateLimitError)
 

@@ -19,8 +19,8 @@ from oceanplan.config import LLMConfig
 from oceanplan.errors import InputError
 from oceanplan.llm.heuristic import Heuristic
 from oceanplan.llm.knowledge import Knowledge, load_knowledge
-from oceanplan.llm.observations import SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import SceneDescription
 
 LOG = logging.getLogger("oceanplan.llm")
 

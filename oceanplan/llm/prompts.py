@@ -12,8 +12,8 @@ from unified_planning.model import Problem
 
 from oceanplan.llm.heuristic import explore_text, survey_text
 from oceanplan.llm.knowledge import Knowledge
-from oceanplan.llm.observations import SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import SceneDescription
 
 
 def _domain(problem: Problem) -> str:

@@ -11,7 +11,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from oceanplan.errors import InputError
-from oceanplan.llm.observations import AREA_PHRASE, AREAS, SceneDescription
+from oceanplan.types import AREA_PHRASE, AREAS, SceneDescription
 
 
 @dataclass(frozen=True)

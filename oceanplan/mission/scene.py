@@ -13,7 +13,7 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
-from oceanplan.llm.observations import LandscapeDescriptor, Observation, SceneDescription
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 AREA_OFFSETS = {"front": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "back": math.pi}
 

@@ -18,9 +18,9 @@ import numpy as np
 
 from oceanplan.config import MotionConfig
 from oceanplan.errors import InputError
-from oceanplan.llm.observations import Observation
 from oceanplan.motion.corrections import CORRECTIONS
 from oceanplan.motion.dead_reckoning import DeadReckoner
+from oceanplan.types import Observation
 from policies.navigate import NavigatePolicy
 from sim import Control, OceanWorld
 

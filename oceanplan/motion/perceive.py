@@ -18,8 +18,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from oceanplan.llm.observations import Observation
 from oceanplan.motion.executor import Executor, Status
+from oceanplan.types import Observation
 from sim import Control
 
 TURN_STEP_RAD = math.radians(12.0)

@@ -18,7 +18,7 @@ import numpy as np
 
 from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
-from oceanplan.llm.observations import Observation, SceneDescription
+from oceanplan.types import Observation, SceneDescription
 
 LOG = logging.getLogger("oceanplan.perception")
 

@@ -18,10 +18,10 @@ import cv2
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.llm.observations import Observation
 from oceanplan.perception.colour import CAMERA_NOISE, LABELS, ColourModel, PixelFeatures
 from oceanplan.perception.geometry import CLOSE_M, CloseModel, sector
 from oceanplan.perception.references import References
+from oceanplan.types import Observation
 
 _KERNEL = np.ones((3, 3), np.uint8)
 WARSHIP_AREA = 0.006

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.llm.observations import Observation, SceneDescription
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.landscape import LandscapeModel
 from oceanplan.perception.references import REFERENCE_DIR, load_references
+from oceanplan.types import Observation, SceneDescription
 
 
 class EmbeddedPerception:

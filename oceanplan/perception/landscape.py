@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from oceanplan.llm.observations import LandscapeDescriptor
 from oceanplan.perception.colour import CAMERA_NOISE, WaterBasis
 from oceanplan.perception.references import References
+from oceanplan.types import LandscapeDescriptor
 
 KIND_WORDS = {"plain": "bright plain", "hill": "dark rocky hill", "canyon": "narrow canyon"}
 THIRDS = (("left", "on the left"), ("front", "ahead"), ("right", "on the right"))

@@ -18,9 +18,9 @@ import openai
 
 from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
-from oceanplan.llm.observations import Observation, SceneDescription
 from oceanplan.perception import vision_prompt
 from oceanplan.perception.references import REFERENCE_DIR, load_references
+from oceanplan.types import Observation, SceneDescription
 
 RETRYABLE = (openai.APITimeoutError, openai.APIConnectionError, openai.InternalServerError, openai.RateLimitError)
 

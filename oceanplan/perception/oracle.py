@@ -13,9 +13,9 @@ import math
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.llm.observations import LandscapeDescriptor, Observation, SceneDescription
 from oceanplan.perception.geometry import category
 from oceanplan.perception.landscape import KIND_WORDS, THIRDS
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 LOOK_AHEAD_M = 15.0
 """How far ahead the landscape of each third is read from the region map."""

@@ -20,16 +20,10 @@ import cv2
 import numpy as np
 
 from oceanplan.errors import InputError
-from oceanplan.llm.observations import (
-    POSITIONS,
-    LandscapeDescriptor,
-    Observation,
-    SceneDescription,
-    object_name,
-)
 from oceanplan.perception.geometry import category
 from oceanplan.perception.landscape import KIND_WORDS, THIRDS
 from oceanplan.perception.references import CLASSES, References, ReferenceView
+from oceanplan.types import POSITIONS, LandscapeDescriptor, Observation, SceneDescription, object_name
 
 SYSTEM = (
     "You are the vision module of an autonomous underwater vehicle. You look at one camera image and say "

@@ -5,11 +5,11 @@ from __future__ import annotations
 import pytest
 
 from oceanplan.llm.grounding import UngroundableCommand
-from oceanplan.llm.observations import LandscapeDescriptor as Land
-from oceanplan.llm.observations import Observation as Obs
-from oceanplan.llm.observations import SceneDescription as Scene
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import LandscapeDescriptor as Land
+from oceanplan.types import Observation as Obs
 from oceanplan.types import PlanStep
+from oceanplan.types import SceneDescription as Scene
 
 EMPTY = SemanticMap()
 

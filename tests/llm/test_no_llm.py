@@ -6,9 +6,9 @@ import pytest
 
 from oceanplan.config import LLMConfig
 from oceanplan.llm.grounding import UngroundableCommand
-from oceanplan.llm.observations import Observation, SceneDescription
 from oceanplan.llm.planner import make_planner
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import Observation, SceneDescription
 
 
 @pytest.fixture

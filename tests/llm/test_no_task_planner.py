@@ -7,8 +7,8 @@ import pytest
 from oceanplan.errors import InputError
 from oceanplan.llm.heuristic import Heuristic, structured, survey_text
 from oceanplan.llm.no_task_planner import EmbeddedProposer, NoTaskPlanner, parse_steps
-from oceanplan.llm.observations import Observation, SceneDescription
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import Observation, SceneDescription
 
 SCENE = SceneDescription((Observation("warship", "center-far"),))
 PAPERS_WRONG_PLAN = ('{"plan": ["navigate(ecomapper, front)", "sense(ecomapper, warship)", "approach(warship)", '

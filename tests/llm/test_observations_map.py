@@ -5,14 +5,9 @@ from __future__ import annotations
 import pytest
 
 from oceanplan.errors import InputError
-from oceanplan.llm.observations import (
-    LandscapeDescriptor,
-    Observation,
-    SceneDescription,
-    parse_landscape,
-    parse_seen,
-)
+from oceanplan.llm.observations import parse_landscape, parse_seen
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 
 def test_parse_seen_and_landscape():

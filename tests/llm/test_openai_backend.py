@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 
 from oceanplan.config import LLMConfig
-from oceanplan.llm.observations import Observation, SceneDescription
 from oceanplan.llm.openai_backend import OpenAIPlanner
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.types import Observation, SceneDescription
 
 RESPONSES = json.loads((Path(__file__).parent / "data" / "chat_responses.json").read_text())
 KEY = "sk-test-SECRET-0123456789"

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from oceanplan.llm.observations import LandscapeDescriptor, Observation, SceneDescription
 from oceanplan.mission.scene import ExploredMemory, area_of, fold
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 
 def test_view_offsets_map_to_vehicle_areas():

@@ -3,7 +3,7 @@ categories, for executor tests that must not depend on perception's accuracy."""
 
 from __future__ import annotations
 
-from oceanplan.llm.observations import Observation
+from oceanplan.types import Observation
 from sim import OceanWorld
 
 CLOSE_M = {"coral_reef": 6.0, "glider": 4.0, "warship": 10.0}
