@@ -24,10 +24,10 @@ from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import PlanValidator
 
+from oceanplan.chat import ChatClient
 from oceanplan.errors import InputError
 from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.heuristic import Heuristic, Proposal
-from oceanplan.llm.openai_backend import ChatClient
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.task.problem import with_task
 from oceanplan.types import AREAS, PlanStep, SceneDescription

@@ -9,70 +9,20 @@ the embedded backend answers instead, and the Heuristic says so. Every prompt an
 from __future__ import annotations
 
 import dataclasses
-import json
-import os
 import time
 from collections.abc import Callable
 
-import openai
 from unified_planning.model import Problem
 
+from oceanplan.chat import ChatClient, TransportError
 from oceanplan.config import LLMConfig
-from oceanplan.errors import InputError, OceanPlanError
+from oceanplan.errors import InputError
 from oceanplan.llm import prompts
 from oceanplan.llm.answer import parse_answer
 from oceanplan.llm.heuristic import Heuristic
 from oceanplan.llm.knowledge import Knowledge
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import SceneDescription
-
-RETRYABLE = (openai.APITimeoutError, openai.APIConnectionError, openai.InternalServerError, openai.RateLimitError)
-
-
-class TransportError(OceanPlanError):
-    """The server could not be reached or kept failing."""
-
-
-class ChatClient:
-    """Chat completions with retries and backoff; logs every prompt and response, never the key."""
-
-    def __init__(self, config: LLMConfig, log: Callable[[str], None],
-                 sleep: Callable[[float], None] = time.sleep) -> None:
-        self.config = config
-        self._log = log
-        self._sleep = sleep
-        self._key = os.environ.get(config.api_key_env, "")
-        self.client = openai.OpenAI(base_url=config.base_url, api_key=self._key or "not-set",
-                                    timeout=config.timeout_s, max_retries=0)
-
-    def log(self, text: str) -> None:
-        self._log(text.replace(self._key, "***") if self._key else text)
-
-    def complete(self, messages: list[dict[str, str]]) -> str:
-        """One chat completion's text, retrying transport failures with exponential backoff."""
-        self.log(f"llm prompt to {self.config.base_url} model {self.config.model!r}: {json.dumps(messages)}")
-        attempt = 0
-        while True:
-            try:
-                response = self.client.chat.completions.create(model=self.config.model, messages=messages,
-                                                               temperature=0)
-            except RETRYABLE as exc:
-                self.log(f"llm request failed ({type(exc).__name__}: {exc}), attempt {attempt + 1}")
-                if attempt >= self.config.retries:
-                    raise TransportError(f"{type(exc).__name__} after {attempt + 1} attempts") from exc
-                self._sleep(self.config.backoff_s * 2 ** attempt)
-                attempt += 1
-                continue
-            except (openai.OpenAIError, ValueError) as exc:  # 4xx, bodies that are not JSON: retrying won't help
-                self.log(f"llm request failed ({type(exc).__name__}: {exc})")
-                raise TransportError(f"{type(exc).__name__}: {exc}") from exc
-            choices = getattr(response, "choices", None)
-            if choices is None:
-                self.log(f"llm response is not a chat completion: {str(response)[:200]!r}")
-                raise TransportError("the server's reply is not a chat completion")
-            content = choices[0].message.content if choices else None
-            self.log(f"llm response: {content!r}")
-            return content or ""
 
 
 class OpenAIPlanner:

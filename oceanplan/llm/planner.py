@@ -60,8 +60,8 @@ def _openai(ctx: PlannerContext) -> LLMPlanner:
 
 
 def _no_task_planner(ctx: PlannerContext) -> LLMPlanner:
+    from oceanplan.chat import ChatClient
     from oceanplan.llm.no_task_planner import ChatProposer, EmbeddedProposer, NoTaskPlanner
-    from oceanplan.llm.openai_backend import ChatClient
 
     if ctx.config.proposer == "openai":
         return NoTaskPlanner(_openai(ctx), ctx.problem, ChatProposer(ChatClient(ctx.config, ctx.log), ctx.problem))

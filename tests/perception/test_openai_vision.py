@@ -31,7 +31,7 @@ def make(vision_server, monkeypatch, embedded):
                     "backoff_s": 0.01, **overrides}
         config = VLMConfig(**settings)
         backend = make_perception(config, log=logs.append)
-        backend._sleep = sleeps.append
+        backend.chat._sleep = sleeps.append
         backend._fallback_factory = lambda: embedded
         return backend, logs, sleeps
 

@@ -1,0 +1,81 @@
+"""One OpenAI-compatible chat-completions client for every remote model (the LLM planner, the VLM).
+
+Transport failures (timeouts, connection errors, 429 and 5xx) are retried with exponential backoff;
+4xx and bodies that are not a chat completion are not. Every prompt and response goes to `log`; the
+API key is read from the environment variable the config names and is never logged.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable
+from typing import Protocol
+
+import openai
+
+from oceanplan.errors import OceanPlanError
+
+RETRYABLE = (openai.APITimeoutError, openai.APIConnectionError, openai.InternalServerError, openai.RateLimitError)
+
+
+class TransportError(OceanPlanError):
+    """The server could not be reached or kept failing; the caller falls back to an embedded backend."""
+
+
+class RemoteModel(Protocol):
+    """The config keys a remote backend reads (LLMConfig and VLMConfig both have them)."""
+
+    base_url: str
+    model: str
+    api_key_env: str
+    timeout_s: float
+    retries: int
+    backoff_s: float
+
+
+class ChatClient:
+    """Chat completions with retries and backoff. `role` prefixes the log lines ("llm", "vlm") and
+    `show` renders the messages for the log (the VLM leaves its images out)."""
+
+    def __init__(self, config: RemoteModel, log: Callable[[str], None], sleep: Callable[[float], None] = time.sleep,
+                 role: str = "llm", show: Callable[[list], str] = json.dumps) -> None:
+        self.config = config
+        self.role = role
+        self._log = log
+        self._sleep = sleep
+        self._show = show
+        self._key = os.environ.get(config.api_key_env, "")
+        self.client = openai.OpenAI(base_url=config.base_url, api_key=self._key or "not-set",
+                                    timeout=config.timeout_s, max_retries=0)
+
+    def log(self, text: str) -> None:
+        self._log(text.replace(self._key, "***") if self._key else text)
+
+    def complete(self, messages: list[dict]) -> str:
+        """One chat completion's text, retrying transport failures with exponential backoff."""
+        role = self.role
+        self.log(f"{role} prompt to {self.config.base_url} model {self.config.model!r}: {self._show(messages)}")
+        attempt = 0
+        while True:
+            try:
+                response = self.client.chat.completions.create(model=self.config.model, messages=messages,
+                                                               temperature=0)
+            except RETRYABLE as exc:
+                self.log(f"{role} request failed ({type(exc).__name__}: {exc}), attempt {attempt + 1}")
+                if attempt >= self.config.retries:
+                    raise TransportError(f"{type(exc).__name__} after {attempt + 1} attempts") from exc
+                self._sleep(self.config.backoff_s * 2 ** attempt)
+                attempt += 1
+                continue
+            except (openai.OpenAIError, ValueError) as exc:  # 4xx, bodies that are not JSON: retrying won't help
+                self.log(f"{role} request failed ({type(exc).__name__}: {exc})")
+                raise TransportError(f"{type(exc).__name__}: {exc}") from exc
+            choices = getattr(response, "choices", None)
+            if not choices:
+                self.log(f"{role} response is not a chat completion: {str(response)[:200]!r}")
+                raise TransportError("the server's reply is not a chat completion")
+            content = choices[0].message.content
+            self.log(f"{role} response: {content!r}")
+            return content or ""
