@@ -2,11 +2,7 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
-import threading
-import time
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import pytest
@@ -15,6 +11,7 @@ from oceanplan.config import LLMConfig
 from oceanplan.llm.openai_backend import OpenAIPlanner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import Observation, SceneDescription
+from tests.replay_server import replay_server
 
 RESPONSES = json.loads((Path(__file__).parent / "data" / "chat_responses.json").read_text())
 KEY = "sk-test-SECRET-0123456789"
@@ -22,54 +19,12 @@ SCENE = SceneDescription((Observation("warship", "center-far", 0.9),))
 PAPER_INIT = "(not (approached warship)) (detected warship) (not (reported warship))"
 
 
-class Replay(BaseHTTPRequestHandler):
-    """Answers each POST with the next scripted step: ("answer", name), ("status", code), ("delay", s, name),
-    ("raw", body)."""
-
-    def do_POST(self):
-        body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
-        server = self.server
-        server.requests.append({"path": self.path, "auth": self.headers.get("Authorization"), "body": body})
-        step = server.script.pop(0) if server.script else ("status", 500)
-        if step[0] == "delay":
-            time.sleep(step[1])
-            step = ("answer", step[2])
-        if step[0] == "status":
-            self._send(step[1], json.dumps({"error": {"message": "scripted failure", "type": "server_error"}}))
-        elif step[0] == "raw":
-            self._send(200, step[1])
-        else:
-            self._send(200, json.dumps({
-                "id": "chatcmpl-1", "object": "chat.completion", "created": 0, "model": body["model"],
-                "choices": [{"index": 0, "finish_reason": "stop",
-                             "message": {"role": "assistant", "content": RESPONSES[step[1]]}}],
-                "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2}}))
-
-    def _send(self, code, text):
-        data = text.encode()
-        self.send_response(code)
-        self.send_header("Content-Type", "application/json")
-        self.send_header("Content-Length", str(len(data)))
-        self.end_headers()
-        with contextlib.suppress(BrokenPipeError):  # the client timed out and left
-            self.wfile.write(data)
-
-    def log_message(self, *args):
-        pass
-
-
 @pytest.fixture()
 def server(monkeypatch):
     monkeypatch.setenv("NO_PROXY", "127.0.0.1")
     monkeypatch.setenv("OCEANPLAN_TEST_KEY", KEY)
-    httpd = ThreadingHTTPServer(("127.0.0.1", 0), Replay)
-    httpd.daemon_threads = True
-    httpd.requests, httpd.script = [], []
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield httpd
-    httpd.shutdown()
-    httpd.server_close()
+    with replay_server(RESPONSES) as httpd:
+        yield httpd
 
 
 @pytest.fixture()
