@@ -31,20 +31,28 @@ class GroundTruthPerception:
         self.world = world
         self.config = config
 
-    def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]:
-        """The objects a frame of this size taken now shows (heading offset 0), as ground truth."""
+    def detect(self, rgb: np.ndarray, heading_deg: float | None = None) -> tuple[Observation, ...]:
+        """The objects a frame of this size taken now at compass `heading_deg` (None: straight ahead) shows,
+        as ground truth: a sweep's views are described after the sweep, the vehicle facing its start."""
         h, w = rgb.shape[:2]
+        offset = 0.0
+        if heading_deg is not None:
+            offset = math.remainder(math.radians(heading_deg) - self.world.ground_truth().pose[5], 2 * math.pi)
         least = max(3, round(self.config.min_area * w * h))
         seen: dict[str, Observation] = {}
-        for v in self.world.objects_in_view(w, h):  # nearest first: one observation per class
+        for v in self.world.objects_in_view(w, h, heading_offset=offset):  # nearest first: one per class
             if v.pixels >= least and v.kind not in seen:
                 seen[v.kind] = Observation(v.kind, category(v.kind, v.bbox, (w, h), v.distance_m), 1.0)
         return tuple(seen.values())
 
-    def landscapes(self) -> tuple[LandscapeDescriptor, ...]:
+    def landscapes(self, heading_deg: float | None = None) -> tuple[LandscapeDescriptor, ...]:
+        """The region map LOOK_AHEAD_M out along each third of a view at compass `heading_deg` (a sweep's
+        views all point elsewhere than the vehicle); the vehicle's own yaw when None."""
         from sim.terrain import REGION_KINDS
 
         x, y, _, _, _, yaw = self.world.ground_truth().pose
+        if heading_deg is not None:
+            yaw = math.radians(heading_deg)
         half = math.radians(self.config.fov_deg) / 3.0  # the centres of the outer thirds
         out = []
         for (area, phrase), offset in zip(THIRDS, (half, 0.0, -half)):
@@ -55,6 +63,10 @@ class GroundTruthPerception:
             out.append(LandscapeDescriptor(words, area, f"a {words} {phrase} (ground truth)", 1.0))
         return tuple(out)
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription:
-        objects = tuple(Observation(o.label, o.position, o.confidence, heading_deg) for o in self.detect(rgb))
-        return SceneDescription(objects, self.landscapes(), heading_deg)
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
+                 seabed: np.ndarray | None = None) -> SceneDescription:
+        """Ground truth of the view at `heading_deg`; `seabed` (the view's downward frame) is accepted for the
+        protocol and, like `rgb`'s pixels, never read."""
+        objects = tuple(Observation(o.label, o.position, o.confidence, heading_deg)
+                        for o in self.detect(rgb, heading_deg))
+        return SceneDescription(objects, self.landscapes(heading_deg), heading_deg)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from oceanplan.config import VLMConfig
@@ -15,11 +17,12 @@ def test_oracle_reports_what_the_segmentation_shows(tiny):
     oracle = make_perception(VLMConfig(backend="oracle"), world=tiny)
     aim(tiny, target_point(tiny, "glider"), 6.0, 200, 20, 0, 1.0)
     truth = tiny.objects_in_view(64, 64)
-    scene = oracle.describe(tiny.camera(64, 64).rgb, heading_deg=12.0)
+    heading = math.degrees(tiny.ground_truth().pose[5])  # a frame straight ahead: the view's heading is the yaw
+    scene = oracle.describe(tiny.camera(64, 64).rgb, heading_deg=heading)
     assert [(o.label, o.position) for o in scene.objects] == [
         (v.kind, category(v.kind, v.bbox, (64, 64), v.distance_m)) for v in truth]
     assert scene.objects[0].position == "right-far"
-    assert all(o.confidence == 1.0 and o.heading_deg == 12.0 for o in scene.objects)
+    assert all(o.confidence == 1.0 and o.heading_deg == heading for o in scene.objects)
     assert oracle.source == "simulator ground truth"
     assert all(d.text.endswith("(ground truth)") and d.kind == "bright plain" for d in scene.landscapes)
 
@@ -38,3 +41,28 @@ def test_oracle_needs_the_world_and_unknown_backends_are_named():
     with pytest.raises(InputError, match="embedded, oracle, openai"):
         make_perception(VLMConfig(backend="sonar"))
     assert list(BACKENDS) == ["embedded", "oracle", "openai"]
+
+
+def test_oracle_describes_each_view_of_a_sweep_at_its_own_heading():
+    """A canyon to the north, plain elsewhere, a glider to the north: the vehicle faces east throughout."""
+    import numpy as np
+
+    from sim import OceanWorld
+    from sim.objects import ObjectSpec
+    from sim.scenario import Scenario, Start
+    from sim.terrain import RegionDisc
+
+    world = OceanWorld(Scenario(name="canyon-north", seed=4, size_m=300.0, start=Start(150.0, 150.0, 8.0),
+                                regions=(RegionDisc("plain", 150.0, 150.0, 400.0),
+                                         RegionDisc("canyon", 150.0, 210.0, 30.0)),
+                                objects=(ObjectSpec("glider", "glider", 150.0, 162.0, z=-8.0),)))
+    try:
+        oracle = make_perception(VLMConfig(backend="oracle"), world=world)
+        frame = np.zeros((64, 64, 3), np.uint8)
+        east, north = oracle.describe(frame, heading_deg=0.0), oracle.describe(frame, heading_deg=90.0)
+        assert [d.kind for d in east.landscapes] == ["bright plain"] * 3
+        assert north.landscapes[1].kind == "narrow canyon"
+        assert [o.label for o in north.objects] == ["glider"] and not east.objects
+        assert world.ground_truth().pose[5] == 0.0  # the vehicle itself never turned
+    finally:
+        world.close()
