@@ -21,26 +21,28 @@ from collections import Counter
 
 import numpy as np
 
-from oceanplan.config import VLMConfig
+from oceanplan.config import MotionConfig, VLMConfig
 from oceanplan.perception.colour import LABELS
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.geometry import category
-from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel
+from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel, SeabedModel
 from oceanplan.perception.make_references import aim, target_point
-from oceanplan.perception.oracle import GroundTruthPerception
+from oceanplan.perception.oracle import GroundTruthPerception, seabed_kinds
 from oceanplan.perception.references import load_references
 from oceanplan.types import POSITIONS
 from sim import OceanWorld
 
 SIZES = (64, 96, 128)
 BANDS = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m")
+SEABED_PITCH = math.radians(MotionConfig().seabed_pitch_deg)
 STANDOFF_M = 1.0
 """Placements with the camera nearer than this to an object are skipped: the hull would touch it."""
 
 
 def frames(count: int, seeds: range, rng: np.random.Generator):
     """Yield (scenario name, rgb, ground truth in view, kinds in view beyond visibility, true landscape kinds of
-    the left, front and right thirds) for `count` frames."""
+    the left, front and right thirds 15 m ahead, the seabed frame, and the kinds where its thirds' centre
+    rays meet the seabed (None: not within the far plane)) for `count` frames."""
     names = [("random", s) for s in seeds] + [("mission1", None), ("mission2", None), ("tiny", None)]
     per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
     made = 0
@@ -65,8 +67,13 @@ def frames(count: int, seeds: range, rng: np.random.Generator):
                 seen = world.objects_in_view(size, size)
                 if seen and seen[0].distance_m < STANDOFF_M:
                     continue
-                truth = tuple(d.kind for d in GroundTruthPerception(world, VLMConfig()).landscapes())
-                yield name, world.camera(size, size).rgb, seen, _beyond(world), truth
+                level = tuple(d.kind for d in GroundTruthPerception(world, VLMConfig()).landscapes())
+                rgb, beyond = world.camera(size, size).rgb, _beyond(world)
+                x, y, z, _, _, yaw = world.ground_truth().pose
+                world.set_pose(x, y, z, yaw, 0.0)  # the sense action holds the vehicle level
+                seabed = world.camera(size, size, pitch_offset=SEABED_PITCH).rgb
+                under = seabed_kinds(world, yaw, SEABED_PITCH, 2.0 * world.scenario.visibility_m)
+                yield name, rgb, seen, beyond, level, seabed, under
                 made += 1
                 here += 1
         finally:
@@ -105,25 +112,34 @@ def main(argv: list[str] | None = None) -> int:
     refs = load_references()
     detector = Detector(refs, config)
     landscape = LandscapeModel.from_references(refs, detector.model.basis)
+    seabed_model = SeabedModel.from_references(refs, detector.model.basis, detector.background)
     land_table: Counter = Counter()
+    level_right = level_total = 0
     classes = LABELS[:-1]
     cls_table: Counter = Counter()
     pos_table: Counter = Counter()
     tp = fp = fn = 0
     bands = [[0, 0] for _ in BANDS]
     specks = 0
-    seconds = []
+    seconds, land_seconds = [], []
     n = 0
     beyond_hits = 0
-    for _, rgb, seen, beyond, land in frames(args.frames, range(args.first_seed, args.first_seed + args.seeds),
-                                          np.random.default_rng(args.seed)):
+    for _, rgb, seen, beyond, level, seabed, under in frames(
+            args.frames, range(args.first_seed, args.first_seed + args.seeds), np.random.default_rng(args.seed)):
         n += 1
         h, w = rgb.shape[:2]
         t0 = time.perf_counter()
         found = {d.label: d for d in detector.detect(rgb)}
-        for truth, described in zip(land, landscape.describe(rgb)):
-            land_table[truth, described.kind] += 1
         seconds.append((w, time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        described = seabed_model.describe(seabed)
+        land_seconds.append(time.perf_counter() - t0)
+        for truth, d in zip(under, described):
+            if truth is not None:
+                land_table[KIND_WORDS[truth], d.kind] += 1
+        for truth, d in zip(level, landscape.describe(rgb)):
+            level_right += truth == d.kind
+            level_total += 1
         min_px = max(3, round(config.min_area * h * w))
         visible = {}
         for v in seen:
@@ -162,17 +178,21 @@ def main(argv: list[str] | None = None) -> int:
     print(f"position accuracy:   {accuracy:.3f} ({right}/{sum(pos_table.values())})   target >= 0.90")
     print("recall by distance: " + ", ".join(f"{b}: {f / max(1, n):.3f} ({f}/{n})" for b, (f, n) in zip(BANDS, bands)))
     land_right = sum(c for (a, b), c in land_table.items() if a == b)
-    print(f"landscape per third: {land_right / max(1, sum(land_table.values())):.3f} "
-          f"({land_right}/{sum(land_table.values())}; truth: the region map 15 m ahead in that third)")
+    print(f"landscape per third, seabed frames: {land_right / max(1, sum(land_table.values())):.3f} "
+          f"({land_right}/{sum(land_table.values())}; truth: the region where the third's centre ray meets the seabed)"
+          "   target >= 0.90")
+    print(f"landscape per third, level frames (no seabed frame): {level_right / max(1, level_total):.3f} "
+          f"({level_right}/{level_total}; truth: the region map 15 m ahead in that third)")
     print("\nclass confusion (rows: truth, columns: detected)")
     _table(cls_table, LABELS)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")
     _table(pos_table, POSITIONS)
-    print("\nlandscape confusion per third (rows: truth, columns: described)")
+    print("\nlandscape confusion per seabed-frame third (rows: truth, columns: described)")
     _table(land_table, tuple(KIND_WORDS.values()))
     for size in SIZES:
         times = [s for w, s in seconds if w == size]
         print(f"detect {size}x{size}: median {1000 * np.median(times):.2f} ms over {len(times)} frames")
+    print(f"landscapes of a seabed frame: median {1000 * np.median(land_seconds):.2f} ms")
     return 0
 
 

@@ -145,6 +145,9 @@ class MotionConfig:
     """Control inputs navigate may spend (the paper's limit of 30)."""
     sense_views: int = 8
     """Camera frames in the sense sweep, evenly around the vehicle."""
+    seabed_pitch_deg: float = -60.0
+    """Camera pitch (deg, negative: down) of each sense view's second, seabed frame: a level view a few metres
+    above the seabed is mostly water, so perception describes the landscapes from this one."""
     detect_size: int = 128
     """Edge (pixels) of the frames sense and approach hand to the detector."""
     approach_step_s: float = 1.0

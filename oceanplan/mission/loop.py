@@ -131,7 +131,7 @@ class Mission:
         heading = self.context.heading()
         self.memory.add(x, y)
         described = [(math.remainder(v.heading - heading, 2 * math.pi),
-                      self.perception.describe(v.rgb, math.degrees(v.heading))) for v in views]
+                      self.perception.describe(v.rgb, math.degrees(v.heading), seabed=v.seabed)) for v in views]
         scene = fold(described, math.degrees(heading))
         explored = self.memory.explored(x, y, heading)
         # Facts about targets persist; what is relative to the vehicle (areas, having navigated or

@@ -1,7 +1,9 @@
 """sense and approach: the two actions that look through the detector.
 
 * ``sense(auv, target)`` — a sweep of ``sense_views`` camera frames evenly around the vehicle (one
-  per step, the vehicle holding still), each handed to the detector with its compass heading.
+  per step, the vehicle holding still), each handed to the detector with its compass heading, and with
+  each a second frame at the same heading looking down at the seabed (``seabed_pitch_deg``) for the
+  landscape descriptors.
   SUCCESS when the named target was seen in some view (the domain's optimistic effect, checked);
   FAILURE otherwise, so the LLM planner replans. Either way ``result`` holds every view.
 * ``approach(target)`` — visual servoing on the paper's position categories: left/right-far turn,
@@ -40,6 +42,8 @@ class View:
     """World heading of the frame (rad, compass)."""
     rgb: np.ndarray
     observations: tuple[Observation, ...]
+    seabed: np.ndarray | None = None
+    """The same heading looking down by ``seabed_pitch_deg``: what perception describes the landscapes from."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,9 +71,12 @@ class SenseExecutor(Executor):
         offset = 2 * math.pi * len(self.views) / n
         offset = math.remainder(offset, 2 * math.pi)
         rgb, seen = self.ctx.look(offset)
+        n_px = self.ctx.config.detect_size
+        seabed = self.ctx.world.camera(n_px, n_px, heading_offset=offset,
+                                       pitch_offset=math.radians(self.ctx.config.seabed_pitch_deg)).rgb
         heading = math.remainder(self.heading0 + offset, 2 * math.pi)
         seen = tuple(replace(o, heading_deg=round(math.degrees(heading), 1)) for o in seen)
-        self.views.append(View(heading, rgb, seen))
+        self.views.append(View(heading, rgb, seen, seabed))
         self.result = SenseResult(tuple(self.views))
         if len(self.views) < n:
             return Status.RUNNING
@@ -140,8 +147,9 @@ class ApproachExecutor(Executor):
         return Status.RUNNING
 
     def _arrive(self) -> Status:
-        """Stop, range the target with the laser (or assume DEFAULT_CLOSE_M) and record its position."""
-        self.ctx.drive(Control(self.ctx.heading(), 0.0, 0.0), 2 * self.ctx.config.dr_step_s)
+        """Stop, range the target with the laser (or assume DEFAULT_CLOSE_M) and record its position. The
+        pitch is held, so a wreck below stays in the camera's view for capture."""
+        self.ctx.drive(Control(self.ctx.heading(), self.pitch_cmd, 0.0), 2 * self.ctx.config.dr_step_s)
         laser, attitude = self.ctx.world.laser(), self.ctx.world.imu().attitude
         range_m = (laser.range_m if laser.hit else DEFAULT_CLOSE_M) + NOSE_M
         pos = self.ctx.estimator.mark_target(self.label, range_m, attitude[2], attitude[1])

@@ -1,7 +1,7 @@
 """Perception's one protocol and its backend registry (names -> factories, imported lazily).
 
     perception = make_perception(config.vlm)                 # embedded: pixels only
-    scene = perception.describe(world.camera().rgb, heading_deg=90.0)   # phase: objects + landscapes
+    scene = perception.describe(rgb, heading_deg=90.0, seabed=down)   # phase: objects + landscapes
     targets = perception.detect(frame)                        # approach controller, every step
 
 `oracle` reads the simulator's ground truth instead of the pixels (ablations only) and needs the world.
@@ -28,7 +28,11 @@ class Perception(Protocol):
 
     name: str
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription: ...
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
+                 seabed: np.ndarray | None = None) -> SceneDescription:
+        """Objects in `rgb` (a view at compass `heading_deg`) and the landscapes in its thirds, read from
+        `seabed` (the same view looking down at the seabed) when given."""
+        ...
 
     def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]: ...
 

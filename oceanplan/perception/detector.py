@@ -99,6 +99,11 @@ class Detector:
         ratio = np.take_along_axis(scores, label[None], axis=0)[0] - scores[-1]
         return label, ratio
 
+    def background(self, rgb: np.ndarray) -> np.ndarray:
+        """Pixels whose colours no object class claims: the landscape model reads only these."""
+        label, _ = self._labels(self.model.basis.features(rgb))
+        return label == len(LABELS) - 1
+
     def detect(self, rgb: np.ndarray) -> tuple[Detection, ...]:
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
             raise ValueError(f"expected an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")

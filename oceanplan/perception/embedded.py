@@ -8,7 +8,7 @@ import numpy as np
 
 from oceanplan.config import VLMConfig
 from oceanplan.perception.detector import Detector
-from oceanplan.perception.landscape import LandscapeModel
+from oceanplan.perception.landscape import LandscapeModel, SeabedModel
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.types import Observation, SceneDescription
 
@@ -22,9 +22,14 @@ class EmbeddedPerception:
         refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
         self.detector = Detector(refs, config)
         self.landscape = LandscapeModel.from_references(refs, self.detector.model.basis)
+        self.seabed = SeabedModel.from_references(refs, self.detector.model.basis, self.detector.background)
 
     def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]:
         return self.detector.observations(rgb)
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription:
-        return SceneDescription(self.detector.observations(rgb, heading_deg), self.landscape.describe(rgb), heading_deg)
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
+                 seabed: np.ndarray | None = None) -> SceneDescription:
+        """Objects from `rgb`; landscapes from `seabed`, the view's frame looking down, when there is one (a
+        level frame shows mostly water), else from `rgb`."""
+        landscapes = self.seabed.describe(seabed) if seabed is not None else self.landscape.describe(rgb)
+        return SceneDescription(self.detector.observations(rgb, heading_deg), landscapes, heading_deg)

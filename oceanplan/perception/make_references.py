@@ -3,8 +3,10 @@
 The paper gives its VLM reference images of each object and landscape. Ours are rendered here, once,
 and committed: per object class a sheet of 64x64 views (rows: plain, canyon, hill seabed, so sunlight
 and veil vary with depth; columns: ranges and sides) whose alpha channel is the object's mask, found
-by rendering a twin world without the object; and a sheet of bare landscapes. `references.json` records
-each view's true distance and box, the shape model the detector calibrates 'close' from.
+by rendering a twin world without the object; a sheet of bare landscapes; and a sheet of bare seabed
+views looking down as the sense action's seabed frames do, which the landscape model learns from.
+`references.json` records each view's true distance and box, the shape model the detector calibrates
+'close' from.
 
 Only this script and the oracle touch the simulator; the embedded detector reads the PNGs.
 """
@@ -19,6 +21,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from oceanplan.config import MotionConfig
+from oceanplan.perception.landscape import SEABED_EDGE
 from oceanplan.perception.references import CLASSES, REFERENCE_DIR
 from sim import OceanWorld
 from sim.objects import ObjectSpec
@@ -32,6 +36,8 @@ FOV_DEG = 80.0
 RANGES_M = {"glider": (2.5, 25.0), "coral_reef": (4.0, 29.0), "warship": (12.0, 34.0)}
 """Ranges (m, from the object's centre) the views are spread over: from close to the visibility limit."""
 VIEWS_PER_LANDSCAPE = 16
+SEABED_PITCH_DEG = MotionConfig().seabed_pitch_deg
+"""The sense action's seabed frames look down this far: the seabed references are rendered the same way."""
 
 
 def views(kind: str) -> list[tuple[float, float, float, float, float]]:
@@ -115,36 +121,51 @@ def _box_mask(seen, frame: tuple[int, int]) -> np.ndarray:
 
 LANDSCAPE_VIEWS = 48
 """Bare views per landscape, at seeded spots over four worlds (seeds), headings, heights and pitches."""
+SEABED_VIEWS = 48
+"""Bare seabed views per landscape; the sheet stores them at the landscape model's SEABED_EDGE (small)."""
 
 
-def landscape_sheet() -> np.ndarray:
-    """RGB sheet of bare seabed views (rows: landscapes, columns: views)."""
+def landscape_sheet(seabed_pitch_deg: float | None = None, views: int = LANDSCAPE_VIEWS) -> np.ndarray:
+    """RGB sheet of bare landscape views (rows: landscapes, columns: views): level-ish views at random
+    pitches, or with `seabed_pitch_deg` a level vehicle's views looking that far down (the sense action's
+    seabed frames, from 1-10 m above the seabed)."""
     w, h = FRAME
-    sheet = np.zeros((h * len(LANDSCAPES), w * LANDSCAPE_VIEWS, 3), np.uint8)
+    sheet = np.zeros((h * len(LANDSCAPES), w * views, 3), np.uint8)
     for row, landscape in enumerate(LANDSCAPES):
-        rng = np.random.default_rng(row)
+        rng = np.random.default_rng(row if seabed_pitch_deg is None else row + len(LANDSCAPES))
         for seed in (5, 6, 7, 8):
             world = reference_world(None, landscape, seed)
             try:
-                for col in range(seed - 5, LANDSCAPE_VIEWS, 4):
+                for col in range(seed - 5, views, 4):
                     x, y = 200.0 + rng.uniform(-150, 150, size=2)
                     z = min(world.heights.height_at(x, y) + rng.uniform(1.0, 10.0), -1.0)
-                    world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), math.radians(rng.uniform(-30, 8)))
-                    sheet[row * h:(row + 1) * h, col * w:(col + 1) * w] = world.camera().rgb
+                    yaw, pitch = rng.uniform(-math.pi, math.pi), math.radians(rng.uniform(-30, 8))
+                    if seabed_pitch_deg is None:
+                        world.set_pose(x, y, z, yaw, pitch)
+                        rgb = world.camera().rgb
+                    else:
+                        world.set_pose(x, y, z, yaw, 0.0)
+                        rgb = world.camera(pitch_offset=math.radians(seabed_pitch_deg)).rgb
+                    sheet[row * h:(row + 1) * h, col * w:(col + 1) * w] = rgb
             finally:
                 world.close()
     return sheet
 
 
 def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASSES) -> dict:
-    """Write `<class>.png`, `landscapes.png` and `references.json` into `out`; returns the record."""
+    """Write `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` into `out`; returns the record."""
     out.mkdir(parents=True, exist_ok=True)
-    record = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES), "objects": []}
+    record = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES),
+              "seabed_pitch_deg": SEABED_PITCH_DEG, "objects": []}
     for kind in classes:
         sheet, seen = object_sheet(kind)
         cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA), _PNG)
         record["objects"] += seen
     cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR), _PNG)
+    seabed = landscape_sheet(SEABED_PITCH_DEG, SEABED_VIEWS)
+    seabed = cv2.resize(seabed, (seabed.shape[1] * SEABED_EDGE // FRAME[0], seabed.shape[0] * SEABED_EDGE // FRAME[1]),
+                        interpolation=cv2.INTER_AREA)
+    cv2.imwrite(str(out / "seabed.png"), cv2.cvtColor(seabed, cv2.COLOR_RGB2BGR), _PNG)
     (out / "references.json").write_text(json.dumps(record, indent=1) + "\n")
     return record
 

@@ -38,8 +38,11 @@ class OpenAIVision:
         self.log = self.chat.log
         self.last_source = ""
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None) -> SceneDescription:
-        messages = vision_prompt.messages(self.refs, rgb, self.config.image_size)
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
+                 seabed: np.ndarray | None = None) -> SceneDescription:
+        """The model's answer on `rgb` (and its `seabed` frame, for the landscapes), validated; the embedded
+        backend's description when the endpoint fails or its answers stay invalid."""
+        messages = vision_prompt.messages(self.refs, rgb, self.config.image_size, seabed)
         reason = ""
         try:
             for attempt in range(self.config.reprompts + 1):
@@ -59,7 +62,7 @@ class OpenAIVision:
         if self._fallback is None:
             self._fallback = self._fallback_factory()
         self.last_source = f"embedded (fallback from openai: {reason})"
-        return self._fallback.describe(rgb, heading_deg)
+        return self._fallback.describe(rgb, heading_deg, seabed)
 
     def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]:
         return self.describe(rgb).objects

@@ -19,6 +19,34 @@ from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 LOOK_AHEAD_M = 15.0
 """How far ahead the landscape of each third is read from the region map."""
+RAY_STEP_M = 0.2
+
+
+def seabed_kinds(world, yaw: float, pitch: float, reach_m: float) -> tuple[str | None, ...]:
+    """The region kind where the centre ray of each third (left, front, right) of a camera at `yaw`, `pitch`
+    (rad, on the nose) first meets the seabed, None where it does not within `reach_m`: what a frame
+    looking down at the seabed shows in each third (benchmarks, tests)."""
+    from sim.render import Camera
+    from sim.terrain import REGION_KINDS
+
+    x, y, z, _, vpitch, vyaw = world.ground_truth().pose
+    half = 0.5 * world.params.length_m
+    eye = np.array([x + half * math.cos(vpitch) * math.cos(vyaw), y + half * math.cos(vpitch) * math.sin(vyaw),
+                    z + half * math.sin(vpitch)])
+    fwd, right, _ = (np.array(v) for v in Camera.frame(yaw, pitch))
+    t = math.tan(math.radians(world.scenario.camera_fov_deg) / 2.0)
+    out = []
+    for u in (-2.0 / 3.0, 0.0, 2.0 / 3.0):  # the thirds' centre columns in normalised image coordinates
+        ray = fwd + u * t * right
+        ray /= np.linalg.norm(ray)
+        kind = None
+        for step in np.arange(RAY_STEP_M, reach_m, RAY_STEP_M):
+            px, py, pz = eye + step * ray
+            if pz <= world.heights.height_at(px, py):
+                kind = REGION_KINDS[int(world.terrain.region(px, py))]
+                break
+        out.append(kind)
+    return tuple(out)
 
 
 class GroundTruthPerception:

@@ -1,4 +1,4 @@
-"""The shipped reference images, loaded once: object sheets with masks, landscape sheets, view records.
+"""The shipped reference images, loaded once: object sheets with masks, landscape and seabed sheets, records.
 
 `make_references` renders them from the simulator; everything here reads only the PNGs and the JSON, so
 the embedded detector learns its colour and size models from pictures, never from the simulator.
@@ -38,6 +38,8 @@ class References:
 
     views: tuple[ReferenceView, ...]
     landscapes: tuple[tuple[str, np.ndarray], ...]
+    seabed: tuple[tuple[str, np.ndarray], ...]
+    """Bare seabed views looking down as the sense action's seabed frames do (smaller than `frame`)."""
     frame: tuple[int, int]
     fov_deg: float
 
@@ -55,7 +57,7 @@ def _read(path: Path, flags: int) -> np.ndarray:
 
 @functools.cache
 def load_references(folder: Path = REFERENCE_DIR) -> References:
-    """Read `<class>.png`, `landscapes.png` and `references.json` from `folder` (cached per folder)."""
+    """Read `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` from `folder` (cached)."""
     try:
         record = json.loads((folder / "references.json").read_text())
     except (FileNotFoundError, json.JSONDecodeError) as exc:
@@ -68,7 +70,14 @@ def load_references(folder: Path = REFERENCE_DIR) -> References:
             cell = sheet[item["row"] * h:(item["row"] + 1) * h, item["col"] * w:(item["col"] + 1) * w]
             views.append(ReferenceView(kind, item["landscape"], np.ascontiguousarray(cell[..., :3]), cell[..., 3] > 0,
                                        float(item["distance_m"]), tuple(item["bbox"])))
-    sheet = cv2.cvtColor(_read(folder / "landscapes.png", cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
-    landscapes = tuple((kind, np.ascontiguousarray(sheet[r * h:(r + 1) * h, c * w:(c + 1) * w]))
-                       for r, kind in enumerate(record["landscapes"]) for c in range(sheet.shape[1] // w))
-    return References(tuple(views), landscapes, (w, h), float(record["fov_deg"]))
+    landscapes = _cells(_read(folder / "landscapes.png", cv2.IMREAD_COLOR), record["landscapes"])
+    seabed = _cells(_read(folder / "seabed.png", cv2.IMREAD_COLOR), record["landscapes"])
+    return References(tuple(views), landscapes, seabed, (w, h), float(record["fov_deg"]))
+
+
+def _cells(bgr: np.ndarray, kinds: list[str]) -> tuple[tuple[str, np.ndarray], ...]:
+    """(kind, RGB cell) of a sheet with one row of square cells per kind."""
+    sheet = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+    e = sheet.shape[0] // len(kinds)
+    return tuple((kind, np.ascontiguousarray(sheet[r * e:(r + 1) * e, c * e:(c + 1) * e]))
+                 for r, kind in enumerate(kinds) for c in range(sheet.shape[1] // e))

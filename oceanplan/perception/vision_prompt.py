@@ -49,9 +49,16 @@ def data_url(rgb: np.ndarray, size: int) -> str:
     return "data:image/png;base64," + base64.b64encode(png.tobytes()).decode()
 
 
-def _user(rgb: np.ndarray, size: int, text: str = QUESTION) -> dict:
-    return {"role": "user", "content": [{"type": "text", "text": text},
-                                        {"type": "image_url", "image_url": {"url": data_url(rgb, size)}}]}
+SEABED_NOTE = ("The second image is the same view looking down at the seabed: describe the landscapes in its "
+               "left, front and right thirds.")
+
+
+def _user(rgb: np.ndarray, size: int, text: str = QUESTION, seabed: np.ndarray | None = None) -> dict:
+    """A question on one frame, or on a frame and its seabed frame (then the landscapes come from that)."""
+    frames = [rgb] if seabed is None else [rgb, seabed]
+    text = text if seabed is None else f"{text} {SEABED_NOTE}"
+    return {"role": "user", "content": [{"type": "text", "text": text}] + [
+        {"type": "image_url", "image_url": {"url": data_url(f, size)}} for f in frames]}
 
 
 def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceView]:
@@ -63,8 +70,9 @@ def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceVi
     return chosen
 
 
-def messages(refs: References, rgb: np.ndarray, size: int) -> list[dict]:
-    """System prompt, one question-answer pair per reference example, then the question on `rgb`."""
+def messages(refs: References, rgb: np.ndarray, size: int, seabed: np.ndarray | None = None) -> list[dict]:
+    """System prompt, one question-answer pair per reference example, then the question on `rgb` (and on its
+    `seabed` frame, when given, for the landscapes)."""
     out: list[dict] = [{"role": "system", "content": SYSTEM}]
     for view in reference_examples(refs):
         answer = {"objects": [{"label": view.kind.replace("_", " "),
@@ -73,7 +81,7 @@ def messages(refs: References, rgb: np.ndarray, size: int) -> list[dict]:
                   "landscapes": [{"kind": KIND_WORDS[view.landscape], "area": a} for a in ("left", "front", "right")]}
         out += [_user(view.rgb, size, f"Reference image. {QUESTION}"),
                 {"role": "assistant", "content": json.dumps(answer)}]
-    out.append(_user(rgb, size))
+    out.append(_user(rgb, size, seabed=seabed))
     return out
 
 

@@ -38,6 +38,27 @@ def test_sense_sweeps_around_and_finds_the_glider(context):
     assert all(v.rgb.shape == (context.config.detect_size,) * 2 + (3,) for v in views)
 
 
+def test_each_sense_view_has_a_seabed_frame_looking_down_at_its_heading(context, monkeypatch):
+    world, calls = context.world, []
+    camera = world.camera
+
+    def recording(*args, **kwargs):
+        calls.append((kwargs.get("heading_offset", 0.0), kwargs.get("pitch_offset", 0.0)))
+        return camera(*args, **kwargs)
+
+    monkeypatch.setattr(world, "camera", recording)
+    ex = EXECUTORS["sense"](("auv",))
+    assert run(ex, context) is Status.SUCCESS
+    down = math.radians(context.config.seabed_pitch_deg)
+    assert down < 0.0
+    views = ex.result.views
+    seabed_calls = [c for c in calls if c[1] == down]
+    assert len(seabed_calls) == len(views) and all(c[1] == 0.0 for c in calls if c not in seabed_calls)
+    for view, (offset, _) in zip(views, seabed_calls):
+        assert math.isclose(math.remainder(ex.heading0 + offset - view.heading, 2 * math.pi), 0.0, abs_tol=1e-9)
+        assert view.seabed.shape == view.rgb.shape and not np.array_equal(view.seabed, view.rgb)
+
+
 def test_sense_fails_when_the_target_is_nowhere(context):
     ex = EXECUTORS["sense"](("auv", "warship"))  # 40 m away, beyond the 25 m visibility
     assert run(ex, context) is Status.FAILURE

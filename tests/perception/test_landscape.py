@@ -1,12 +1,15 @@
-"""Landscape descriptors on frames over a plain, a hill and a canyon (one landscape per world)."""
+"""Landscape descriptors on frames over a plain, a hill and a canyon (one landscape per world): seabed frames
+(looking down, as the sense action takes them) and level frames (no seabed frame)."""
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 
 import numpy as np
 import pytest
 
+from oceanplan.config import MotionConfig
 from oceanplan.perception.landscape import KIND_WORDS
 from sim import OceanWorld
 from sim.scenario import Scenario, Start
@@ -14,8 +17,8 @@ from sim.terrain import RegionDisc
 
 
 def _frames(kind: str, seed: int = 32, count: int = 8):
-    world = OceanWorld(Scenario(name=f"only-{kind}", seed=seed, size_m=600.0, start=Start(300.0, 300.0, 1.0),
-                                regions=(RegionDisc(kind, 300.0, 300.0, 500.0),)))
+    """Level-ish frames at random pitches."""
+    world = _world(kind, seed)
     rng = np.random.default_rng(seed)
     try:
         for _ in range(count):
@@ -25,6 +28,48 @@ def _frames(kind: str, seed: int = 32, count: int = 8):
             yield world.camera(64, 64).rgb
     finally:
         world.close()
+
+
+SEABED_PITCH = math.radians(MotionConfig().seabed_pitch_deg)
+
+
+def _world(kind: str, seed: int) -> OceanWorld:
+    return OceanWorld(Scenario(name=f"only-{kind}", seed=seed, size_m=600.0, start=Start(300.0, 300.0, 1.0),
+                               regions=(RegionDisc(kind, 300.0, 300.0, 500.0),)))
+
+
+def _seabed_frames(kind: str, seed: int = 32, count: int = 12):
+    """(level frame, seabed frame) pairs from a level vehicle 1.5-10 m above the seabed, as sense takes them."""
+    world = _world(kind, seed)
+    rng = np.random.default_rng(seed)
+    try:
+        for k in range(count):
+            x, y = rng.uniform(150, 450, 2)
+            z = min(world.heights.height_at(x, y) + rng.uniform(1.5, 10.0), -1.0)
+            world.set_pose(x, y, z, rng.uniform(-3, 3), 0.0)
+            size = (64, 96, 128)[k % 3]
+            yield world.camera(size, size).rgb, world.camera(size, size, pitch_offset=SEABED_PITCH).rgb
+    finally:
+        world.close()
+
+
+@pytest.mark.parametrize("kind", ["plain", "hill", "canyon"])
+def test_seabed_frames_name_the_landscape_in_nearly_every_third(embedded, kind):
+    said = [d.kind for _, seabed in _seabed_frames(kind) for d in embedded.seabed.describe(seabed)]
+    assert said.count(KIND_WORDS[kind]) >= 0.9 * len(said), Counter(said)
+
+
+def test_describe_reads_the_landscapes_from_the_seabed_frame_when_given(embedded):
+    level, canyon_floor = next(_seabed_frames("canyon"))
+    _, sand = next(_seabed_frames("plain"))
+    alone = embedded.describe(level, heading_deg=30.0)
+    assert alone.landscapes == embedded.landscape.describe(level)  # no seabed frame: as before
+    scene = embedded.describe(level, heading_deg=30.0, seabed=sand)
+    assert [d.text for d in scene.landscapes] == ["a bright plain on the left", "a bright plain ahead",
+                                                  "a bright plain on the right"]
+    assert scene.objects == alone.objects and scene.heading_deg == 30.0
+    assert all(0.5 < d.confidence <= 1.0 for d in scene.landscapes)
+    assert embedded.describe(level, seabed=canyon_floor).landscapes[1].kind == "narrow canyon"
 
 
 @pytest.mark.parametrize("kind", ["plain", "hill", "canyon"])

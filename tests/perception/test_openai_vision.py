@@ -58,6 +58,18 @@ def test_valid_answer_becomes_the_scene(make, vision_server):
     assert all(KEY not in line for line in logs) and all("base64" not in line for line in logs)
 
 
+def test_a_seabed_frame_goes_with_the_frame_and_to_the_fallback(make, vision_server, embedded):
+    seabed = np.full((64, 64, 3), (120, 110, 80), np.uint8)
+    backend, _, _ = make(("answer", RESPONSES["valid"]))
+    backend.describe(FRAME, heading_deg=90.0, seabed=seabed)
+    question = vision_server.requests[0]["body"]["messages"][-1]["content"]
+    assert [part["type"] for part in question] == ["text", "image_url", "image_url"]
+    assert "looking down at the seabed" in question[0]["text"]
+    backend, _, _ = make(("status", 500), ("status", 500), retries=1)
+    assert backend.describe(FRAME, 90.0, seabed) == embedded.describe(FRAME, 90.0, seabed)
+    assert embedded.describe(FRAME, 90.0, seabed).landscapes != embedded.describe(FRAME, 90.0).landscapes
+
+
 def test_chatter_code_fences_and_case_are_tolerated(make):
     backend, _, _ = make(("answer", RESPONSES["chatty_fenced"]))
     scene = backend.describe(FRAME)

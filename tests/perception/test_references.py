@@ -4,15 +4,17 @@ from __future__ import annotations
 
 import json
 import shutil
+from collections import Counter
 
 import numpy as np
 import pytest
 
-from oceanplan.config import VLMConfig, load_config
+from oceanplan.config import MotionConfig, VLMConfig, load_config
 from oceanplan.errors import InputError
 from oceanplan.perception import make_references
 from oceanplan.perception.embedded import EmbeddedPerception
 from oceanplan.perception.geometry import CLOSE_M
+from oceanplan.perception.landscape import SEABED_EDGE
 from oceanplan.perception.references import CLASSES, REFERENCE_DIR, load_references
 
 
@@ -26,7 +28,7 @@ def test_make_references_reproduces_the_shipped_glider_sheet(tmp_path):
     for a, b in zip(made.of("glider"), shipped.of("glider")):
         assert np.array_equal(a.mask, b.mask)
         assert np.abs(a.rgb.astype(int) - b.rgb.astype(int)).mean() < 1.0
-    for (kind_a, a), (kind_b, b) in zip(made.landscapes, shipped.landscapes):
+    for (kind_a, a), (kind_b, b) in zip(made.landscapes + made.seabed, shipped.landscapes + shipped.seabed):
         assert kind_a == kind_b and np.abs(a.astype(int) - b.astype(int)).mean() < 1.0
     shipped_record = json.loads((REFERENCE_DIR / "references.json").read_text())
     assert record["objects"] == [o for o in shipped_record["objects"] if o["kind"] == "glider"]
@@ -34,12 +36,18 @@ def test_make_references_reproduces_the_shipped_glider_sheet(tmp_path):
 
 def test_shipped_references_are_small_and_complete():
     refs = load_references()
-    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_000_000
+    # about 0.86 MB of object and level landscape sheets, 0.19 MB of seabed views at 32 px
+    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_100_000
     for kind in CLASSES:
         views = refs.of(kind)
         assert len(views) >= 20 and all(v.mask.any() for v in views)
         assert any(v.distance_m <= CLOSE_M[kind] for v in views) and any(v.distance_m > CLOSE_M[kind] for v in views)
     assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
+    assert Counter(kind for kind, _ in refs.seabed) == {kind: make_references.SEABED_VIEWS
+                                                        for kind in ("plain", "hill", "canyon")}
+    assert all(img.shape == (SEABED_EDGE, SEABED_EDGE, 3) for _, img in refs.seabed)
+    assert json.loads((REFERENCE_DIR / "references.json").read_text())["seabed_pitch_deg"] == \
+        MotionConfig().seabed_pitch_deg
 
 
 def test_the_close_model_is_fitted_on_the_reference_views(embedded):
