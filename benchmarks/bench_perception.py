@@ -8,8 +8,13 @@ depth appears; placements within 1 m of an object, where the hull would touch it
 share of frames in random directions. Labels: `objects_in_view` (pixels nearer
 than the scene's visibility range); an object counts as visible when it covers at least the detector's
 least component area (0.1 % of the frame, 3 px) — smaller specks are neither required nor penalised.
+Landscapes are scored as the mission uses them: on each frame's seabed frame (the vehicle levelled at the
+same place and heading, the camera pitched by `motion.seabed_pitch_deg`, as the sense action takes it),
+each third labelled with the ground-truth region where its centre ray first meets the seabed (thirds
+whose ray meets no seabed within the far plane are not scored). Level frames' landscapes (what a backend
+says without a seabed frame) are also printed, against the region map 15 m ahead in each third.
 Prints detection precision and recall (overall and by distance), position-category accuracy, landscape
-accuracy per image third against the region map, the confusion tables and timing.
+accuracy per image third, the confusion tables and timing.
 """
 
 from __future__ import annotations

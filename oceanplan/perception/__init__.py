@@ -2,14 +2,16 @@
 
     from oceanplan.perception import make_perception
     perception = make_perception(config.vlm)                  # "embedded" (default), "oracle", "openai"
-    scene = perception.describe(rgb, heading_deg=90.0)         # SceneDescription for the LLM planner
+    scene = perception.describe(rgb, heading_deg=90.0, seabed=down)   # SceneDescription for the LLM planner
+                                                     # (down: the same view looking at the seabed)
     targets = perception.detect(rgb)                           # Observations, every approach step
 
 Modules, one job each: `references` (the shipped reference images, read), `make_references` (renders
 them from the simulator), `colour` (water-invariant pixel features, per-class colour models),
 `detector` (pixels -> detections), `geometry` (position categories, the close model), `landscape`
-(per-third landscape descriptors), `embedded`, `oracle`, `openai_vision` + `vision_prompt` (backends),
-`backends` (protocol and registry). Only `make_references` and `oracle` import the simulator.
+(per-third landscape descriptors, from a seabed frame when there is one), `embedded`, `oracle`,
+`openai_vision` + `vision_prompt` (backends), `backends` (protocol and registry). Only `make_references`
+and `oracle` import the simulator.
 """
 
 from oceanplan.perception.backends import BACKENDS, Perception, make_perception
