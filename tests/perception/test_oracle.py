@@ -11,6 +11,7 @@ from oceanplan.errors import InputError
 from oceanplan.perception.backends import BACKENDS, make_perception
 from oceanplan.perception.geometry import category
 from oceanplan.perception.make_references import aim, target_point
+from oceanplan.perception.oracle import seabed_kinds
 
 
 def test_oracle_reports_what_the_segmentation_shows(tiny):
@@ -43,19 +44,34 @@ def test_oracle_needs_the_world_and_unknown_backends_are_named():
     assert list(BACKENDS) == ["embedded", "oracle", "openai"]
 
 
-def test_oracle_describes_each_view_of_a_sweep_at_its_own_heading():
-    """A canyon to the north, plain elsewhere, a glider to the north: the vehicle faces east throughout."""
-    import numpy as np
-
+def _canyon_north():
+    """A canyon to the north, plain elsewhere, a glider to the north; the vehicle faces east."""
     from sim import OceanWorld
     from sim.objects import ObjectSpec
     from sim.scenario import Scenario, Start
     from sim.terrain import RegionDisc
 
-    world = OceanWorld(Scenario(name="canyon-north", seed=4, size_m=300.0, start=Start(150.0, 150.0, 8.0),
-                                regions=(RegionDisc("plain", 150.0, 150.0, 400.0),
-                                         RegionDisc("canyon", 150.0, 210.0, 30.0)),
-                                objects=(ObjectSpec("glider", "glider", 150.0, 162.0, z=-8.0),)))
+    return OceanWorld(Scenario(name="canyon-north", seed=4, size_m=300.0, start=Start(150.0, 150.0, 8.0),
+                               regions=(RegionDisc("plain", 150.0, 150.0, 400.0),
+                                        RegionDisc("canyon", 150.0, 210.0, 30.0)),
+                               objects=(ObjectSpec("glider", "glider", 150.0, 162.0, z=-8.0),)))
+
+
+def test_seabed_kinds_follow_each_thirds_centre_ray_to_the_seabed():
+    world = _canyon_north()
+    try:
+        reach = 2.0 * world.scenario.visibility_m
+        assert seabed_kinds(world, 0.0, math.radians(-30.0), reach) == ("plain",) * 3  # facing east
+        assert seabed_kinds(world, math.pi / 2, math.radians(-30.0), reach) == ("canyon",) * 3  # ~20 m north
+        assert seabed_kinds(world, 0.0, math.radians(20.0), reach) == (None,) * 3  # looking up: no seabed
+    finally:
+        world.close()
+
+
+def test_oracle_describes_each_view_of_a_sweep_at_its_own_heading():
+    import numpy as np
+
+    world = _canyon_north()
     try:
         oracle = make_perception(VLMConfig(backend="oracle"), world=world)
         frame = np.zeros((64, 64, 3), np.uint8)
