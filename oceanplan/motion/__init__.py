@@ -41,7 +41,7 @@ def make_context(world: OceanWorld, detector: Detector, output_dir: Path | str,
     start = world.scenario.start
     estimator = DeadReckoner(start.x, start.y, -start.depth_m, world.time)
     policy = None if config.policy == "scripted" else load_navigate_policy(config.policy or None)
-    return ExecutionContext(world, detector, estimator, Path(output_dir), policy, config)
+    return ExecutionContext(world, detector, estimator, Path(output_dir), policy, config, cruise_z=-start.depth_m)
 
 
 __all__ = ["CORRECTIONS", "EXECUTORS", "DeadReckoner", "Detector", "ExecutionContext", "Executor", "Status",

@@ -46,6 +46,8 @@ class ExecutionContext:
     config: MotionConfig = field(default_factory=MotionConfig)
     monitor: Callable[[Control], None] | None = None
     """Called after every dead-reckoning step with the control held: the replanner's feedback tap."""
+    cruise_z: float | None = None
+    """Depth (z, m, negative) navigate returns to after climbing over an obstacle: the launch depth."""
 
     def drive(self, control: Control, duration_s: float) -> bool:
         """Hold ``control`` for ``duration_s``, updating dead reckoning every ``dr_step_s``; True on a collision."""

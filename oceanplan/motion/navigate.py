@@ -6,7 +6,12 @@ exactly as in training (``sim.envs``: turns of 30 degrees, "up" at 35 degrees, 2
 The policy was trained on courses whose goal lies straight ahead of the start, and it sees only
 images: in an open mission world nothing in the picture says which way the area is, so the
 executor keeps its turns within 60 degrees of the area's direction and brings it back on course
-when the way ahead is clear (measured: without this it wandered off on 6 of 8 open-water runs).
+when the way ahead is clear (measured: without this it wandered off on 6 of 8 open-water runs), by
+line-of-sight guidance onto the leg's line, so swerves leave no lasting sideways offset.
+The policy only ever climbs ("up"), so each leg would end shallower than it began and a mission would
+drift to the surface, where nothing on the seabed is in view: like an AUV's depth autopilot, the
+executor pitches back down towards the cruise depth (the launch depth) while the laser is clear and
+the DVL altitude allows (measured on Mission 1: without it the vehicle surfaced within 15 legs).
 The area counts as **reached** when dead reckoning has carried the vehicle ``navigate_distance_m``
 along that direction (36 m, the length of a training course); FAILURE when the policy's step
 budget is spent first.
@@ -19,7 +24,7 @@ from dataclasses import dataclass
 
 from oceanplan.errors import InputError
 from oceanplan.motion.executor import Executor, Status
-from policies.scripted import FORWARD, TURN_LEFT, TURN_RIGHT, ScriptedNavigator
+from policies.scripted import FORWARD, TURN_LEFT, TURN_RIGHT, UP, ScriptedNavigator
 from sim import Control
 from sim.envs import ACTION_S, SPEED, TURN_RAD, UP_PITCH_RAD
 
@@ -31,6 +36,14 @@ MAX_OFFSET_TURNS = 2
 CLEAR_M = 15.0
 MAX_TURN_STEPS = 5
 """Enough for 180 degrees at the vehicle's 30 deg/s yaw rate, in 2 s control inputs."""
+LOOKAHEAD_M = 15.0
+"""Line-of-sight guidance aims this far ahead on the leg's line."""
+DEPTH_GAIN = 0.08
+"""Nose-down pitch (rad) per metre above the cruise depth ..."""
+MAX_DIVE_RAD = math.radians(20.0)
+"""... at most this steep ..."""
+MIN_DIVE_ALTITUDE_M = 3.0
+"""... and only while the seabed is farther below than this."""
 
 
 @dataclass(frozen=True)
@@ -84,9 +97,32 @@ class NavigateExecutor(Executor):
         allowed = [a for a in range(4) if not ((a == 0 and offset >= MAX_OFFSET_TURNS)
                                                or (a == 1 and offset <= -MAX_OFFSET_TURNS))]
         action = max(allowed, key=lambda a: q[a])
-        if action == FORWARD and offset != 0 and not (laser.hit and laser.range_m < CLEAR_M):
-            return TURN_RIGHT if offset > 0 else TURN_LEFT
+        wanted = self._line_of_sight()
+        if action == FORWARD and offset != wanted and not (laser.hit and laser.range_m < CLEAR_M):
+            return TURN_RIGHT if offset > wanted else TURN_LEFT
         return action
+
+    def cross_track(self) -> float:
+        """Dead-reckoned distance (m) left of the leg's line: swerves move the vehicle off it."""
+        x, y, _ = self.ctx.estimator.position
+        return -(x - self.origin[0]) * math.sin(self.direction) + (y - self.origin[1]) * math.cos(self.direction)
+
+    def _line_of_sight(self) -> int:
+        """Line-of-sight guidance back onto the leg's line, in the policy's 30-degree turns: aim at the
+        point LOOKAHEAD_M ahead on the line (0 when on it)."""
+        angle = math.atan2(-self.cross_track(), LOOKAHEAD_M)
+        return max(-MAX_OFFSET_TURNS, min(MAX_OFFSET_TURNS, round(angle / TURN_RAD)))
+
+    def _depth_hold(self) -> float:
+        """Pitch back down towards the cruise depth when the way ahead and below is clear, else level."""
+        cruise, world = self.ctx.cruise_z, self.ctx.world
+        above = 0.0 if cruise is None else self.ctx.estimator.z - cruise
+        if above < 0.5:
+            return 0.0
+        laser = world.laser()
+        if (laser.hit and laser.range_m < CLEAR_M) or world.dvl().altitude_m < MIN_DIVE_ALTITUDE_M:
+            return 0.0
+        return -min(MAX_DIVE_RAD, DEPTH_GAIN * above)
 
     def _tick(self) -> Status:
         cfg = self.ctx.config
@@ -98,7 +134,8 @@ class NavigateExecutor(Executor):
         action = self._action()
         if action in (TURN_LEFT, TURN_RIGHT):
             self.heading_cmd += TURN_RAD if action == TURN_LEFT else -TURN_RAD
-        self.ctx.drive(Control(self.heading_cmd, UP_PITCH_RAD if action == 3 else 0.0, SPEED), ACTION_S)
+        self.ctx.drive(Control(self.heading_cmd, UP_PITCH_RAD if action == UP else self._depth_hold(), SPEED),
+                       ACTION_S)
         self.policy_steps += 1
         self.result = NavigateResult(self.area, self.direction, self.made_good(), self.policy_steps,
                                      self.ctx.world.collisions - self.collisions0)

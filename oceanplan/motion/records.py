@@ -1,7 +1,8 @@
 """capture, report and rescue: the actions whose product is a file in the mission output folder.
 
 * ``capture(target)`` — ``photos`` frames of ``photo_size`` pixels, a few degrees apart, saved as
-  PNG under ``photos/``; SUCCESS when the detector sees the target in at least one of them.
+  PNG under ``photos/``; SUCCESS when the detector sees the target in at least one of them. A target
+  that was already close (so never approached) is placed where the first photo showing it looks.
 * ``report(target)`` — surface, take a GPS fix (which also resets dead reckoning), write
   ``report_<target>.json`` (photos, the target's dead-reckoned position, the vehicle's fix, the drift
   the fix corrected, mission time), then dive back to the depth it left.
@@ -21,6 +22,8 @@ import cv2
 from oceanplan.motion.executor import Executor, Status
 
 PHOTO_SPREAD_DEG = 8.0
+CLOSE_RANGE_M = 4.0
+"""Range assumed for a target first placed by a photo: it was seen close, within the close category."""
 
 
 @dataclass(frozen=True)
@@ -53,7 +56,12 @@ class CaptureExecutor(Executor):
         path = photo_dir(self.ctx.output_dir) / f"{self.label}_{k}.png"
         cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
         self.photos.append(path)
-        self.seen_in += any(o.label == self.label for o in seen)
+        shown = any(o.label == self.label for o in seen)
+        self.seen_in += shown
+        estimator = self.ctx.estimator
+        if shown and self.label not in estimator.targets:
+            attitude = self.ctx.world.imu().attitude
+            estimator.mark_target(self.label, CLOSE_RANGE_M, attitude[2] + offset, attitude[1])
         self.result = CaptureResult(self.label, tuple(self.photos), self.seen_in)
         if len(self.photos) < cfg.photos:
             return Status.RUNNING

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -53,3 +54,33 @@ def test_navigate_fails_when_the_budget_is_spent(tiny, tmp_path):
 def test_unknown_area_is_an_input_error(context):
     with pytest.raises(InputError, match="front"):
         EXECUTORS["navigate"](("auv", "up")).start(context)
+
+
+def test_navigate_returns_to_the_cruise_depth_after_climbing(context, tiny):
+    tiny.set_pose(100, 100, -5.0, 0.0)  # 4 m above the launch depth (9 m), as after an obstacle climb
+    context.sense_motion()
+    _, status = navigate(context, "front")
+    assert status is Status.SUCCESS
+    z = tiny.ground_truth().pose[2]
+    assert z < -7.5 and z > -9.5  # dived back near 9 m, not below it
+    assert tiny.ground_truth().collisions == 0
+
+
+def test_without_a_cruise_depth_navigate_holds_its_depth(tiny, tmp_path):
+    ctx = make_context(tiny, GroundTruthDetector(tiny), tmp_path, MotionConfig(policy="scripted"))
+    ctx = dataclasses.replace(ctx, cruise_z=None)
+    tiny.set_pose(100, 100, -5.0, 0.0)
+    ctx.sense_motion()
+    navigate(ctx, "front")
+    assert tiny.ground_truth().pose[2] > -5.5  # it may climb over something, never dives
+
+
+def test_line_of_sight_steers_back_onto_the_legs_line(context):
+    ex = EXECUTORS["navigate"](("auv", "front"))  # tiny starts facing east
+    ex.start(context)
+    x, y, _ = context.estimator.position
+    ex.origin = (x, y - 10.0)  # the line runs 10 m south of the vehicle
+    assert ex.cross_track() == pytest.approx(10.0, abs=0.5)
+    assert ex._line_of_sight() == -1  # one 30-degree turn to the right, towards the line
+    ex.origin = (x, y)
+    assert ex._line_of_sight() == 0

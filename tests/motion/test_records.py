@@ -23,9 +23,16 @@ def test_capture_saves_photos_of_the_target_in_view(context, tmp_path):
     ex = EXECUTORS["capture"](("glider",))  # the glider is 25 m ahead at the start
     assert run(ex, context) is Status.SUCCESS
     assert len(ex.result.photos) == context.config.photos and ex.result.seen_in >= 1
+    assert "glider" in context.estimator.targets  # never approached: the photo that shows it places it
     for path in ex.result.photos:
         assert path.parent == tmp_path / "photos"
         assert cv2.imread(str(path)).shape == (context.config.photo_size,) * 2 + (3,)
+
+
+def test_capture_keeps_the_position_an_approach_measured(context):
+    context.estimator.targets["glider"] = (125.0, 100.0, -9.0)
+    assert run(EXECUTORS["capture"](("glider",)), context) is Status.SUCCESS
+    assert context.estimator.targets["glider"] == (125.0, 100.0, -9.0)
 
 
 def test_capture_fails_when_the_target_is_not_in_view(context, tiny):
