@@ -59,6 +59,8 @@ class LLMConfig:
     """Least cosine similarity between a command's words and a target's names to ground it."""
     temperature: float = 0.1
     """Softmax temperature turning descriptor scores into probabilities."""
+    distance_cost: float = 0.05
+    """Score a remembered landscape loses per 100 m of distance: of equally promising places, the nearer first."""
     base_url: str = "http://127.0.0.1:8000/v1"
     """OpenAI-compatible server (vLLM, Ollama, llama.cpp server) for the openai backend."""
     model: str = "default"
@@ -178,6 +180,8 @@ class MissionConfig:
     """Simulated seconds before the mission gives up."""
     explored_radius_m: float = 25.0
     """An area counts as explored when a point sensed before lies this close to where navigating there leads."""
+    recall_range_m: float = 300.0
+    """Landscapes seen in earlier phases and not explored yet are offered to the LLM planner up to this far away."""
     video_frames: int = 400
     """At most this many forward-camera frames go into the mission video (0: no video)."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from oceanplan.errors import InputError
@@ -85,6 +86,16 @@ POSITION_AREA = {"left-far": "left", "right-far": "right", "center-far": "front"
 AREA_PHRASE = {"left": "on the left", "right": "on the right", "front": "in front", "back": "behind"}
 
 
+def area_of(offset: float) -> str:
+    """The vehicle-relative area a view offset (rad, + left of the bow) looks into."""
+    deg = math.degrees(math.remainder(offset, 2 * math.pi))
+    if abs(deg) <= 45.0:
+        return "front"
+    if abs(deg) >= 135.0:
+        return "back"
+    return "left" if deg > 0 else "right"
+
+
 def object_name(label: str) -> str:
     """The domain object for a label as people write it: 'coral reef' -> 'coral_reef'."""
     return "_".join(label.lower().replace("-", " ").split())
@@ -119,20 +130,30 @@ class Observation:
 
 @dataclass(frozen=True)
 class LandscapeDescriptor:
-    """One landscape in view, e.g. kind 'bright plain', area 'left', text 'a bright plain on the left'."""
+    """One landscape in view, e.g. kind 'bright plain', area 'left', text 'a bright plain on the left'; or
+    one remembered from an earlier phase and not explored yet (`distance_m` > 0, `seen_phase`)."""
 
     kind: str
     area: str
     text: str = ""
     confidence: float = 1.0
+    distance_m: float = 0.0
+    """How far away a remembered landscape lies; 0 for one in view now."""
+    seen_phase: int = 0
+    """The phase whose sweep saw a remembered landscape."""
 
     def __post_init__(self) -> None:
         if self.area not in AREAS:
             raise InputError(f"unknown area {self.area!r}; expected one of: {', '.join(AREAS)}", where="landscape")
         if not self.kind.strip():
             raise InputError("a landscape needs a kind such as 'bright plain'", where="landscape")
+        if self.distance_m < 0:
+            raise InputError(f"distance {self.distance_m!r} m is negative", where="landscape")
         if not self.text:
-            object.__setattr__(self, "text", f"a {self.kind} {AREA_PHRASE[self.area]}")
+            where = AREA_PHRASE[self.area]
+            if self.distance_m > 0:
+                where += f", {self.distance_m:.0f} m away (seen in phase {self.seen_phase})"
+            object.__setattr__(self, "text", f"a {self.kind} {where}")
 
 
 @dataclass(frozen=True)

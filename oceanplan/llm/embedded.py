@@ -3,7 +3,8 @@
 Steps (the paper's "Generalized LLM Planner"):
 1. ground the command's target and reference (`grounding.py`);
 2. if the target itself is in view (beside the reference, when the command names one), the heuristic
-   is "Directly survey the <target>";
+   is "Directly survey the <target>"; if only the reference is, "Approach the <reference>" (small
+   targets such as a glider show only from close by, and the reference says where they are);
 3. otherwise every candidate descriptor - objects and landscapes in view or in the semantic map, and
    each unexplored area - is scored by its best cosine similarity to the knowledge hints' `where`
    phrases (the reference's, when the command names one: "near coral reef" says where to look);
@@ -14,6 +15,7 @@ Steps (the paper's "Generalized LLM Planner"):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,14 +24,16 @@ from unified_planning.model import Problem
 from oceanplan.config import LLMConfig
 from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.grounding import Grounder, Grounding
-from oceanplan.llm.heuristic import Heuristic, explore_text, structured, survey_text
+from oceanplan.llm.heuristic import Heuristic, approach_text, explore_text, structured, survey_text
 from oceanplan.llm.knowledge import Hint, Knowledge, check_against
-from oceanplan.llm.semantic_map import SemanticMap
-from oceanplan.types import AREA_PHRASE, AREAS, SceneDescription
+from oceanplan.llm.semantic_map import SemanticMap, Sighting
+from oceanplan.types import AREA_PHRASE, AREAS, SceneDescription, area_of
 
 OPPOSITE = {"left": "right", "right": "left", "front": "back", "back": "front"}
 SEARCH_ORDER = ("left", "front", "right", "back")
 """Tie order among areas: turning left whenever the left is unexplored walks an expanding square."""
+FOLLOW_ORDER = ("front", "left", "right", "back")
+"""Tie order among areas of a favoured landscape: straight on covers the most new ground of it."""
 # Below any real similarity difference: only breaks ties between equally scored unseen areas.
 _TIE = 1e-3
 
@@ -44,6 +48,8 @@ class Candidate:
     score: float
     hint: str = ""
     phase: int = 0
+    distance_m: float = 0.0
+    """How far away a remembered landscape lies (0: in view now)."""
 
 
 def target_names(problem: Problem) -> tuple[str, ...]:
@@ -74,20 +80,27 @@ class EmbeddedPlanner:
         g = self.ground(command)
         target, ref = g.target, g.reference
         in_view = scene.seen(target)
-        ref_areas = {o.area for o in scene.objects if o.label == ref}
-        matching = [o for o in in_view if ref is None or o.area in ref_areas]
+        refs = [o for o in scene.objects if o.label == ref]
+        # with the reference close by, whatever target is in view is near it
+        near = any(o.position == "close" for o in refs)
+        matching = [o for o in in_view if ref is None or near or o.area in {r.area for r in refs}]
         if matching:
             return self._survey(g, max(matching, key=lambda o: o.confidence))
+        if refs and not near:
+            return self._approach(g, max(refs, key=lambda o: o.confidence))
         mismatched = frozenset(o.area for o in in_view)
         candidates = self.candidates(g, scene, semantic_map, mismatched)
         probs = self._softmax([c.score for c in candidates])
-        # Equal evidence is broken by an expanding-square search: keep the explored ground on the left.
-        ranked = sorted(zip(candidates, probs),
-                        key=lambda cp: (-round(float(cp[1]), 6), SEARCH_ORDER.index(cp[0].area)))
+        # Equal evidence is broken by the search pattern: straight on through a landscape the knowledge
+        # favours (a canyon is followed), else an expanding square (keep the explored ground on the left).
+        prior = self._prior(self._hints(g))
+        order = FOLLOW_ORDER if max(c.score for c in candidates) > prior else SEARCH_ORDER
+        ranked = sorted(zip(candidates, probs), key=lambda cp: (-round(float(cp[1]), 6), order.index(cp[0].area)))
         best = ranked[0][0]
         s_init, s_goal = explore_text(target, best.area, tuple(a for a in AREAS if a in semantic_map.explored))
-        why = best.hint or "no knowledge hint favours a seen place over an unseen one"
-        return Heuristic(self._text(g, best, bool(mismatched)), target, structured(self.problem, s_init, s_goal),
+        weak = best.kind in ("landscape", "object") and best.score < prior
+        why = best.hint if best.hint and not weak else "no knowledge hint favours a seen place over an unseen one"
+        return Heuristic(self._text(g, best, bool(mismatched), weak), target, structured(self.problem, s_init, s_goal),
                          best.area, ref, f"{why}; {g}", tuple((c.descriptor, float(p)) for c, p in ranked), self.name)
 
     def _survey(self, g: Grounding, seen) -> Heuristic:
@@ -98,6 +111,14 @@ class EmbeddedPlanner:
                          seen.area, g.reference,
                          f"the {label}{near} is in view ({seen.position}, confidence {seen.confidence:.2f}); {g}",
                          ((seen.text, 1.0),), self.name)
+
+    def _approach(self, g: Grounding, seen) -> Heuristic:
+        label, ref = self.labels[g.target], self.labels[g.reference]
+        s_init, s_goal = approach_text(g.reference, g.target)
+        return Heuristic(f"Approach the {ref} {AREA_PHRASE[seen.area]} to look for the {label} near it", g.target,
+                         structured(self.problem, s_init, s_goal), seen.area, g.reference,
+                         f"the {ref} is in view ({seen.position}, confidence {seen.confidence:.2f}) but no {label} "
+                         f"near it yet; {g}", ((seen.text, 1.0),), self.name)
 
     def _hints(self, g: Grounding) -> list[Hint]:
         """Where to look: the reference itself and its habitat when the command names one, else the target's."""
@@ -121,33 +142,44 @@ class EmbeddedPlanner:
         if not open_areas:  # everything around was searched: allow a second look rather than stopping
             open_areas = [a for a in AREAS if a not in mismatched] or list(AREAS)
         out: list[Candidate] = []
-        revisit = [s for s in semantic_map.objects(g.target) if s.area not in mismatched]
+        revisit = [(s, self._area_now(s, scene)) for s in semantic_map.objects(g.target)]
+        revisit = [(s, area) for s, area in revisit if area not in mismatched]
         if revisit and g.reference is None:
-            s = revisit[0]
-            out.append(Candidate(f"where the {self.labels[g.target]} was seen {AREA_PHRASE[s.area]} in phase "
-                                 f"{s.phase}", s.area, "revisit", s.confidence,
+            s, area = revisit[0]
+            out.append(Candidate(f"where the {self.labels[g.target]} was seen {AREA_PHRASE[area]} in phase "
+                                 f"{s.phase}", area, "revisit", s.confidence,
                                  f"the {self.labels[g.target]} was seen there in phase {s.phase}", s.phase))
-        landscapes = {a: (s.name, s.phase) for a, s in semantic_map.landscapes().items()}
-        landscapes.update({d.area: (d.kind, semantic_map.phase) for d in scene.landscapes})
-        land = [(a, kind, phase) for a, (kind, phase) in landscapes.items() if a in open_areas]
-        for (area, kind, phase), (score, hint) in zip(land, self._match([k for _, k, _ in land], hints)):
-            out.append(Candidate(f"the {kind} {AREA_PHRASE[area]}", area, "landscape", score, hint, phase))
+        # in view: only open areas; remembered and unexplored: wherever they are, nearer ones first
+        land = [d for d in scene.landscapes if d.distance_m > 0 or d.area in open_areas]
+        cost = self.config.distance_cost / 100.0
+        for d, (score, hint) in zip(land, self._match([d.kind for d in land], hints)):
+            where = AREA_PHRASE[d.area] + (f", {d.distance_m:.0f} m away" if d.distance_m else "")
+            out.append(Candidate(f"the {d.kind} {where}", d.area, "landscape", score - cost * d.distance_m, hint,
+                                 d.seen_phase or semantic_map.phase, d.distance_m))
         objects = {(o.label, o.area): semantic_map.phase for o in scene.objects}
         for s in reversed(semantic_map.objects()):
-            objects.setdefault((s.name, s.area), s.phase)
+            objects.setdefault((s.name, self._area_now(s, scene)), s.phase)
         objs = [(label, area, phase) for (label, area), phase in objects.items()
                 if label != g.target and area in open_areas]
         for (label, area, phase), (score, hint) in zip(objs, self._match(
                 [self.labels.get(lb, lb.replace("_", " ")) for lb, _, _ in objs], hints)):
             name = self.labels.get(label, label)
             out.append(Candidate(f"the {name} {AREA_PHRASE[area]}", area, "object", score, hint, phase))
-        described = {c.area for c in out}
+        described = {c.area for c in out if c.distance_m == 0.0}
         prior = self._prior(hints)
         for area in open_areas:
             if area not in described:
                 bonus = _TIE if OPPOSITE[area] in mismatched else 0.0
                 out.append(Candidate(f"the unexplored area {AREA_PHRASE[area]}", area, "unexplored", prior + bonus))
         return out
+
+    @staticmethod
+    def _area_now(sighting: Sighting, scene: SceneDescription) -> str:
+        """Where an earlier sighting lies now: its view's compass heading against the current heading (the
+        vehicle may have turned since; its area then is stale)."""
+        if sighting.heading_deg is None or scene.heading_deg is None:
+            return sighting.area
+        return area_of(math.radians(sighting.heading_deg - scene.heading_deg))
 
     def _prior(self, hints: list[Hint]) -> float:
         """What an unseen area scores: the mean match of the knowledge file's landscape kinds."""
@@ -161,7 +193,7 @@ class EmbeddedPlanner:
         e = np.exp(z - z.max())
         return e / e.sum()
 
-    def _text(self, g: Grounding, best: Candidate, other: bool) -> str:
+    def _text(self, g: Grounding, best: Candidate, other: bool, weak: bool = False) -> str:
         label = self.labels[g.target]
         goal = f"the {'other ' if other else ''}{label}"
         if g.reference:
@@ -171,8 +203,12 @@ class EmbeddedPlanner:
             return f"Return to {area}, where the {label} was seen in phase {best.phase}"
         if best.kind == "unexplored":
             return f"Search {area} for {goal}"
+        if weak:  # what is around matches the knowledge worse than an unseen place would
+            return f"Search {area} for {goal}: nothing around is where a {label} is likely to be"
         if best.kind == "object":
             return f"Search near {best.descriptor} for {goal}: {best.hint}"
         if g.reference:
             return f"Search {best.descriptor} for {goal}: {best.hint}"
+        if best.distance_m:
+            return f"Head for {best.descriptor}, seen in phase {best.phase}: {best.hint}"
         return f"Explore {best.descriptor}: {best.hint}"

@@ -69,6 +69,12 @@ def survey_text(target: str, approached: bool = False) -> tuple[str, str]:
     return f"{near} (detected {target}) (not (reported {target}))", f"(reported {target})"
 
 
+def approach_text(reference: str, target: str) -> tuple[str, str]:
+    """The reference is in view but not the target near it: go close to the reference, then look again."""
+    return (f"(detected {reference}) (not (approached {reference})) (not (detected {target}))",
+            f"(approached {reference})")
+
+
 def explore_text(target: str, area: str, explored: tuple[str, ...] = ()) -> tuple[str, str]:
     """The target is not in view: navigate into `area` and sense there, so it comes into view."""
     facts = " ".join(f"(explored {a})" for a in explored if a != area)

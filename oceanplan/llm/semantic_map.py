@@ -48,7 +48,7 @@ class SemanticMap:
                         scene.heading_deg if o.heading_deg is None else o.heading_deg, o.position)
                for o in scene.objects]
         new += [Sighting(phase, "landscape", d.kind, d.area, d.confidence, scene.heading_deg)
-                for d in scene.landscapes]
+                for d in scene.landscapes if d.distance_m == 0.0]  # remembered ones are sightings already
         areas = frozenset(explored)
         unknown = sorted(areas - set(AREAS))
         if unknown:

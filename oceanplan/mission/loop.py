@@ -27,7 +27,7 @@ from oceanplan.llm.planner import make_planner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.mission.events import EventLog
 from oceanplan.mission.outputs import FrameRecorder
-from oceanplan.mission.scene import ExploredMemory, fold
+from oceanplan.mission.scene import ExploredMemory, LandscapeMemory, fold
 from oceanplan.motion import EXECUTORS, Executor, Status, make_context
 from oceanplan.perception.backends import make_perception
 from oceanplan.replan.conditions import check_effects, check_preconditions
@@ -40,8 +40,9 @@ from oceanplan.task.session import PlanningSession
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep
 from sim import Control, OceanWorld
 
-LASTING = frozenset({"approached", "captured", "reported", "replanned", "rescued"})
-"""Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings."""
+LASTING = frozenset({"captured", "reported", "replanned", "rescued"})
+"""Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings
+(`approached` among them: it holds while the sweep sees the object close)."""
 MAX_TASK_REPLANS = 3
 """Re-solves from the perceived state within one phase before the LLM planner is asked instead."""
 
@@ -73,6 +74,7 @@ class Mission:
         self.context = dataclasses.replace(self.context, monitor=self._monitor)
         self.replanner = Replanner(config.replan)
         self.memory = ExploredMemory(config.motion.navigate_distance_m, config.mission.explored_radius_m)
+        self.landscapes = LandscapeMemory(self.memory, config.mission.recall_range_m)
         self.map = SemanticMap()
         self.state: set[Literal] = set()
         self.flags: dict[str, int] = {str(f): 0 for f in Flag}
@@ -133,13 +135,21 @@ class Mission:
         described = [(math.remainder(v.heading - heading, 2 * math.pi),
                       self.perception.describe(v.rgb, math.degrees(v.heading), seabed=v.seabed)) for v in views]
         scene = fold(described, math.degrees(heading))
+        scene = dataclasses.replace(scene, landscapes=scene.landscapes + self.landscapes.recall(x, y, heading))
         explored = self.memory.explored(x, y, heading)
         # Facts about targets persist; what is relative to the vehicle (areas, having navigated or
-        # sensed here) starts afresh each phase, from the scene and the explored memory.
+        # sensed here, being close to something) starts afresh each phase, from the scene and the
+        # explored memory.
         self.state = {lit for lit in self.state if lit.predicate in LASTING} | {
-            Literal("detected", (o.label,)) for o in scene.objects} | {Literal("explored", (a,)) for a in explored}
+            Literal("detected", (o.label,)) for o in scene.objects} | {
+            Literal("approached", (o.label,)) for o in scene.objects if o.position == "close"} | {
+            Literal("explored", (a,)) for a in explored}
         self.map = dataclasses.replace(self.map, explored=frozenset()).update(scene, explored)
         heuristic = self.llm.plan(self.command, scene, self.map)
+        self.landscapes.add(scene, x, y, heading, phase)
+        # heading back towards a remembered landscape may cross explored ground: the heuristic decides
+        if heuristic.area:
+            self.state.discard(Literal("explored", (heuristic.area,)))
         self.target = heuristic.target
         self.log("phase", phase=phase, heuristic=heuristic.text, target=heuristic.target,
                  s_init=heuristic.s_init, s_goal=heuristic.s_goal, explanation=heuristic.explanation,

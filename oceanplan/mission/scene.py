@@ -3,7 +3,9 @@
 A sweep is a ring of camera views with world headings. Perception describes each view; this module
 folds them into one `SceneDescription` relative to the vehicle's heading (front, left, right, back),
 and remembers, in dead-reckoned world coordinates, where sweeps were taken so that "explored" stays
-true after the vehicle has moved and turned (the LLM planner's areas are relative).
+true after the vehicle has moved and turned (the LLM planner's areas are relative), and where each
+landscape was seen, so that a promising landscape left behind is offered again from wherever the
+vehicle is: the visibility range is 25 m, the ocean kilometres wide.
 """
 
 from __future__ import annotations
@@ -13,19 +15,9 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
-from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription, area_of
 
 AREA_OFFSETS = {"front": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "back": math.pi}
-
-
-def area_of(offset: float) -> str:
-    """The vehicle-relative area a view offset (rad, + left) looks into."""
-    deg = math.degrees(math.remainder(offset, 2 * math.pi))
-    if abs(deg) <= 45.0:
-        return "front"
-    if abs(deg) >= 135.0:
-        return "back"
-    return "left" if deg > 0 else "right"
 
 
 def _in_vehicle_frame(obs: Observation, offset: float) -> Observation | None:
@@ -82,3 +74,52 @@ class ExploredMemory:
         if len(areas) == len(AREA_OFFSETS):
             areas.discard(max(gaps, key=gaps.get))
         return frozenset(areas)
+
+    def covers(self, x: float, y: float) -> bool:
+        """Whether a sweep was taken within `radius_m` of (x, y)."""
+        return any(math.hypot(x - px, y - py) < self.radius_m for px, py in self.points)
+
+
+def area_towards(x: float, y: float, heading: float, tx: float, ty: float) -> str:
+    """The vehicle-relative area whose leg heads most nearly towards (tx, ty)."""
+    return area_of(math.atan2(ty - y, tx - x) - heading)
+
+
+@dataclass(frozen=True)
+class Glimpse:
+    """A landscape seen in one phase, placed where a leg into its area would have ended."""
+
+    x: float
+    y: float
+    kind: str
+    phase: int
+
+
+@dataclass
+class LandscapeMemory:
+    """Landscapes seen in earlier sweeps, in dead-reckoned world coordinates. Those not explored yet
+    (no sweep taken near them since) come back each phase as descriptors with their distance."""
+
+    explored: ExploredMemory
+    range_m: float
+    glimpses: list[Glimpse] = field(default_factory=list)
+
+    def add(self, scene: SceneDescription, x: float, y: float, heading: float, phase: int) -> None:
+        leg = self.explored.leg_m
+        for d in scene.landscapes:
+            if d.distance_m == 0.0:
+                a = heading + AREA_OFFSETS[d.area]
+                self.glimpses.append(Glimpse(x + leg * math.cos(a), y + leg * math.sin(a), d.kind, phase))
+
+    def recall(self, x: float, y: float, heading: float) -> tuple[LandscapeDescriptor, ...]:
+        """Per area and kind, the nearest unexplored glimpse within `range_m`, as a remembered descriptor."""
+        nearest: dict[tuple[str, str], tuple[float, Glimpse]] = {}
+        for g in self.glimpses:
+            distance = math.hypot(g.x - x, g.y - y)
+            if distance > self.range_m or self.explored.covers(g.x, g.y):
+                continue
+            key = (area_towards(x, y, heading, g.x, g.y), g.kind)
+            if key not in nearest or distance < nearest[key][0]:
+                nearest[key] = (distance, g)
+        return tuple(LandscapeDescriptor(g.kind, area, distance_m=round(max(distance, 1.0), 1), seen_phase=g.phase)
+                     for (area, _), (distance, g) in sorted(nearest.items(), key=lambda kv: kv[1][0]))

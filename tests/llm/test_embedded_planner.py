@@ -128,3 +128,47 @@ def test_model_is_loaded_once_and_unknown_objects_are_tolerated(embedded, auv_pr
     assert again.encoder.model is embedded.encoder.model and again.load_s == embedded.load_s > 0
     h = again.plan("look for coral", Scene((Obs("rock", "left-far"),), (Land("bright plain", "right"),)), EMPTY)
     assert h.area == "right" and "the rock on the left" in dict(h.scores)
+
+
+def test_a_remembered_canyon_behind_beats_the_plain_around(embedded, session):
+    m = EMPTY.update(Scene(), explored=["back"])
+    around = tuple(Land("bright plain", a) for a in ("left", "front", "right"))
+    canyon = Land("narrow canyon", "back", distance_m=80.0, seen_phase=3)
+    h = embedded.plan("Search the aborted warship", Scene((), (*around, canyon)), m)
+    assert h.area == "back" and h.text.startswith("Head for the narrow canyon behind, 80 m away, seen in phase 3")
+    assert "(explored back)" not in h.s_init  # going back across explored ground is allowed
+    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, back)"
+
+
+def test_a_far_remembered_canyon_costs_more_than_a_near_one(embedded):
+    far, near = Land("narrow canyon", "left", distance_m=250.0), Land("narrow canyon", "right", distance_m=60.0)
+    h = embedded.plan("Search the aborted warship", Scene((), (far, near)), EMPTY)
+    assert h.area == "right"
+    assert dict(h.scores)["the narrow canyon on the left, 250 m away"] < dict(h.scores)[
+        "the narrow canyon on the right, 60 m away"]
+
+
+def test_a_heuristic_says_when_nothing_around_matches_the_knowledge(embedded):
+    around = tuple(Land("bright plain", a) for a in ("left", "front", "right", "back"))
+    h = embedded.plan("Search the aborted warship", Scene((), around), EMPTY)
+    assert h.text == "Search the left area for the warship: nothing around is where a warship is likely to be"
+    assert h.explanation.startswith("no knowledge hint favours")
+
+
+def test_a_reference_in_view_is_approached_first(embedded, session):
+    h = embedded.plan("Search the glider near coral reef", Scene((Obs("coral_reef", "left-far"),)), EMPTY)
+    assert h.text == "Approach the coral reef on the left to look for the glider near it"
+    assert h.s_goal == "(approached coral_reef)"
+    assert steps(session.solve(h.task)) == ["approach(coral_reef)"]
+
+
+def test_beside_a_close_reference_any_target_in_view_is_near_it(embedded):
+    scene = Scene((Obs("coral_reef", "close"), Obs("glider", "left-far")))
+    h = embedded.plan("Search the glider near coral reef", scene, EMPTY)
+    assert h.text == "Directly survey the glider"
+
+
+def test_an_earlier_sighting_is_placed_by_its_compass_heading(embedded):
+    m = EMPTY.update(Scene((Obs("warship", "center-far", heading_deg=90.0),), heading_deg=90.0))
+    h = embedded.plan("Survey the warship", Scene(heading_deg=0.0), m)  # turned right since: north is left
+    assert h.area == "left" and h.text.startswith("Return to the left area")
