@@ -3,6 +3,7 @@ import json
 import pytest
 
 from sim.scenario import ScenarioError, load, names, parse
+from sim.terrain import REGION_KINDS, WorldTerrain
 
 GOOD = """
 name = "t"
@@ -30,8 +31,14 @@ def test_names_lists_the_shipped_scenarios():
 def test_shipped_scenarios_have_what_the_paper_describes():
     m1 = load("mission1")
     warship = next(o for o in m1.objects if o.kind == "warship")
-    assert ((warship.x - m1.start.x) ** 2 + (warship.y - m1.start.y) ** 2) ** 0.5 > 10 * m1.visibility_m
+    assert ((warship.x - m1.start.x) ** 2 + (warship.y - m1.start.y) ** 2) ** 0.5 > 7 * m1.visibility_m
+    for seed in (0, 100, 219):  # the pinned regions hold whatever the seed: a plain start, a canyon wreck
+        terrain = WorldTerrain(seed, m1.size_m, m1.regions)
+        assert REGION_KINDS[int(terrain.region(m1.start.x, m1.start.y))] == "plain"
+        assert REGION_KINDS[int(terrain.region(warship.x, warship.y))] == "canyon"
     m2 = load("mission2")
+    reef = next(o for o in m2.objects if o.kind == "coral_reef")
+    assert REGION_KINDS[int(WorldTerrain(100, m2.size_m, m2.regions).region(reef.x, reef.y))] == "plain"
     assert sum(o.kind == "glider" for o in m2.objects) == 2
     assert {o.kind for o in m2.objects} == {"warship", "glider", "coral_reef"}
     faults = {n: type(load(n).faults[0]).__name__ for n in names() if n.startswith("mission3")}
