@@ -78,7 +78,8 @@ class LLMConfig:
     proposer: str = field(default="embedded", metadata={"choices": lambda: ("embedded", "openai")})
     """Who orders the actions in the no-task-planner ablation: embedded (sampled) or openai (the chat model)."""
     seed: int = 0
-    """Seed of the no-task-planner ablation's sampled action sequences."""
+    """Seed of the ablation backends' random choices (no-llm directions, no-task-planner sequences); the
+    experiments set it to each run's world seed."""
 
 
 def _vlm_backend_names() -> tuple[str, ...]:

@@ -68,8 +68,9 @@ def specs_for(args) -> list[RunSpec]:
     if args.runs > len(seeds):
         raise InputError(f"--runs {args.runs} needs as many seeds, got {len(seeds)}", where="--seeds")
     command, scenario = COMMANDS[args.mission]
-    return [RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config, overrides)
-            for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
+    # each run's random choices (the no-LLM directions, the sampled sequences) follow its world seed
+    return [RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config,
+                    (*overrides, ("llm", "seed", s))) for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -29,6 +29,7 @@ def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):
     assert all(s.scenario == "mission2" for s in specs)
     no_llm = next(s for s in specs if s.label == "no-llm").config()
     assert no_llm.llm.backend == "no-llm"
+    assert [s.config().llm.seed for s in specs if s.label == "no-llm"] == [10, 11, 12]  # independent draws
 
 
 def test_summary_ratios_and_invalid_plan_counts():
