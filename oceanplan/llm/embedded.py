@@ -142,7 +142,10 @@ class EmbeddedPlanner:
         if not open_areas:  # everything around was searched: allow a second look rather than stopping
             open_areas = [a for a in AREAS if a not in mismatched] or list(AREAS)
         out: list[Candidate] = []
-        revisit = [(s, self._area_now(s, scene)) for s in semantic_map.objects(g.target)]
+        # a sighting from the last phase that this sweep does not repeat is worth one look back; older ones
+        # had theirs (a false detection must not draw the vehicle back forever)
+        recent = semantic_map.phase - 1
+        revisit = [(s, self._area_now(s, scene)) for s in semantic_map.objects(g.target) if s.phase >= recent]
         revisit = [(s, area) for s, area in revisit if area not in mismatched]
         if revisit and g.reference is None:
             s, area = revisit[0]
@@ -158,7 +161,8 @@ class EmbeddedPlanner:
                                  d.seen_phase or semantic_map.phase, d.distance_m))
         objects = {(o.label, o.area): semantic_map.phase for o in scene.objects}
         for s in reversed(semantic_map.objects()):
-            objects.setdefault((s.name, self._area_now(s, scene)), s.phase)
+            if s.phase >= recent:
+                objects.setdefault((s.name, self._area_now(s, scene)), s.phase)
         objs = [(label, area, phase) for (label, area), phase in objects.items()
                 if label != g.target and area in open_areas]
         for (label, area, phase), (score, hint) in zip(objs, self._match(

@@ -172,3 +172,10 @@ def test_an_earlier_sighting_is_placed_by_its_compass_heading(embedded):
     m = EMPTY.update(Scene((Obs("warship", "center-far", heading_deg=90.0),), heading_deg=90.0))
     h = embedded.plan("Survey the warship", Scene(heading_deg=0.0), m)  # turned right since: north is left
     assert h.area == "left" and h.text.startswith("Return to the left area")
+
+
+def test_a_sighting_not_confirmed_after_one_look_back_is_dropped(embedded):
+    m = EMPTY.update(Scene((Obs("warship", "right-far"),)))  # phase 1: seen (perhaps falsely)
+    assert embedded.plan("Survey the warship", Scene(), m.update(Scene())).text.startswith("Return to")  # phase 2
+    h = embedded.plan("Survey the warship", Scene(), m.update(Scene()).update(Scene()))  # phase 3: not again
+    assert not h.text.startswith("Return to")
