@@ -4,7 +4,8 @@ The paper gives its VLM reference images of each object and landscape. Ours are 
 and committed: per object class a sheet of 64x64 views (rows: plain, canyon, hill seabed, so sunlight
 and veil vary with depth; columns: ranges and sides) whose alpha channel is the object's mask, found
 by rendering a twin world without the object; a sheet of bare landscapes; and a sheet of bare seabed
-views looking down as the sense action's seabed frames do, which the landscape model learns from.
+views looking down as the sense action's seabed frames do, from near the seabed and from a cruise
+depth, which the landscape model learns from.
 `references.json` records each view's true distance and box, the shape model the detector calibrates
 'close' from.
 
@@ -121,14 +122,19 @@ def _box_mask(seen, frame: tuple[int, int]) -> np.ndarray:
 
 LANDSCAPE_VIEWS = 48
 """Bare views per landscape, at seeded spots over four worlds (seeds), headings, heights and pitches."""
-SEABED_VIEWS = 48
-"""Bare seabed views per landscape; the sheet stores them at the landscape model's SEABED_EDGE (small)."""
+SEABED_VIEWS = 96
+"""Bare seabed views per landscape, half near the seabed and half from a cruise depth; the sheet stores
+them at the landscape model's SEABED_EDGE (small)."""
+CRUISE_DEPTH_M = (3.0, 12.0)
+"""Depths the cruise-depth seabed views are taken from: the missions hold their launch depth, so the
+altitude is what the terrain makes it (a plain a few metres below, a canyon floor 15-20 m, a hill 5-30 m)."""
+MIN_ALTITUDE_M = 2.0
 
 
 def landscape_sheet(seabed_pitch_deg: float | None = None, views: int = LANDSCAPE_VIEWS) -> np.ndarray:
     """RGB sheet of bare landscape views (rows: landscapes, columns: views): level-ish views at random
     pitches, or with `seabed_pitch_deg` a level vehicle's views looking that far down (the sense action's
-    seabed frames, from 1-10 m above the seabed)."""
+    seabed frames), half of them 1-10 m above the seabed and half from a CRUISE_DEPTH_M depth."""
     w, h = FRAME
     sheet = np.zeros((h * len(LANDSCAPES), w * views, 3), np.uint8)
     for row, landscape in enumerate(LANDSCAPES):
@@ -137,8 +143,7 @@ def landscape_sheet(seabed_pitch_deg: float | None = None, views: int = LANDSCAP
             world = reference_world(None, landscape, seed)
             try:
                 for col in range(seed - 5, views, 4):
-                    x, y = 200.0 + rng.uniform(-150, 150, size=2)
-                    z = min(world.heights.height_at(x, y) + rng.uniform(1.0, 10.0), -1.0)
+                    x, y, z = _spot(world, rng, cruise=seabed_pitch_deg is not None and col % 8 >= 4)
                     yaw, pitch = rng.uniform(-math.pi, math.pi), math.radians(rng.uniform(-30, 8))
                     if seabed_pitch_deg is None:
                         world.set_pose(x, y, z, yaw, pitch)
@@ -150,6 +155,19 @@ def landscape_sheet(seabed_pitch_deg: float | None = None, views: int = LANDSCAP
             finally:
                 world.close()
     return sheet
+
+
+def _spot(world: OceanWorld, rng: np.random.Generator, cruise: bool) -> tuple[float, float, float]:
+    """A seeded camera spot 1-10 m above the seabed, or (`cruise`) at a cruise depth at least
+    MIN_ALTITUDE_M above it."""
+    while True:
+        x, y = 200.0 + rng.uniform(-150, 150, size=2)
+        ground = world.heights.height_at(x, y)
+        if not cruise:
+            return x, y, min(ground + rng.uniform(1.0, 10.0), -1.0)
+        z = -rng.uniform(*CRUISE_DEPTH_M)
+        if z - ground >= MIN_ALTITUDE_M:
+            return x, y, z
 
 
 def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASSES) -> dict:

@@ -53,9 +53,38 @@ def _seabed_frames(kind: str, seed: int = 32, count: int = 12):
         world.close()
 
 
+def _cruise_frames(kind: str, seed: int = 33, count: int = 12, depth_m: float = 9.0):
+    """Seabed frames from a level vehicle holding a cruise depth, as the missions do: the altitude is what
+    the terrain makes it (spots less than 3 m above the seabed are skipped, and those over 25 m, a canyon's
+    cut, where the frame's centre ray meets no seabed within the render's far plane)."""
+    world = _world(kind, seed)
+    rng = np.random.default_rng(seed)
+    try:
+        k = 0
+        while k < count:
+            x, y = rng.uniform(150, 450, 2)
+            if not 3.0 <= -depth_m - world.heights.height_at(x, y) <= 25.0:
+                continue
+            world.set_pose(x, y, -depth_m, rng.uniform(-3, 3), 0.0)
+            size = (64, 96, 128)[k % 3]
+            yield world.camera(size, size, pitch_offset=SEABED_PITCH).rgb
+            k += 1
+    finally:
+        world.close()
+
+
 @pytest.mark.parametrize("kind", ["plain", "hill", "canyon"])
 def test_seabed_frames_name_the_landscape_in_nearly_every_third(embedded, kind):
     said = [d.kind for _, seabed in _seabed_frames(kind) for d in embedded.seabed.describe(seabed)]
+    assert said.count(KIND_WORDS[kind]) >= 0.9 * len(said), Counter(said)
+
+
+@pytest.mark.parametrize("depth_m", [5.0, 9.0])
+@pytest.mark.parametrize("kind", ["plain", "hill", "canyon"])
+def test_seabed_frames_from_a_cruise_depth_name_the_landscape(embedded, kind, depth_m):
+    """At 9 m (the missions' depth) a plain lies 5 m below and a canyon floor 17 m below in fog; at 5 m the
+    canyon floor is 21 m below (models learnt from near-seabed views only call it a hill)."""
+    said = [d.kind for seabed in _cruise_frames(kind, depth_m=depth_m) for d in embedded.seabed.describe(seabed)]
     assert said.count(KIND_WORDS[kind]) >= 0.9 * len(said), Counter(said)
 
 

@@ -36,8 +36,8 @@ def test_make_references_reproduces_the_shipped_glider_sheet(tmp_path):
 
 def test_shipped_references_are_small_and_complete():
     refs = load_references()
-    # about 0.86 MB of object and level landscape sheets, 0.19 MB of seabed views at 32 px
-    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_100_000
+    # about 0.86 MB of object and level landscape sheets, 0.34 MB of seabed views at 32 px
+    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_250_000
     for kind in CLASSES:
         views = refs.of(kind)
         assert len(views) >= 20 and all(v.mask.any() for v in views)
