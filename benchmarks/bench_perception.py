@@ -13,6 +13,13 @@ same place and heading, the camera pitched by `motion.seabed_pitch_deg`, as the 
 each third labelled with the ground-truth region where its centre ray first meets the seabed (thirds
 whose ray meets no seabed within the far plane are not scored). Level frames' landscapes (what a backend
 says without a seabed frame) are also printed, against the region map 15 m ahead in each third.
+The missions cruise at a fixed depth (the navigate executor holds the launch depth), so the altitude is
+what the terrain makes it: `--cruise` more seabed frames (landscapes only) come from a level vehicle at a
+random depth of 3-12 m within a random region disc of the random worlds, at least 3 m above the seabed
+(a plain some metres below, a canyon floor 15-20 m, a hill anywhere from 5 to 30 m), scored overall and
+by altitude band. The two mission starts' sense sweeps (8 views, 128 px, worlds 100-119) are a separate line;
+mind that the simulator paints each terrain tile (48 m) with the landscape at the tile's centre, so near
+the missions' small region discs the seabed's colour is often not its region's.
 Prints detection precision and recall (overall and by distance), position-category accuracy, landscape
 accuracy per image third, the confusion tables and timing.
 """
@@ -23,6 +30,7 @@ import argparse
 import math
 import time
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 
@@ -33,12 +41,16 @@ from oceanplan.perception.geometry import category
 from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel, SeabedModel
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import GroundTruthPerception, seabed_kinds
-from oceanplan.perception.references import load_references
+from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.types import POSITIONS
 from sim import OceanWorld
 
 SIZES = (64, 96, 128)
 BANDS = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m")
+ALTITUDES = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m", "25+ m")
+CRUISE_DEPTH_M = (3.0, 12.0)
+CRUISE_MIN_ALTITUDE_M = 3.0
+MISSION_SEEDS = range(100, 120)
 SEABED_PITCH = math.radians(MotionConfig().seabed_pitch_deg)
 STANDOFF_M = 1.0
 """Placements with the camera nearer than this to an object are skipped: the hull would touch it."""
@@ -85,6 +97,57 @@ def frames(count: int, seeds: range, rng: np.random.Generator):
             world.close()
 
 
+def cruise_frames(count: int, seeds: range, rng: np.random.Generator):
+    """Yield (altitude m, seabed frame, true kinds of its thirds) for `count` seabed frames of a level
+    vehicle at a cruise depth, spread over the random worlds and over each world's region discs."""
+    per_world = [count // len(seeds) + (i < count % len(seeds)) for i in range(len(seeds))]
+    for seed, quota in zip(seeds, per_world):
+        world = OceanWorld("random", seed=seed)
+        try:
+            discs = world.scenario.regions
+            k = 0
+            while k < quota:
+                disc = discs[k % len(discs)]
+                r, a = disc.radius_m * math.sqrt(rng.uniform()), rng.uniform(0, 2 * math.pi)
+                x, y, z = disc.x + r * math.cos(a), disc.y + r * math.sin(a), -rng.uniform(*CRUISE_DEPTH_M)
+                altitude = z - float(world.heights.height_at(x, y))
+                if altitude < CRUISE_MIN_ALTITUDE_M:
+                    continue
+                yaw = rng.uniform(-math.pi, math.pi)
+                world.set_pose(x, y, z, yaw, 0.0)
+                size = SIZES[k % len(SIZES)]
+                yield altitude, world.camera(size, size, pitch_offset=SEABED_PITCH).rgb, \
+                    seabed_kinds(world, yaw, SEABED_PITCH, 2.0 * world.scenario.visibility_m)
+                k += 1
+        finally:
+            world.close()
+
+
+def mission_sweeps(name: str, seeds: range = MISSION_SEEDS, views: int = 8, size: int = 128):
+    """Yield (seabed frame, true kinds of its thirds) of the sense sweep at a mission's start, per world."""
+    for seed in seeds:
+        world = OceanWorld(name, seed=seed)
+        try:
+            yaw = world.ground_truth().pose[5]
+            for k in range(views):
+                offset = math.remainder(2 * math.pi * k / views, 2 * math.pi)
+                rgb = world.camera(size, size, heading_offset=offset, pitch_offset=SEABED_PITCH).rgb
+                yield rgb, seabed_kinds(world, yaw + offset, SEABED_PITCH, 2.0 * world.scenario.visibility_m)
+        finally:
+            world.close()
+
+
+def score_thirds(model: SeabedModel, rgb: np.ndarray, truth: tuple[str | None, ...], table: Counter) -> tuple[int, int]:
+    """Add a seabed frame's thirds to the confusion `table`; (right, scored)."""
+    right = scored = 0
+    for kind, d in zip(truth, model.describe(rgb)):
+        if kind is not None:
+            table[KIND_WORDS[kind], d.kind] += 1
+            right += KIND_WORDS[kind] == d.kind
+            scored += 1
+    return right, scored
+
+
 def _beyond(world: OceanWorld) -> set[str]:
     """Kinds of objects in the camera's field of view farther than the visibility range but nearer than the
     render's far plane (2x visibility): still faintly drawn, so detecting them is neither right nor wrong."""
@@ -112,9 +175,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="seed of the first random world (the detector was tuned on worlds 0-3 and 100-107; "
                              "use 200 with --seed 2 for worlds and placements it never saw)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
+    parser.add_argument("--cruise", type=int, default=360, help="seabed frames from a cruise depth")
+    parser.add_argument("--references", type=Path, default=REFERENCE_DIR, help="reference folder to compare")
     args = parser.parse_args(argv)
     config = VLMConfig()
-    refs = load_references()
+    refs = load_references(args.references)
     detector = Detector(refs, config)
     landscape = LandscapeModel.from_references(refs, detector.model.basis)
     seabed_model = SeabedModel.from_references(refs, detector.model.basis, detector.background)
@@ -137,11 +202,8 @@ def main(argv: list[str] | None = None) -> int:
         found = {d.label: d for d in detector.detect(rgb)}
         seconds.append((w, time.perf_counter() - t0))
         t0 = time.perf_counter()
-        described = seabed_model.describe(seabed)
+        score_thirds(seabed_model, seabed, under, land_table)
         land_seconds.append(time.perf_counter() - t0)
-        for truth, d in zip(under, described):
-            if truth is not None:
-                land_table[KIND_WORDS[truth], d.kind] += 1
         for truth, d in zip(level, landscape.describe(rgb)):
             level_right += truth == d.kind
             level_total += 1
@@ -171,6 +233,21 @@ def main(argv: list[str] | None = None) -> int:
             elif det is not None and kind not in present:
                 fp += 1
                 cls_table["none", kind] += 1
+    cruise_table: Counter = Counter()
+    by_altitude = [[0, 0] for _ in ALTITUDES]
+    for altitude, seabed, under in cruise_frames(args.cruise, range(args.first_seed, args.first_seed + args.seeds),
+                                                 np.random.default_rng(args.seed + 1)):
+        band = by_altitude[min(int(altitude / 5.0), len(ALTITUDES) - 1)]
+        right, scored = score_thirds(seabed_model, seabed, under, cruise_table)
+        band[0] += right
+        band[1] += scored
+    missions, mission_table = {}, Counter()
+    for name in ("mission1", "mission2"):
+        missions[name] = [0, 0]
+        for seabed, under in mission_sweeps(name):
+            right, scored = score_thirds(seabed_model, seabed, under, mission_table)
+            missions[name][0] += right
+            missions[name][1] += scored
     precision, recall = tp / max(1, tp + fp), tp / max(1, tp + fn)
     right = sum(c for (a, b), c in pos_table.items() if a == b)
     accuracy = right / max(1, sum(pos_table.values()))
@@ -188,12 +265,26 @@ def main(argv: list[str] | None = None) -> int:
           "   target >= 0.90")
     print(f"landscape per third, level frames (no seabed frame): {level_right / max(1, level_total):.3f} "
           f"({level_right}/{level_total}; truth: the region map 15 m ahead in that third)")
+    cruise_right, cruise_n = sum(r for r, _ in by_altitude), sum(n for _, n in by_altitude)
+    both_right, both_n = land_right + cruise_right, sum(land_table.values()) + cruise_n
+    print(f"landscape per third, cruise-depth seabed frames: {cruise_right / max(1, cruise_n):.3f} "
+          f"({cruise_right}/{cruise_n}); both kinds of placement: {both_right / max(1, both_n):.3f} "
+          f"({both_right}/{both_n})   target >= 0.90")
+    print("cruise-depth landscape by altitude: " + ", ".join(
+        f"{b}: {r / max(1, n):.3f} ({r}/{n})" for b, (r, n) in zip(ALTITUDES, by_altitude)))
+    worlds = f"worlds {MISSION_SEEDS.start}-{MISSION_SEEDS.stop - 1}"
+    print(f"mission start sweeps ({worlds}, 8 views at 128 px): " + ", ".join(
+        f"{name}: {r / max(1, n):.3f} ({r}/{n})" for name, (r, n) in missions.items()) + "   target >= 0.90")
     print("\nclass confusion (rows: truth, columns: detected)")
     _table(cls_table, LABELS)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")
     _table(pos_table, POSITIONS)
     print("\nlandscape confusion per seabed-frame third (rows: truth, columns: described)")
     _table(land_table, tuple(KIND_WORDS.values()))
+    print("\nlandscape confusion per cruise-depth seabed-frame third (rows: truth, columns: described)")
+    _table(cruise_table, tuple(KIND_WORDS.values()))
+    print("\nlandscape confusion per mission-start seabed-frame third (rows: truth, columns: described)")
+    _table(mission_table, tuple(KIND_WORDS.values()))
     for size in SIZES:
         times = [s for w, s in seconds if w == size]
         print(f"detect {size}x{size}: median {1000 * np.median(times):.2f} ms over {len(times)} frames")
