@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 import pytest
 
+from oceanplan.config import MotionConfig, VLMConfig
 from oceanplan.perception.geometry import category, sector
 from oceanplan.perception.make_references import aim, target_point
+from oceanplan.perception.oracle import GroundTruthPerception
 
 OFFSETS = {"center-far": (0, 0), "left-far": (-28, 0), "right-far": (28, 0), "top-far": (0, 22),
            "bottom-far": (0, -22), "close": (0, 0)}
@@ -37,16 +40,29 @@ def test_each_object_at_each_position(embedded, tiny, name, where):
     assert 0.5 <= found[KIND[name]].confidence <= 1.0
 
 
-def test_mission2_first_view_shows_the_warship_and_the_glider_on_its_right(embedded):
+@pytest.mark.parametrize("seed", [101, 106])
+def test_mission2_first_view_shows_the_warship_and_the_glider_on_its_right(embedded, seed):
+    """Mission 2 starts 14 m from the wreck, which lies broadside some 15 m below: the sense sweep's first
+    view (level, at detect_size) shows it low in the frame; the glider beside it, lower and further right,
+    is out of that frame and shows at the right of the same view's seabed frame. (Seeds whose canyon floor
+    under the wreck is not cut: in a cut it lies 20 m down, beyond the level frame.)"""
     from sim import OceanWorld
 
-    world = OceanWorld("mission2")
+    size = MotionConfig().detect_size
+    world = OceanWorld("mission2", seed=seed)
     try:
-        scene = embedded.describe(world.camera().rgb, heading_deg=90.0)
+        scene = embedded.describe(world.camera(size, size).rgb, heading_deg=90.0)
+        truth = GroundTruthPerception(world, VLMConfig()).detect(world.camera(size, size).rgb)
+        pitch = math.radians(MotionConfig().seabed_pitch_deg)
+        seabed = {o.label: o.position for o in embedded.detect(world.camera(size, size, pitch_offset=pitch).rgb)}
+        glider = next(v.bbox for v in world.objects_in_view(size, size, pitch_offset=pitch) if v.kind == "glider")
     finally:
         world.close()
-    assert {(o.label, o.position) for o in scene.objects} == {("warship", "center-far"), ("glider", "right-far")}
+    assert {(o.label, o.position) for o in scene.objects} == {(o.label, o.position) for o in truth} == \
+        {("warship", "bottom-far")}
     assert all(o.heading_deg == 90.0 for o in scene.objects)
+    assert seabed == {"warship": "top-far", "glider": "right-far"}
+    assert glider[0] + glider[2] > 2 * 2 * size / 3  # truly in the right third: the warship's right end
 
 
 def test_open_water_shows_nothing(embedded, tiny):
