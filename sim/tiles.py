@@ -5,6 +5,9 @@ pybullet; they are swapped when the vehicle crosses a tile border. Tile (i, j) c
 [i L, (i+1) L] x [j L, (j+1) L] and samples the terrain on its own closed grid, so two neighbours
 evaluate the same border points of the same continuous function: the seabed has no seams.
 
+A tile is painted with its landscape's texture, or texel by texel from the region map where it
+straddles a border: the missions' region discs are often smaller than a tile.
+
 Collision checks and altitude use :class:`HeightCache` — bilinear interpolation of those same tile
 samples — so what the vehicle hits is what the camera shows, and no pybullet query is needed for it.
 """
@@ -23,6 +26,8 @@ import numpy as np
 from sim._bullet import p
 from sim.terrain import REGION_KINDS, Terrain, value_noise
 
+TILE_TEXELS = 128
+"""Texels along a tile's edge (the landscape sheets' size): 0.4 m each on a 48 m tile."""
 SEABED_RGB = {"plain": (0.92, 0.86, 0.66), "hill": (0.46, 0.43, 0.40), "canyon": (0.66, 0.50, 0.40)}
 """Albedo of each landscape: pale sand, dark rock, reddish-brown rock."""
 
@@ -116,7 +121,8 @@ class TileStreamer:
         self.client = client
         self.cache = cache
         self._texture_files = seabed_texture_files()
-        self._textures: dict[str, int] = {}
+        self._textures: dict[str | tuple[int, int], int] = {}
+        self._sheets: np.ndarray | None = None
         self.bodies: dict[tuple[int, int], int] = {}
         self.centre: tuple[int, int] | None = None
         self.loads = 0
@@ -162,8 +168,36 @@ class TileStreamer:
         i, j = key
         body = p.createMultiBody(0, shape, basePosition=[(i + 0.5) * L, (j + 0.5) * L, 0.5 * (lo + hi)],
                                  physicsClientId=self.client)
-        kind = REGION_KINDS[int(self.cache.terrain.region((i + 0.5) * L, (j + 0.5) * L))]
-        if kind not in self._textures:  # loaded on first use: a navigate course needs only one
-            self._textures[kind] = p.loadTexture(str(self._texture_files[kind]), physicsClientId=self.client)
-        p.changeVisualShape(body, -1, textureUniqueId=self._textures[kind], physicsClientId=self.client)
+        p.changeVisualShape(body, -1, textureUniqueId=self._texture(key), physicsClientId=self.client)
         return body
+
+    def _texture(self, key: tuple[int, int]) -> int:
+        """The tile's texture: its landscape's, or where the tile straddles a region border, one painted texel
+        by texel from the region map (a scenario's region discs are often smaller than a tile)."""
+        kinds = self._texel_kinds(key)
+        first = int(kinds.flat[0])
+        if (kinds == first).all():
+            kind = REGION_KINDS[first]
+            if kind not in self._textures:  # loaded on first use: a navigate course needs only one
+                self._textures[kind] = p.loadTexture(str(self._texture_files[kind]), physicsClientId=self.client)
+            return self._textures[kind]
+        if key not in self._textures:
+            if self._sheets is None:
+                self._sheets = np.stack([cv2.imread(str(self._texture_files[k])) for k in REGION_KINDS])
+            sheets = self._sheets
+            n = kinds.shape[0]
+            rgb = sheets[kinds, np.arange(n)[:, None], np.arange(n)[None, :]]
+            with tempfile.TemporaryDirectory(prefix="oceanplan-tile-") as folder:  # pybullet loads files only
+                path = Path(folder) / "tile.png"
+                cv2.imwrite(str(path), rgb)
+                self._textures[key] = p.loadTexture(str(path), physicsClientId=self.client)
+        return self._textures[key]
+
+    def _texel_kinds(self, key: tuple[int, int]) -> np.ndarray:
+        """Region index at the centre of every texel of tile ``key``, in texture order."""
+        L, i, j = self.cache.tile_m, *key
+        u = (np.arange(TILE_TEXELS) + 0.5) / TILE_TEXELS
+        gx, gy = np.meshgrid(i * L + u * L, j * L + u * L)
+        # pybullet lays a heightfield's texture with u running against x (measured: painted this way,
+        # 99.8 % of seabed pixels in the mission worlds show their region's colour, against 78 % per tile)
+        return np.asarray(self.cache.terrain.region(gx, gy), int)[:, ::-1]

@@ -69,8 +69,8 @@ def specs_for(args) -> list[RunSpec]:
         raise InputError(f"--runs {args.runs} needs as many seeds, got {len(seeds)}", where="--seeds")
     command, scenario = COMMANDS[args.mission]
     # each run's random choices (the no-LLM directions, the sampled sequences) follow its world seed
-    return [RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config,
-                    (*overrides, ("llm", "seed", s))) for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
+    return [RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config, (*overrides, ("llm", "seed", s)))
+            for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -63,3 +63,40 @@ def test_pybullet_is_recycled_after_many_tile_loads_and_the_world_goes_on(monkey
     hit = p.rayTest([glider.x, glider.y, 0.0], [glider.x, glider.y, -30.0], physicsClientId=world.client)[0]
     assert hit[0] == glider.body  # objects were rebuilt with the simulation
     world.close()
+
+
+def test_a_tile_across_a_region_border_is_painted_by_the_region_map():
+    """Mission 1's canyon discs are smaller than a tile: each seabed pixel must show its own region's colour."""
+    import math
+
+    from sim.terrain import REGION_KINDS
+    from sim.tiles import SEABED_RGB
+
+    ref = np.array([SEABED_RGB[k] for k in REGION_KINDS])
+    ref /= ref.sum(1, keepdims=True)
+    world = OceanWorld("mission1", seed=100)
+    try:
+        cam, agree, n = world._camera(64, 64), 0, 0
+        y = world.scenario.start.y
+        x = next(world.scenario.start.x + d for d in np.arange(0.0, 60.0, 0.5)  # the plain-canyon border
+                 if REGION_KINDS[int(world.terrain.region(world.scenario.start.x + d, y))] == "canyon")
+        eye = [x, y, world.heights.height_at(x, y) + 8.0]
+        fwd, right, up = (np.array(v) for v in cam.frame(0.0, -math.pi / 2 + 0.01))
+        rgba, _ = cam.raw(eye, 0.0, -math.pi / 2 + 0.01)
+        rgb = np.asarray(rgba).reshape(64, 64, 4)[..., :3].astype(float)
+        _, dist = cam.capture(eye, 0.0, -math.pi / 2 + 0.01)
+        t = math.tan(math.radians(world.scenario.camera_fov_deg) / 2)
+        kinds = set()
+        for r in range(2, 64, 6):
+            for c in range(2, 64, 6):
+                ray = fwd + ((c + 0.5) / 32 - 1) * t * right + (1 - (r + 0.5) / 32) * t * up
+                hx, hy, _ = np.array(eye) + dist[r, c] * ray / np.linalg.norm(ray)
+                region = int(world.terrain.region(hx, hy))
+                kinds.add(region)
+                colour = rgb[r, c] / rgb[r, c].sum()
+                agree += int(np.argmin(((ref - colour) ** 2).sum(1))) == region
+                n += 1
+    finally:
+        world.close()
+    assert len(kinds) == 2  # the view really straddles the border
+    assert agree >= 0.95 * n
