@@ -134,7 +134,7 @@ class Mission:
         self.memory.add(x, y)
         described = [(math.remainder(v.heading - heading, 2 * math.pi),
                       self.perception.describe(v.rgb, math.degrees(v.heading), seabed=v.seabed)) for v in views]
-        scene = fold(described, math.degrees(heading))
+        scene = fold(described, math.degrees(heading), self.config.vlm.fov_deg)
         scene = dataclasses.replace(scene, landscapes=scene.landscapes + self.landscapes.recall(x, y, heading))
         explored = self.memory.explored(x, y, heading)
         # Facts about targets persist; what is relative to the vehicle (areas, having navigated or

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field, replace
 from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription, area_of
 
 AREA_OFFSETS = {"front": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "back": math.pi}
+THIRD_OFFSETS = {"left": 1.0, "front": 0.0, "right": -1.0}
+"""Where an image third looks, in thirds of the field of view from the view's centre (+ left)."""
 
 
 def _in_vehicle_frame(obs: Observation, offset: float) -> Observation | None:
@@ -32,21 +34,24 @@ def _in_vehicle_frame(obs: Observation, offset: float) -> Observation | None:
     return replace(obs, position=f"{area}-far")
 
 
-def fold(views: Sequence[tuple[float, SceneDescription]], heading_deg: float) -> SceneDescription:
+def fold(views: Sequence[tuple[float, SceneDescription]], heading_deg: float,
+         fov_deg: float = 80.0) -> SceneDescription:
     """One scene from (offset, description) pairs: objects in the vehicle's frame (the most confident
-    sighting of each class and area), and per area the landscape most views there report."""
+    sighting of each class and area), and per area the landscape that the image thirds looking into
+    it report most (each third votes with its confidence at its own direction: the view's offset plus
+    a third of the field of view for the outer thirds), so no single third decides an area."""
     best: dict[tuple[str, str], Observation] = {}
-    kinds: dict[str, Counter] = {}
+    votes: dict[str, Counter] = {}
+    third = math.radians(fov_deg) / 3.0
     for offset, scene in views:
         for obs in scene.objects:
             seen = _in_vehicle_frame(obs, offset)
             if seen is not None and best.get((seen.label, seen.area), seen).confidence <= seen.confidence:
                 best[(seen.label, seen.area)] = seen
-        centre = [d for d in scene.landscapes if d.area == "front"] or list(scene.landscapes)
-        for d in centre:
-            kinds.setdefault(area_of(offset), Counter())[d.kind] += 1
-    landscapes = tuple(LandscapeDescriptor(counter.most_common(1)[0][0], area)
-                       for area, counter in kinds.items())
+        for d in scene.landscapes:
+            direction = offset + THIRD_OFFSETS.get(d.area, 0.0) * third
+            votes.setdefault(area_of(direction), Counter())[d.kind] += d.confidence
+    landscapes = tuple(LandscapeDescriptor(counter.most_common(1)[0][0], area) for area, counter in votes.items())
     return SceneDescription(tuple(best.values()), landscapes, heading_deg)
 
 

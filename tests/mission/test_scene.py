@@ -54,3 +54,15 @@ def test_landscapes_left_behind_are_recalled_until_explored():
     assert memory.recall(400.0, 0.0, 0.0) == ()  # beyond the recall range
     explored.add(0.0, -36.0)
     assert memory.recall(36.0, 0.0, 0.0) == ()  # swept there: nothing left to recall
+
+
+def test_every_third_votes_for_the_area_it_looks_into():
+    canyon_right = SceneDescription((), (LandscapeDescriptor("bright plain", "left"),
+                                         LandscapeDescriptor("bright plain", "front"),
+                                         LandscapeDescriptor("narrow canyon", "right")))
+    plain = SceneDescription((), tuple(LandscapeDescriptor("bright plain", a) for a in ("left", "front", "right")))
+    canyon = SceneDescription((), tuple(LandscapeDescriptor("narrow canyon", a) for a in ("left", "front", "right")))
+    # the view at -45 deg sees the canyon in its right third (-72 deg): with the -90 deg view, the right is canyon
+    views = [(0.0, plain), (-math.pi / 4, canyon_right), (-math.pi / 2, canyon), (math.pi / 2, plain)]
+    areas = {d.area: d.kind for d in fold(views, 0.0, fov_deg=80.0).landscapes}
+    assert areas["right"] == "narrow canyon" and areas["front"] == "bright plain" and areas["left"] == "bright plain"
