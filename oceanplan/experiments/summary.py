@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import statistics
 from collections import defaultdict
+from functools import cache
 from pathlib import Path
 
 from oceanplan.mission.events import read_events
@@ -35,30 +36,52 @@ def summarize(reports: list[dict]) -> dict:
             "successes": len(done),
             "success_rate": round(len(done) / len(runs), 3),
             "mean_time_s": _mean([r["sim_time_s"] for r in done]),
+            # an unfinished run counts the whole time it spent: a lower bound on its completion time
+            "mean_time_all_s": _mean([r["sim_time_s"] for r in runs if r.get("sim_time_s") is not None]),
             "median_time_s": round(statistics.median([r["sim_time_s"] for r in done]), 1) if done else None,
             "mean_wall_s": _mean([r["wall_time_s"] for r in runs if r.get("wall_time_s") is not None]),
             "collisions": sum(r.get("collisions") or 0 for r in runs),
             "flags": dict(flags),
             "runs_with_invalid_plan": sum(1 for r in runs if (r.get("invalid_plans") or 0) > 0),
+            "runs_citing_knowledge": sum(1 for r in runs if cites_knowledge(r)),
             "errors": [r["end_detail"] for r in runs if r.get("end") == "error"],
         }
-    full = rows.get("full", {}).get("mean_time_s")
+    full, full_all = (rows.get("full", {}).get(k) for k in ("mean_time_s", "mean_time_all_s"))
     for row in rows.values():
         row["time_ratio_vs_full"] = round(row["mean_time_s"] / full, 2) if full and row["mean_time_s"] else None
+        row["time_ratio_all_vs_full"] = (round(row["mean_time_all_s"] / full_all, 2)
+                                         if full_all and row["mean_time_all_s"] else None)
     return {"variants": rows, "table": table(rows)}
 
 
+def cites_knowledge(report: dict) -> bool:
+    """Whether some phase's heuristic quotes a hint of the XML knowledge file (Mission 2's "ample sunlight")."""
+    hints = _hint_texts()
+    return any(h in phase.get("heuristic", "") for phase in report.get("phases") or [] for h in hints)
+
+
+@cache
+def _hint_texts() -> tuple[str, ...]:
+    from oceanplan.llm.knowledge import load_knowledge
+
+    return tuple(h.text for t in load_knowledge().targets for h in t.hints)
+
+
 def table(rows: dict[str, dict]) -> str:
-    head = (f"{'variant':<16} {'success':>9} {'mean time s':>12} {'× full':>7} {'collisions':>10} "
-            f"{'invalid plans':>14} {'flags 0/1/2/3':>14}")
+    """Times: mean of the successful runs, and of all runs (unfinished ones count the time they spent)."""
+    head = (f"{'variant':<16} {'success':>9} {'mean time s':>12} {'× full':>7} {'all runs s':>11} {'× full':>7} "
+            f"{'collisions':>10} {'invalid plans':>14} {'cite XML':>9} {'flags 0/1/2/3':>14}")
     lines = [head, "-" * len(head)]
     for label, r in rows.items():
         f = r["flags"]
         flags = "/".join(str(f.get(k, 0)) for k in ("0", "1", "2", "3"))
         ratio = "-" if r["time_ratio_vs_full"] is None else f"{r['time_ratio_vs_full']:.2f}"
         time = "-" if r["mean_time_s"] is None else f"{r['mean_time_s']:.0f}"
-        lines.append(f"{label:<16} {r['successes']:>4}/{r['runs']:<4} {time:>12} {ratio:>7} {r['collisions']:>10} "
-                     f"{r['runs_with_invalid_plan']:>8}/{r['runs']:<5} {flags:>14}")
+        ratio_all = "-" if r["time_ratio_all_vs_full"] is None else f"{r['time_ratio_all_vs_full']:.2f}"
+        time_all = "-" if r["mean_time_all_s"] is None else f"{r['mean_time_all_s']:.0f}"
+        lines.append(f"{label:<16} {r['successes']:>4}/{r['runs']:<4} {time:>12} {ratio:>7} {time_all:>11} "
+                     f"{ratio_all:>7} {r['collisions']:>10} {r['runs_with_invalid_plan']:>8}/{r['runs']:<5} "
+                     f"{r['runs_citing_knowledge']:>4}/{r['runs']:<4} {flags:>14}")
     return "\n".join(lines)
 
 
