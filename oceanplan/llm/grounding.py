@@ -20,7 +20,7 @@ from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.knowledge import Knowledge
 
 _WORD = re.compile(r"[a-z0-9]+(?:['-][a-z0-9]+)*")
-_RELATION = re.compile(r"\b(?:near|close to|next to|beside|besides|by|around|alongside|nearby|adjacent to|"
+RELATION = re.compile(r"\b(?:near|close to|next to|beside|besides|by|around|alongside|nearby|adjacent to|"
                        r"beneath|under|above|among|at)\b")
 MAX_SPAN = 3
 
@@ -105,7 +105,7 @@ class Grounder:
         cached = self._cache.get(command)
         if cached is not None:
             return cached
-        parts = _RELATION.split(command.lower(), maxsplit=1)
+        parts = RELATION.split(command.lower(), maxsplit=1)
         head, tail = parts[0], (parts[1] if len(parts) > 1 else "")
         target, miss = self._best(head)
         reference, tail_miss = self._best(tail)

@@ -11,12 +11,16 @@ from collections import Counter
 
 import numpy as np
 
+from oceanplan.llm.grounding import RELATION
+from oceanplan.llm.knowledge import load_knowledge
 from oceanplan.mission.outputs import versions, write_report
 from sim.pictures import map_image, save_png, save_video
 
 VERIFY_RADIUS_M = 25.0
 """Evaluation only: a report counts as a success when its target estimate lies this close to a real
-object of that class (ground truth). Reporting a target that was never found is not a success."""
+object of that class (ground truth), and, when the command names a reference ("the glider near the
+coral reef"), that object lies this close to one of the reference's class: reporting another glider
+is not a success. Reporting a target that was never found is not a success either."""
 HOTEL_W = 15.0
 PROPULSION_W_AT_CRUISE = 30.0
 CRUISE_MPS = 1.5
@@ -39,6 +43,17 @@ def distance_m(trajectory: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(trajectory[:, 1:4], axis=0), axis=1)))
 
 
+def command_reference(command: str) -> str | None:
+    """Evaluation only: the class a command's target must be near, by exact name after a spatial word
+    ("near", "close to", ...), so that the judge does not depend on the planner being judged."""
+    parts = RELATION.split(command.lower(), maxsplit=1)
+    if len(parts) < 2:
+        return None
+    words = {name.lower(): t.name for t in load_knowledge().targets for name in (t.label, *t.synonyms)}
+    hits = [(parts[1].find(w), -len(w), kind) for w, kind in words.items() if w in parts[1]]
+    return min(hits)[2] if hits else None
+
+
 def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict:
     world, estimator = mission.world, mission.context.estimator
     traj = world.trajectory
@@ -53,6 +68,11 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict
                          "nearest_object": None if nearest is None else nearest.name}
     found = targets.get(mission.target, {}).get("error_m")
     verified = found is not None and found <= VERIFY_RADIUS_M
+    reference = command_reference(mission.command)
+    if verified and reference is not None:
+        obj = truth[targets[mission.target]["nearest_object"]]
+        verified = any(o.kind == reference and math.hypot(o.x - obj.x, o.y - obj.y) <= VERIFY_RADIUS_M
+                       for o in truth.values())
     return {
         "command": mission.command,
         "scenario": world.scenario.name,

@@ -38,3 +38,11 @@ def test_a_killed_writer_leaves_a_readable_log(tmp_path):
     events = read_events(path)
     assert len(events) >= 20
     assert [e["seq"] for e in events] == list(range(len(events)))
+
+
+def test_the_judge_reads_a_commands_reference_by_name():
+    from oceanplan.mission.report import command_reference
+
+    assert command_reference("Search the glider near coral reef") == "coral_reef"
+    assert command_reference("inspect the wreck beside the underwater glider") == "glider"
+    assert command_reference("Search the aborted warship") is None
