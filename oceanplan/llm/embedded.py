@@ -70,6 +70,7 @@ class EmbeddedPlanner:
         self.load_s = self.encoder.load_s
         self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold)
         self.labels = {t.name: t.label for t in knowledge.targets}
+        self._priors: dict[tuple[str, ...], float] = {}
         self.encoder.embed([h.where for t in knowledge.targets for h in t.hints]
                            + [kind for kind, _ in knowledge.landscapes] + list(self.labels.values()))
 
@@ -186,11 +187,13 @@ class EmbeddedPlanner:
         return area_of(math.radians(sighting.heading_deg - scene.heading_deg))
 
     def _prior(self, hints: list[Hint]) -> float:
-        """What an unseen area scores: the mean match of the knowledge file's landscape kinds."""
-        kinds = [kind for kind, _ in self.knowledge.landscapes]
-        if not kinds:
-            return 0.0
-        return float(np.mean([score for score, _ in self._match(kinds, hints)]))
+        """What an unseen area scores: the mean match of the knowledge file's landscape kinds (computed once
+        per set of hints: the ranking and the candidates both ask, every phase)."""
+        key = tuple(h.where for h in hints)
+        if key not in self._priors:
+            kinds = [kind for kind, _ in self.knowledge.landscapes]
+            self._priors[key] = float(np.mean([score for score, _ in self._match(kinds, hints)])) if kinds else 0.0
+        return self._priors[key]
 
     def _softmax(self, scores: list[float]) -> np.ndarray:
         z = np.asarray(scores) / max(self.config.temperature, 1e-6)

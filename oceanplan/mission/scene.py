@@ -118,10 +118,12 @@ class LandscapeMemory:
 
     def recall(self, x: float, y: float, heading: float) -> tuple[LandscapeDescriptor, ...]:
         """Per area and kind, the nearest unexplored glimpse within `range_m`, as a remembered descriptor."""
+        # explored ground only grows: a glimpse swept over once is dropped for good
+        self.glimpses = [g for g in self.glimpses if not self.explored.covers(g.x, g.y)]
         nearest: dict[tuple[str, str], tuple[float, Glimpse]] = {}
         for g in self.glimpses:
             distance = math.hypot(g.x - x, g.y - y)
-            if distance > self.range_m or self.explored.covers(g.x, g.y):
+            if distance > self.range_m:
                 continue
             key = (area_towards(x, y, heading, g.x, g.y), g.kind)
             if key not in nearest or distance < nearest[key][0]:
