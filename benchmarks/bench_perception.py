@@ -17,7 +17,9 @@ The missions cruise at a fixed depth (the navigate executor holds the launch dep
 what the terrain makes it: `--cruise` more seabed frames (landscapes only) come from a level vehicle at a
 random depth of 3-12 m within a random region disc of the random worlds, at least 3 m above the seabed
 (a plain some metres below, a canyon floor 15-20 m, a hill anywhere from 5 to 30 m), scored overall and
-by altitude band. The two mission starts' sense sweeps (8 views, 128 px, worlds 100-119) are a separate line;
+by altitude band. Detection is also scored on sense views as the missions take them (`--views`: level at 9 m,
+with the seabed frame whose objects count too, near objects and away from them), against the objects in either
+frame. The two mission starts' sense sweeps (8 views, 128 px, worlds 100-119) are a separate line;
 mind that the simulator paints each terrain tile (48 m) with the landscape at the tile's centre, so near
 the missions' small region discs the seabed's colour is often not its region's.
 Prints detection precision and recall (overall and by distance), position-category accuracy, landscape
@@ -37,7 +39,7 @@ import numpy as np
 from oceanplan.config import MotionConfig, VLMConfig
 from oceanplan.perception.colour import LABELS
 from oceanplan.perception.detector import Detector
-from oceanplan.perception.geometry import category
+from oceanplan.perception.geometry import category, seen_below
 from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel, SeabedModel
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import GroundTruthPerception, seabed_kinds
@@ -50,6 +52,8 @@ BANDS = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m")
 ALTITUDES = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m", "25+ m")
 CRUISE_DEPTH_M = (3.0, 12.0)
 CRUISE_MIN_ALTITUDE_M = 3.0
+CRUISE_Z_M = 9.0
+"""Depth of the sense views (both missions start and cruise at 9 m)."""
 MISSION_SEEDS = range(100, 120)
 SEABED_PITCH = math.radians(MotionConfig().seabed_pitch_deg)
 STANDOFF_M = 1.0
@@ -137,6 +141,33 @@ def mission_sweeps(name: str, seeds: range = MISSION_SEEDS, views: int = 8, size
             world.close()
 
 
+def sense_views(count: int, seeds: range, rng: np.random.Generator):
+    """Yield (level frame, its seabed frame, kinds visible in either) for `count` views of a sense sweep taken
+    level at the missions' cruise depth (9 m), within 25 m across of an object or, one in three, 40-120 m
+    away: what the missions detect from. The mission worlds with objects on canyon floors come first."""
+    names = [("mission1", None), ("mission2", None)] + [("random", s) for s in seeds]
+    per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
+    for (name, seed), quota in zip(names, per_world):
+        world = OceanWorld(name, seed=seed)
+        try:
+            objects, k = list(world.ground_truth().objects), 0
+            while k < quota:
+                o = objects[k % len(objects)]
+                r, a = (rng.uniform(0, 25) if k % 3 != 2 else rng.uniform(40, 120)), rng.uniform(-math.pi, math.pi)
+                x, y = o.x + r * math.cos(a), o.y + r * math.sin(a)
+                if float(world.heights.height_at(x, y)) + CRUISE_MIN_ALTITUDE_M > -CRUISE_Z_M:
+                    continue
+                world.set_pose(x, y, -CRUISE_Z_M, rng.uniform(-math.pi, math.pi), 0.0)
+                size = SIZES[k % len(SIZES)]
+                least = max(3, round(VLMConfig().min_area * size * size))
+                kinds = {v.kind for pitch in (0.0, SEABED_PITCH)
+                         for v in world.objects_in_view(size, size, pitch_offset=pitch) if v.pixels >= least}
+                yield (world.camera(size, size).rgb, world.camera(size, size, pitch_offset=SEABED_PITCH).rgb, kinds)
+                k += 1
+        finally:
+            world.close()
+
+
 def score_thirds(model: SeabedModel, rgb: np.ndarray, truth: tuple[str | None, ...], table: Counter) -> tuple[int, int]:
     """Add a seabed frame's thirds to the confusion `table`; (right, scored)."""
     right = scored = 0
@@ -176,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
                              "use 200 with --seed 2 for worlds and placements it never saw)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
     parser.add_argument("--cruise", type=int, default=360, help="seabed frames from a cruise depth")
+    parser.add_argument("--views", type=int, default=360, help="sense views (level + seabed frame) at 9 m")
     parser.add_argument("--references", type=Path, default=REFERENCE_DIR, help="reference folder to compare")
     args = parser.parse_args(argv)
     config = VLMConfig()
@@ -248,6 +280,15 @@ def main(argv: list[str] | None = None) -> int:
             right, scored = score_thirds(seabed_model, seabed, under, mission_table)
             missions[name][0] += right
             missions[name][1] += scored
+    sense = {"level frame only": Counter(), "level + seabed frame": Counter()}
+    for rgb, seabed, kinds in sense_views(args.views, range(args.first_seed, args.first_seed + args.seeds),
+                                          np.random.default_rng(args.seed + 2)):
+        level = detector.observations(rgb)
+        for counts, found in zip(sense.values(), (level, seen_below(level, detector.observations(seabed)))):
+            labels = {o.label for o in found}
+            counts["tp"] += len(labels & kinds)
+            counts["fp"] += len(labels - kinds)
+            counts["fn"] += len(kinds - labels)
     precision, recall = tp / max(1, tp + fp), tp / max(1, tp + fn)
     right = sum(c for (a, b), c in pos_table.items() if a == b)
     accuracy = right / max(1, sum(pos_table.values()))
@@ -275,6 +316,10 @@ def main(argv: list[str] | None = None) -> int:
     worlds = f"worlds {MISSION_SEEDS.start}-{MISSION_SEEDS.stop - 1}"
     print(f"mission start sweeps ({worlds}, 8 views at 128 px): " + ", ".join(
         f"{name}: {r / max(1, n):.3f} ({r}/{n})" for name, (r, n) in missions.items()) + "   target >= 0.90")
+    print(f"sense views at {CRUISE_Z_M:.0f} m depth ({args.views}; truth: objects in the level or the seabed frame):")
+    for what, c in sense.items():
+        print(f"  {what}: precision {c['tp'] / max(1, c['tp'] + c['fp']):.3f} ({c['tp']}/{c['tp'] + c['fp']}), "
+              f"recall {c['tp'] / max(1, c['tp'] + c['fn']):.3f} ({c['tp']}/{c['tp'] + c['fn']})")
     print("\nclass confusion (rows: truth, columns: detected)")
     _table(cls_table, LABELS)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")

@@ -133,7 +133,8 @@ class Mission:
         heading = self.context.heading()
         self.memory.add(x, y)
         described = [(math.remainder(v.heading - heading, 2 * math.pi),
-                      self.perception.describe(v.rgb, math.degrees(v.heading), seabed=v.seabed)) for v in views]
+                      self.perception.describe(v.rgb, math.degrees(v.heading), seabed=v.seabed,
+                                               seabed_pitch_deg=self.config.motion.seabed_pitch_deg)) for v in views]
         scene = fold(described, math.degrees(heading), self.config.vlm.fov_deg)
         scene = dataclasses.replace(scene, landscapes=scene.landscapes + self.landscapes.recall(x, y, heading))
         explored = self.memory.explored(x, y, heading)

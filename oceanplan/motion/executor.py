@@ -24,8 +24,9 @@ from oceanplan.types import Observation
 from policies.navigate import NavigatePolicy
 from sim import Control, OceanWorld
 
-Detector = Callable[[np.ndarray], tuple[Observation, ...]]
-"""Perception's role: one RGB frame -> the objects in it with their position categories."""
+Detector = Callable[[np.ndarray, float, float], tuple[Observation, ...]]
+"""Perception's role: one RGB frame, turned and pitched by these offsets (rad) from the nose, -> the objects
+in it with their position categories (only the oracle reads the offsets)."""
 
 
 class Status(enum.Enum):
@@ -70,11 +71,13 @@ class ExecutionContext:
         """Compass heading (rad) from the IMU's AHRS."""
         return self.world.imu().attitude[2]
 
-    def look(self, heading_offset: float = 0.0, size: int | None = None) -> tuple[np.ndarray, tuple[Observation, ...]]:
-        """A camera frame turned by ``heading_offset`` and what the detector finds in it."""
+    def look(self, heading_offset: float = 0.0, size: int | None = None,
+             pitch_offset: float = 0.0) -> tuple[np.ndarray, tuple[Observation, ...]]:
+        """A camera frame turned by ``heading_offset`` and pitched by ``pitch_offset`` from the nose, and what
+        the detector finds in it."""
         n = size or self.config.detect_size
-        rgb = self.world.camera(n, n, heading_offset=heading_offset).rgb
-        return rgb, tuple(self.detector(rgb))
+        rgb = self.world.camera(n, n, heading_offset=heading_offset, pitch_offset=pitch_offset).rgb
+        return rgb, tuple(self.detector(rgb, heading_offset, pitch_offset))
 
 
 class Executor:

@@ -2,15 +2,16 @@
 
 * ``sense(auv, target)`` — a sweep of ``sense_views`` camera frames evenly around the vehicle (one
   per step, the vehicle holding still), each handed to the detector with its compass heading, and with
-  each a second frame at the same heading looking down at the seabed (``seabed_pitch_deg``) for the
-  landscape descriptors.
+  each a second frame at the same heading looking down at the seabed (``seabed_pitch_deg``): the
+  landscape descriptors come from it, and what only it shows counts as seen, 'bottom-far'.
   SUCCESS when the named target was seen in some view (the domain's optimistic effect, checked);
   FAILURE otherwise, so the LLM planner replans. Either way ``result`` holds every view.
 * ``approach(target)`` — visual servoing on the paper's position categories: left/right-far turn,
   top/bottom-far pitch, center-far advance, close stop (SUCCESS). The forward laser stops the
-  vehicle short of anything ahead; when the target is out of view the executor looks around with
-  the camera and turns to where it is. FAILURE when it is never seen within ``approach_search_steps``
-  looks, or the step budget runs out.
+  vehicle short of anything ahead (SUCCESS when that is the centred target; otherwise it levels
+  out); when the target is out of view the executor looks around with the camera, level and then
+  down at the seabed, and turns to where it is (diving when it lies below). FAILURE when it is never
+  seen within ``approach_search_steps`` looks, or the step budget runs out.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from oceanplan.motion.executor import Executor, Status
+from oceanplan.perception.geometry import seen_below
 from oceanplan.types import Observation
 from sim import Control
 
@@ -71,11 +73,9 @@ class SenseExecutor(Executor):
         offset = 2 * math.pi * len(self.views) / n
         offset = math.remainder(offset, 2 * math.pi)
         rgb, seen = self.ctx.look(offset)
-        n_px = self.ctx.config.detect_size
-        seabed = self.ctx.world.camera(n_px, n_px, heading_offset=offset,
-                                       pitch_offset=math.radians(self.ctx.config.seabed_pitch_deg)).rgb
+        seabed, below = self.ctx.look(offset, pitch_offset=math.radians(self.ctx.config.seabed_pitch_deg))
         heading = math.remainder(self.heading0 + offset, 2 * math.pi)
-        seen = tuple(replace(o, heading_deg=round(math.degrees(heading), 1)) for o in seen)
+        seen = tuple(replace(o, heading_deg=round(math.degrees(heading), 1)) for o in seen_below(seen, below))
         self.views.append(View(heading, rgb, seen, seabed))
         self.result = SenseResult(tuple(self.views))
         if len(self.views) < n:
@@ -105,12 +105,17 @@ class ApproachExecutor(Executor):
         return self.heading_cmd
 
     def _find(self) -> Observation | None:
-        """Look around with the camera (no motion); point the heading command where the target is."""
-        for deg in SEARCH_OFFSETS_DEG:
-            _, seen = self.ctx.look(math.radians(deg))
-            if any(o.label == self.label for o in seen):
-                self.heading_cmd = self.ctx.heading() + math.radians(deg)
-                return next(o for o in seen if o.label == self.label)
+        """Look around with the camera (no motion), level then down at the seabed; point the heading command
+        where the target is, and dive toward it when only the downward frame shows it."""
+        down = math.radians(self.ctx.config.seabed_pitch_deg)
+        for pitch, degs in ((0.0, SEARCH_OFFSETS_DEG), (down, (0, *SEARCH_OFFSETS_DEG))):
+            for deg in degs:
+                _, seen = self.ctx.look(math.radians(deg), pitch_offset=pitch)
+                mine = next((o for o in seen if o.label == self.label), None)
+                if mine is not None:
+                    self.heading_cmd = self.ctx.heading() + math.radians(deg)
+                    self.pitch_cmd = -MAX_PITCH_RAD if pitch else 0.0
+                    return mine
         return None
 
     def _tick(self) -> Status:
@@ -119,7 +124,8 @@ class ApproachExecutor(Executor):
         mine = next((o for o in seen if o.label == self.label), None)
         laser = world.laser()
         blocked = laser.hit and laser.range_m < cfg.approach_stop_m
-        if mine is not None and (mine.position == "close" or blocked):
+        # the laser ranges along the nose: blocked with the target off-centre, it ranges something else
+        if mine is not None and (mine.position == "close" or (blocked and mine.position == "center-far")):
             return self._arrive()
         if self.steps >= cfg.approach_max_steps:
             return Status.FAILURE
@@ -130,7 +136,7 @@ class ApproachExecutor(Executor):
                 if self.looks_unseen >= cfg.approach_search_steps:
                     return Status.FAILURE
                 self.heading_cmd = self.ctx.heading() + math.pi / 2  # nothing around: turn and look again
-            self.pitch_cmd = 0.0
+                self.pitch_cmd = 0.0
         elif mine.position == "left-far":
             self.heading_cmd = self.ctx.heading() + TURN_STEP_RAD
         elif mine.position == "right-far":
@@ -141,7 +147,7 @@ class ApproachExecutor(Executor):
             self.pitch_cmd = max(-MAX_PITCH_RAD, self.pitch_cmd - PITCH_STEP_RAD)
         else:  # center-far
             speed = 0.0 if blocked else ADVANCE_MPS
-        if world.dvl().altitude_m < MIN_ALTITUDE_M:
+        if blocked or world.dvl().altitude_m < MIN_ALTITUDE_M:  # diving onto the seabed or something else
             self.pitch_cmd = max(self.pitch_cmd, 0.0)
         self.ctx.drive(Control(self.heading_cmd, self.pitch_cmd, speed), cfg.approach_step_s)
         return Status.RUNNING

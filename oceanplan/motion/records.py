@@ -1,8 +1,9 @@
 """capture, report and rescue: the actions whose product is a file in the mission output folder.
 
 * ``capture(target)`` — ``photos`` frames of ``photo_size`` pixels, a few degrees apart, saved as
-  PNG under ``photos/``; SUCCESS when the detector sees the target in at least one of them. A target
-  that was already close (so never approached) is placed where the first photo showing it looks.
+  PNG under ``photos/`` (looking down at the seabed, where only that frame shows the target); SUCCESS
+  when the detector sees the target in at least one of them. A target that was already close (so never
+  approached) is placed where the first photo showing it looks.
 * ``report(target)`` — surface, take a GPS fix (which also resets dead reckoning), write
   ``report_<target>.json`` (photos, the target's dead-reckoned position, the vehicle's fix, the drift
   the fix corrected, mission time), then dive back to the depth it left.
@@ -52,7 +53,15 @@ class CaptureExecutor(Executor):
         cfg = self.ctx.config
         k = len(self.photos)
         offset = math.radians(PHOTO_SPREAD_DEG) * (k - (cfg.photos - 1) / 2)
+        pitch = 0.0
         rgb, seen = self.ctx.look(offset, cfg.photo_size)
+        if not any(o.label == self.label for o in seen):  # a target close below: photograph it looking down
+            pitch = math.radians(cfg.seabed_pitch_deg)
+            down, seen_down = self.ctx.look(offset, cfg.photo_size, pitch)
+            if any(o.label == self.label for o in seen_down):
+                rgb, seen = down, seen_down
+            else:
+                pitch = 0.0
         path = photo_dir(self.ctx.output_dir) / f"{self.label}_{k}.png"
         cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
         self.photos.append(path)
@@ -61,7 +70,7 @@ class CaptureExecutor(Executor):
         estimator = self.ctx.estimator
         if shown and self.label not in estimator.targets:
             attitude = self.ctx.world.imu().attitude
-            estimator.mark_target(self.label, CLOSE_RANGE_M, attitude[2] + offset, attitude[1])
+            estimator.mark_target(self.label, CLOSE_RANGE_M, attitude[2] + offset, attitude[1] + pitch)
         self.result = CaptureResult(self.label, tuple(self.photos), self.seen_in)
         if len(self.photos) < cfg.photos:
             return Status.RUNNING

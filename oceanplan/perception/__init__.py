@@ -2,9 +2,9 @@
 
     from oceanplan.perception import make_perception
     perception = make_perception(config.vlm)                  # "embedded" (default), "oracle", "openai"
-    scene = perception.describe(rgb, heading_deg=90.0, seabed=down)   # SceneDescription for the LLM planner
-                                                     # (down: the same view looking at the seabed)
-    targets = perception.detect(rgb)                           # Observations, every approach step
+    scene = perception.describe(rgb, heading_deg=90.0, seabed=down, seabed_pitch_deg=-60.0)
+                                    # SceneDescription for the LLM planner (down: the view looking at the seabed)
+    targets = perception.detect(rgb, heading_offset, pitch_offset)   # Observations, every approach step
 
 Modules, one job each: `references` (the shipped reference images, read), `make_references` (renders
 them from the simulator), `colour` (water-invariant pixel features, per-class colour models),

@@ -1,8 +1,8 @@
 """Perception's one protocol and its backend registry (names -> factories, imported lazily).
 
     perception = make_perception(config.vlm)                 # embedded: pixels only
-    scene = perception.describe(rgb, heading_deg=90.0, seabed=down)   # phase: objects + landscapes
-    targets = perception.detect(frame)                        # approach controller, every step
+    scene = perception.describe(rgb, heading_deg=90.0, seabed=down, seabed_pitch_deg=-60.0)  # a phase
+    targets = perception.detect(frame, heading_offset, pitch_offset)  # approach controller, every step
 
 `oracle` reads the simulator's ground truth instead of the pixels (ablations only) and needs the world.
 """
@@ -28,13 +28,18 @@ class Perception(Protocol):
 
     name: str
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
-                 seabed: np.ndarray | None = None) -> SceneDescription:
-        """Objects in `rgb` (a view at compass `heading_deg`) and the landscapes in its thirds, read from
-        `seabed` (the same view looking down at the seabed) when given."""
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
+                 seabed_pitch_deg: float | None = None) -> SceneDescription:
+        """Objects in `rgb` (a view at compass `heading_deg`) and below it in `seabed` (the same view pitched
+        by `seabed_pitch_deg`, looking down at the seabed), and the landscapes in its thirds, read from
+        `seabed` when given."""
         ...
 
-    def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]: ...
+    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
+               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
+        """Objects in `rgb`, a frame taken now turned by `heading_offset` and pitched by `pitch_offset` (rad)
+        from the nose: pixel backends read only the pixels, the oracle the ground truth of that view."""
+        ...
 
 
 @dataclass(frozen=True)

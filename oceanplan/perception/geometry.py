@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from oceanplan.types import Observation
+
 CLOSE_M = {"coral_reef": 6.0, "glider": 4.0, "warship": 10.0}
 """Distance (to the nearest visible surface) within which an object counts as 'close': a few vehicle
 lengths, where the approach action stops and capture begins."""
@@ -30,6 +32,16 @@ def sector(bbox: tuple[int, int, int, int], frame: tuple[int, int]) -> str:
     if abs(u) >= abs(v):
         return "right-far" if u > 0 else "left-far"
     return "bottom-far" if v > 0 else "top-far"
+
+
+def seen_below(level: tuple[Observation, ...], down: tuple[Observation, ...]) -> tuple[Observation, ...]:
+    """A view's objects: those of its level frame, plus those only its frame looking down at the seabed
+    shows. From a cruise depth a wreck on a canyon floor lies below the level camera's field of view: far,
+    it is placed 'bottom-far' whatever its place in that frame (the approach looks down for it); close
+    (the close model reads its apparent size in any frame), it stays 'close'."""
+    labels = {o.label for o in level}
+    return level + tuple(o if o.position == "close" else Observation(o.label, "bottom-far", o.confidence, o.heading_deg)
+                         for o in down if o.label not in labels)
 
 
 def apparent_deg(pixels: int, frame: tuple[int, int], fov_deg: float) -> float:

@@ -38,8 +38,8 @@ class OpenAIVision:
         self.log = self.chat.log
         self.last_source = ""
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
-                 seabed: np.ndarray | None = None) -> SceneDescription:
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
+                 seabed_pitch_deg: float | None = None) -> SceneDescription:
         """The model's answer on `rgb` (and its `seabed` frame, for the landscapes), validated; the embedded
         backend's description when the endpoint fails or its answers stay invalid."""
         messages = vision_prompt.messages(self.refs, rgb, self.config.image_size, seabed)
@@ -62,7 +62,8 @@ class OpenAIVision:
         if self._fallback is None:
             self._fallback = self._fallback_factory()
         self.last_source = f"embedded (fallback from openai: {reason})"
-        return self._fallback.describe(rgb, heading_deg, seabed)
+        return self._fallback.describe(rgb, heading_deg, seabed, seabed_pitch_deg)
 
-    def detect(self, rgb: np.ndarray) -> tuple[Observation, ...]:
+    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
+               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
         return self.describe(rgb).objects

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.perception.geometry import category
+from oceanplan.perception.geometry import category, seen_below
 from oceanplan.perception.landscape import KIND_WORDS, THIRDS
 from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
@@ -59,19 +59,24 @@ class GroundTruthPerception:
         self.world = world
         self.config = config
 
-    def detect(self, rgb: np.ndarray, heading_deg: float | None = None) -> tuple[Observation, ...]:
-        """The objects a frame of this size taken now at compass `heading_deg` (None: straight ahead) shows,
-        as ground truth: a sweep's views are described after the sweep, the vehicle facing its start."""
+    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
+               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
+        """The objects a frame of this size taken now, turned by `heading_offset` and pitched by `pitch_offset`
+        (rad) from the nose, shows, as ground truth."""
         h, w = rgb.shape[:2]
-        offset = 0.0
-        if heading_deg is not None:
-            offset = math.remainder(math.radians(heading_deg) - self.world.ground_truth().pose[5], 2 * math.pi)
         least = max(3, round(self.config.min_area * w * h))
         seen: dict[str, Observation] = {}
-        for v in self.world.objects_in_view(w, h, heading_offset=offset):  # nearest first: one per class
+        for v in self.world.objects_in_view(w, h, heading_offset, pitch_offset):  # nearest first: one per class
             if v.pixels >= least and v.kind not in seen:
                 seen[v.kind] = Observation(v.kind, category(v.kind, v.bbox, (w, h), v.distance_m), 1.0)
         return tuple(seen.values())
+
+    def _offset(self, heading_deg: float | None) -> float:
+        """A sweep's views are described after the sweep, the vehicle facing its start: the view at compass
+        `heading_deg` is turned by this from the nose now (0 when None: straight ahead)."""
+        if heading_deg is None:
+            return 0.0
+        return math.remainder(math.radians(heading_deg) - self.world.ground_truth().pose[5], 2 * math.pi)
 
     def landscapes(self, heading_deg: float | None = None) -> tuple[LandscapeDescriptor, ...]:
         """The region map LOOK_AHEAD_M out along each third of a view at compass `heading_deg` (a sweep's
@@ -91,10 +96,14 @@ class GroundTruthPerception:
             out.append(LandscapeDescriptor(words, area, f"a {words} {phrase} (ground truth)", 1.0))
         return tuple(out)
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None,
-                 seabed: np.ndarray | None = None) -> SceneDescription:
-        """Ground truth of the view at `heading_deg`; `seabed` (the view's downward frame) is accepted for the
-        protocol and, like `rgb`'s pixels, never read."""
+    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
+                 seabed_pitch_deg: float | None = None) -> SceneDescription:
+        """Ground truth of the view at `heading_deg` and, when `seabed` is given, of the same view pitched by
+        `seabed_pitch_deg` below it; like `rgb`'s, the seabed frame's pixels are never read."""
+        offset = self._offset(heading_deg)
         objects = tuple(Observation(o.label, o.position, o.confidence, heading_deg)
-                        for o in self.detect(rgb, heading_deg))
+                        for o in self.detect(rgb, offset))
+        if seabed is not None and seabed_pitch_deg is not None:
+            down = self.detect(seabed, offset, math.radians(seabed_pitch_deg))
+            objects = seen_below(objects, tuple(Observation(o.label, o.position, 1.0, heading_deg) for o in down))
         return SceneDescription(objects, self.landscapes(heading_deg), heading_deg)

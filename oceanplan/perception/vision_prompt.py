@@ -50,7 +50,7 @@ def data_url(rgb: np.ndarray, size: int) -> str:
 
 
 SEABED_NOTE = ("The second image is the same view looking down at the seabed: describe the landscapes in its "
-               "left, front and right thirds.")
+               "left, front and right thirds, and report an object only it shows as bottom-far (it lies below).")
 
 
 def _user(rgb: np.ndarray, size: int, text: str = QUESTION, seabed: np.ndarray | None = None) -> dict:

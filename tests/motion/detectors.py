@@ -22,21 +22,14 @@ def category(kind: str, bbox: tuple[int, int, int, int], w: int, h: int, distanc
 
 
 class GroundTruthDetector:
-    """Wraps ``world.camera`` to remember each frame's offsets, then labels a frame with
-    ``world.objects_in_view`` for the same view (kind as label, like the shipped targets)."""
+    """Labels a frame with ``world.objects_in_view`` for the view the executor says it took (kind as label,
+    like the shipped targets)."""
 
     def __init__(self, world: OceanWorld):
-        self.world, self.view, self.calls = world, (0.0, 0.0), 0
-        camera = world.camera
+        self.world, self.calls = world, 0
 
-        def spy(width=None, height=None, heading_offset=0.0, pitch_offset=0.0, with_depth=False):
-            self.view = (heading_offset, pitch_offset)
-            return camera(width, height, heading_offset, pitch_offset, with_depth)
-
-        world.camera = spy
-
-    def __call__(self, rgb):
+    def __call__(self, rgb, heading_offset: float = 0.0, pitch_offset: float = 0.0):
         self.calls += 1
         h, w = rgb.shape[:2]
         return tuple(Observation(o.kind, category(o.kind, o.bbox, w, h, o.distance_m))
-                     for o in self.world.objects_in_view(w, h, *self.view))
+                     for o in self.world.objects_in_view(w, h, heading_offset, pitch_offset))

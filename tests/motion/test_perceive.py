@@ -97,6 +97,26 @@ def test_approach_turns_to_a_target_behind(tiny, tmp_path):
     assert tiny.ground_truth().collisions == 0
 
 
+def test_sense_sees_a_wreck_below_and_approach_dives_to_it(tmp_path):
+    world = OceanWorld("mission1")  # the wreck on the canyon floor, 15 m below the cruise depth
+    try:
+        wreck = next(o for o in world.ground_truth().objects if o.name == "warship")
+        world.set_pose(wreck.x - 3.0, wreck.y - 14.0, -9.0, 0.0)
+        ctx = approach_context(world, tmp_path, size=96)
+        sense = EXECUTORS["sense"](("auv", "warship"))
+        assert run(sense, ctx) is Status.SUCCESS
+        assert "bottom-far" in {o.position for o in sense.result.seen("warship")}  # views where it lies below
+        approach = EXECUTORS["approach"](("warship",))
+        assert run(approach, ctx) is Status.SUCCESS
+        truth = world.ground_truth()
+        assert truth.collisions == 0 and truth.pose[2] < -10.0 and truth.pose[4] < 0.0  # dived, still pitched down
+        assert math.dist(approach.result.position[:2], (wreck.x, wreck.y)) < 18.0  # on the 36 m hull
+        capture = EXECUTORS["capture"](("warship",))
+        assert run(capture, ctx) is Status.SUCCESS and capture.result.seen_in > 0
+    finally:
+        world.close()
+
+
 def test_approach_fails_when_the_target_is_never_seen(tmp_path):
     world = OceanWorld(EMPTY)
     try:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from oceanplan.config import MotionConfig, VLMConfig
-from oceanplan.perception.geometry import category, sector
+from oceanplan.perception.geometry import CLOSE_M, category, sector
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import GroundTruthPerception
 
@@ -97,3 +97,36 @@ def test_rejects_what_is_not_an_rgb_frame(embedded):
     ((0, 0, 20, 6), "top-far")])
 def test_sector_geometry(bbox, expected):
     assert sector(bbox, (64, 64)) == expected
+
+
+@pytest.fixture(scope="module")
+def above_the_wreck():
+    """Mission 1's wreck on the canyon floor, below a vehicle at cruise depth 8 m south and 8 m east of it."""
+    from sim import OceanWorld
+
+    world = OceanWorld("mission1")
+    wreck = next(o for o in world.ground_truth().objects if o.name == "warship")
+    world.set_pose(wreck.x + 8.0, wreck.y - 8.0, -9.0, math.pi / 2)
+    yield world
+    world.close()
+
+
+def test_a_wreck_below_the_level_view_is_seen_in_the_seabed_frame_as_bottom_far(embedded, above_the_wreck):
+    world, down = above_the_wreck, math.radians(MotionConfig().seabed_pitch_deg)
+    assert not [v for v in world.objects_in_view(128, 128) if v.kind == "warship"]  # below the field of view
+    (below,) = world.objects_in_view(128, 128, pitch_offset=down)
+    assert below.kind == "warship" and below.distance_m > CLOSE_M["warship"]  # far below: 15 m to its deck
+    scene = embedded.describe(world.camera(128, 128).rgb, 90.0, seabed=world.camera(128, 128, pitch_offset=down).rgb)
+    assert [(o.label, o.position, o.heading_deg) for o in scene.seen("warship")] == [("warship", "bottom-far", 90.0)]
+    assert embedded.describe(world.camera(128, 128).rgb, 90.0).seen("warship") == ()
+
+
+def test_seen_below_adds_only_what_the_level_frame_misses():
+    from oceanplan.perception.geometry import seen_below
+    from oceanplan.types import Observation
+
+    level = (Observation("glider", "left-far", 0.9, 45.0),)
+    down = (Observation("glider", "close", 0.8, 45.0), Observation("warship", "center-far", 0.7, 45.0),
+            Observation("coral_reef", "close", 0.6, 45.0))
+    assert seen_below(level, down) == (level[0], Observation("warship", "bottom-far", 0.7, 45.0), down[2])
+    assert seen_below((), ()) == ()

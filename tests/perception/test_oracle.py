@@ -82,3 +82,21 @@ def test_oracle_describes_each_view_of_a_sweep_at_its_own_heading():
         assert world.ground_truth().pose[5] == 0.0  # the vehicle itself never turned
     finally:
         world.close()
+
+
+def test_oracle_reports_what_only_the_seabed_frame_shows_as_bottom_far():
+    import numpy as np
+
+    from sim import OceanWorld
+
+    world = OceanWorld("mission1")
+    try:
+        wreck = next(o for o in world.ground_truth().objects if o.name == "warship")
+        world.set_pose(wreck.x + 8.0, wreck.y - 8.0, -9.0, math.pi / 2)  # 15 m above the canyon floor
+        oracle = make_perception(VLMConfig(backend="oracle"), world=world)
+        frame = np.zeros((64, 64, 3), np.uint8)
+        assert oracle.describe(frame, 90.0, seabed=frame).objects == ()  # no pitch given: the level view only
+        scene = oracle.describe(frame, 90.0, seabed=frame, seabed_pitch_deg=-60.0)
+        assert [(o.label, o.position) for o in scene.objects] == [("warship", "bottom-far")]
+    finally:
+        world.close()
