@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from oceanplan.motion.executor import Executor, Status
-from oceanplan.perception.geometry import seen_below
+from oceanplan.perception.geometry import seen_below, trusted_below
 from oceanplan.types import Observation
 from sim import Control
 
@@ -111,7 +111,7 @@ class ApproachExecutor(Executor):
         for pitch, degs in ((0.0, SEARCH_OFFSETS_DEG), (down, (0, *SEARCH_OFFSETS_DEG))):
             for deg in degs:
                 _, seen = self.ctx.look(math.radians(deg), pitch_offset=pitch)
-                mine = next((o for o in seen if o.label == self.label), None)
+                mine = next((o for o in (trusted_below(seen) if pitch else seen) if o.label == self.label), None)
                 if mine is not None:
                     self.heading_cmd = self.ctx.heading() + math.radians(deg)
                     self.pitch_cmd = -MAX_PITCH_RAD if pitch else 0.0

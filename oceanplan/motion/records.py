@@ -21,6 +21,7 @@ from pathlib import Path
 import cv2
 
 from oceanplan.motion.executor import Executor, Status
+from oceanplan.perception.geometry import trusted_below
 
 PHOTO_SPREAD_DEG = 8.0
 CLOSE_RANGE_M = 4.0
@@ -58,7 +59,7 @@ class CaptureExecutor(Executor):
         if not any(o.label == self.label for o in seen):  # a target close below: photograph it looking down
             pitch = math.radians(cfg.seabed_pitch_deg)
             down, seen_down = self.ctx.look(offset, cfg.photo_size, pitch)
-            if any(o.label == self.label for o in seen_down):
+            if any(o.label == self.label for o in trusted_below(seen_down)):
                 rgb, seen = down, seen_down
             else:
                 pitch = 0.0

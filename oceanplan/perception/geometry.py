@@ -34,14 +34,26 @@ def sector(bbox: tuple[int, int, int, int], frame: tuple[int, int]) -> str:
     return "bottom-far" if v > 0 else "top-far"
 
 
+SEABED_MIN_CONFIDENCE = 0.6
+"""Least confidence of a detection in a frame looking down at the seabed. That frame fills with close seabed
+texture, where specks of reef or glider colour are commoner than in a level view: on 800 seabed frames from
+9 m depth (Mission 1 worlds 101-103, Mission 2 worlds 201-203, random worlds 100-103) the three false
+detections scored 0.41-0.51, while 95 % of true ones scored over 0.59 (gliders), 0.85 (wrecks), 1.0 (reefs)."""
+
+
+def trusted_below(down: tuple[Observation, ...]) -> tuple[Observation, ...]:
+    """The detections of a seabed frame confident enough to act on."""
+    return tuple(o for o in down if o.confidence >= SEABED_MIN_CONFIDENCE)
+
+
 def seen_below(level: tuple[Observation, ...], down: tuple[Observation, ...]) -> tuple[Observation, ...]:
     """A view's objects: those of its level frame, plus those only its frame looking down at the seabed
-    shows. From a cruise depth a wreck on a canyon floor lies below the level camera's field of view: far,
-    it is placed 'bottom-far' whatever its place in that frame (the approach looks down for it); close
-    (the close model reads its apparent size in any frame), it stays 'close'."""
+    shows (when trusted). From a cruise depth a wreck on a canyon floor lies below the level camera's field
+    of view: far, it is placed 'bottom-far' whatever its place in that frame (the approach looks down for
+    it); close (the close model reads its apparent size in any frame), it stays 'close'."""
     labels = {o.label for o in level}
     return level + tuple(o if o.position == "close" else Observation(o.label, "bottom-far", o.confidence, o.heading_deg)
-                         for o in down if o.label not in labels)
+                         for o in trusted_below(down) if o.label not in labels)
 
 
 def apparent_deg(pixels: int, frame: tuple[int, int], fov_deg: float) -> float:

@@ -130,3 +130,5 @@ def test_seen_below_adds_only_what_the_level_frame_misses():
             Observation("coral_reef", "close", 0.6, 45.0))
     assert seen_below(level, down) == (level[0], Observation("warship", "bottom-far", 0.7, 45.0), down[2])
     assert seen_below((), ()) == ()
+    # a seabed frame's faint specks are not trusted
+    assert seen_below((), (Observation("coral_reef", "right-far", 0.5, 0.0),)) == ()
