@@ -6,7 +6,8 @@
   approached) is placed where the first photo showing it looks.
 * ``report(target)`` — surface, take a GPS fix (which also resets dead reckoning), write
   ``report_<target>.json`` (photos, the target's dead-reckoned position, the vehicle's fix, the drift
-  the fix corrected, mission time), then dive back to the depth it left.
+  the fix corrected, mission time), then dive back to the depth it left, no deeper than the cruise
+  depth (it surfaced beside what it approached, perhaps over it).
 * ``rescue(auv)`` — surface and write ``rescue.json`` (GPS position, cause, time); it stays up.
 """
 
@@ -107,6 +108,8 @@ class ReportExecutor(Executor):
     def _begin(self) -> None:
         self.label = self.target()
         self.depth_m = -self.ctx.estimator.z
+        if self.ctx.cruise_z is not None:  # it may have dived to what it approached: not blindly back onto it
+            self.depth_m = min(self.depth_m, -self.ctx.cruise_z)
 
     def _tick(self) -> Status:
         if self.steps == 1:

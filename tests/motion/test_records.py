@@ -58,6 +58,15 @@ def test_report_surfaces_fixes_gps_and_writes_photos_and_position(context, tiny,
     assert abs(-tiny.state.z - depth) < 0.5  # back at work depth
 
 
+def test_report_dives_back_no_deeper_than_the_cruise_depth(context, tiny):
+    context.estimator.mark_target("glider", 5.0, 0.0)
+    s = tiny.state
+    tiny.set_pose(s.x, s.y, -13.0, s.yaw)  # an approach dived toward the target
+    context.sense_motion()
+    assert run(EXECUTORS["report"](("glider",)), context) is Status.SUCCESS
+    assert abs(tiny.state.z - context.cruise_z) < 0.5 and context.cruise_z == -9.0
+
+
 def test_rescue_surfaces_and_records_position_and_cause(context, tmp_path, tiny):
     ex = EXECUTORS["rescue"](("auv",), cause="speed_drop")
     assert run(ex, context) is Status.SUCCESS
