@@ -55,15 +55,13 @@ class CaptureExecutor(Executor):
         cfg = self.ctx.config
         k = len(self.photos)
         offset = math.radians(PHOTO_SPREAD_DEG) * (k - (cfg.photos - 1) / 2)
-        pitch = 0.0
         rgb, seen = self.ctx.look(offset, cfg.photo_size)
+        pitch = 0.0
         if not any(o.label == self.label for o in seen):  # a target close below: photograph it looking down
-            pitch = math.radians(cfg.seabed_pitch_deg)
-            down, seen_down = self.ctx.look(offset, cfg.photo_size, pitch)
+            down_pitch = math.radians(cfg.seabed_pitch_deg)
+            down, seen_down = self.ctx.look(offset, cfg.photo_size, down_pitch)
             if any(o.label == self.label for o in trusted_below(seen_down)):
-                rgb, seen = down, seen_down
-            else:
-                pitch = 0.0
+                rgb, seen, pitch = down, seen_down, down_pitch
         path = photo_dir(self.ctx.output_dir) / f"{self.label}_{k}.png"
         cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
         self.photos.append(path)

@@ -9,6 +9,7 @@ backend's `source` say "ground truth", so no result can pass for the embedded de
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -101,9 +102,11 @@ class GroundTruthPerception:
         """Ground truth of the view at `heading_deg` and, when `seabed` is given, of the same view pitched by
         `seabed_pitch_deg` below it; like `rgb`'s, the seabed frame's pixels are never read."""
         offset = self._offset(heading_deg)
-        objects = tuple(Observation(o.label, o.position, o.confidence, heading_deg)
-                        for o in self.detect(rgb, offset))
+
+        def at_heading(found: tuple[Observation, ...]) -> tuple[Observation, ...]:
+            return tuple(replace(o, heading_deg=heading_deg) for o in found)
+
+        objects = at_heading(self.detect(rgb, offset))
         if seabed is not None and seabed_pitch_deg is not None:
-            down = self.detect(seabed, offset, math.radians(seabed_pitch_deg))
-            objects = seen_below(objects, tuple(Observation(o.label, o.position, 1.0, heading_deg) for o in down))
+            objects = seen_below(objects, at_heading(self.detect(seabed, offset, math.radians(seabed_pitch_deg))))
         return SceneDescription(objects, self.landscapes(heading_deg), heading_deg)
