@@ -71,7 +71,8 @@ class Mission:
         self.perception = make_perception(config.vlm, self.world, log=lambda text: self.log("vlm", text=text))
         self.llm = make_planner(config.llm, self.problem, log=lambda text: self.log("llm", text=text))
         self.context = make_context(self.world, self.perception.detect, self.out_dir, config.motion)
-        self.context = dataclasses.replace(self.context, monitor=self._monitor)
+        self.context = dataclasses.replace(self.context, monitor=self._monitor,
+                                           describer=self.perception.describe)
         self.replanner = Replanner(config.replan)
         self.memory = ExploredMemory(config.motion.navigate_distance_m, config.mission.explored_radius_m)
         self.landscapes = LandscapeMemory(self.memory, config.mission.recall_range_m)
@@ -132,9 +133,7 @@ class Mission:
         x, y, _ = self.context.estimator.position
         heading = self.context.heading()
         self.memory.add(x, y)
-        described = [(math.remainder(v.heading - heading, 2 * math.pi),
-                      self.perception.describe(v.rgb, math.degrees(v.heading), seabed=v.seabed,
-                                               seabed_pitch_deg=self.config.motion.seabed_pitch_deg)) for v in views]
+        described = [(math.remainder(v.heading - heading, 2 * math.pi), v.scene) for v in views]
         scene = fold(described, math.degrees(heading), self.config.vlm.fov_deg)
         scene = dataclasses.replace(scene, landscapes=scene.landscapes + self.landscapes.recall(x, y, heading))
         explored = self.memory.explored(x, y, heading)

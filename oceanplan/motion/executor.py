@@ -9,8 +9,9 @@ The mission loop reads the sensors between steps; when the replanner raises flag
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -20,13 +21,17 @@ from oceanplan.config import MotionConfig
 from oceanplan.errors import InputError
 from oceanplan.motion.corrections import CORRECTIONS
 from oceanplan.motion.dead_reckoning import DeadReckoner
-from oceanplan.types import Observation
+from oceanplan.perception.geometry import seen_below
+from oceanplan.types import Observation, SceneDescription
 from policies.navigate import NavigatePolicy
 from sim import Control, OceanWorld
 
 Detector = Callable[[np.ndarray, float, float], tuple[Observation, ...]]
 """Perception's role: one RGB frame, turned and pitched by these offsets (rad) from the nose, -> the objects
 in it with their position categories (only the oracle reads the offsets)."""
+Describer = Callable[[np.ndarray, float, np.ndarray, float], SceneDescription]
+"""Perception's scene role: a view (level frame, compass heading in degrees, its seabed frame, that frame's
+pitch in degrees) -> the objects in either frame and the landscapes: what a sense sweep records per view."""
 
 
 class Status(enum.Enum):
@@ -49,6 +54,9 @@ class ExecutionContext:
     """Called after every dead-reckoning step with the control held: the replanner's feedback tap."""
     cruise_z: float | None = None
     """Depth (z, m, negative) navigate returns to after climbing over an obstacle: the launch depth."""
+    describer: Describer | None = None
+    """Describes a sense view in one call (a remote VLM is asked once per view); None: the detector's objects
+    of both frames, no landscapes."""
 
     def drive(self, control: Control, duration_s: float) -> bool:
         """Hold ``control`` for ``duration_s``, updating dead reckoning every ``dr_step_s``; True on a collision."""
@@ -78,6 +86,21 @@ class ExecutionContext:
         n = size or self.config.detect_size
         rgb = self.world.camera(n, n, heading_offset=heading_offset, pitch_offset=pitch_offset).rgb
         return rgb, tuple(self.detector(rgb, heading_offset, pitch_offset))
+
+    def describe_view(self, heading_offset: float, heading_deg: float) -> tuple[np.ndarray, np.ndarray,
+                                                                               SceneDescription]:
+        """A sense view turned by ``heading_offset`` from the nose (compass ``heading_deg``): its level
+        frame, its seabed frame (pitched by ``seabed_pitch_deg``) and what perception makes of both."""
+        pitch = math.radians(self.config.seabed_pitch_deg)
+        if self.describer is None:
+            rgb, level = self.look(heading_offset)
+            seabed, below = self.look(heading_offset, pitch_offset=pitch)
+            objects = tuple(replace(o, heading_deg=heading_deg) for o in seen_below(level, below))
+            return rgb, seabed, SceneDescription(objects, (), heading_deg)
+        n = self.config.detect_size
+        rgb = self.world.camera(n, n, heading_offset=heading_offset).rgb
+        seabed = self.world.camera(n, n, heading_offset=heading_offset, pitch_offset=pitch).rgb
+        return rgb, seabed, self.describer(rgb, heading_deg, seabed, self.config.seabed_pitch_deg)
 
 
 class Executor:

@@ -1,9 +1,10 @@
 """sense and approach: the two actions that look through the detector.
 
 * ``sense(auv, target)`` — a sweep of ``sense_views`` camera frames evenly around the vehicle (one
-  per step, the vehicle holding still), each handed to the detector with its compass heading, and with
-  each a second frame at the same heading looking down at the seabed (``seabed_pitch_deg``): the
-  landscape descriptors come from it, and what only it shows counts as seen, 'bottom-far'.
+  per step, the vehicle holding still), each with a second frame at the same heading looking down at
+  the seabed (``seabed_pitch_deg``), and both handed to perception once with the view's compass
+  heading: the landscape descriptors come from the seabed frame, and what only it shows counts as
+  seen, 'bottom-far'.
   SUCCESS when the named target was seen in some view (the domain's optimistic effect, checked);
   FAILURE otherwise, so the LLM planner replans. Either way ``result`` holds every view.
 * ``approach(target)`` — visual servoing on the paper's position categories: left/right-far turn,
@@ -17,13 +18,13 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from oceanplan.motion.executor import Executor, Status
-from oceanplan.perception.geometry import seen_below, trusted_below
-from oceanplan.types import Observation
+from oceanplan.perception.geometry import trusted_below
+from oceanplan.types import Observation, SceneDescription
 from sim import Control
 
 TURN_STEP_RAD = math.radians(12.0)
@@ -43,9 +44,14 @@ class View:
     heading: float
     """World heading of the frame (rad, compass)."""
     rgb: np.ndarray
-    observations: tuple[Observation, ...]
-    seabed: np.ndarray | None = None
+    seabed: np.ndarray
     """The same heading looking down by ``seabed_pitch_deg``: what perception describes the landscapes from."""
+    scene: SceneDescription
+    """What perception made of both frames, once: the sweep's success and the LLM planner read the same."""
+
+    @property
+    def observations(self) -> tuple[Observation, ...]:
+        return self.scene.objects
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,11 +78,9 @@ class SenseExecutor(Executor):
         n = self.ctx.config.sense_views
         offset = 2 * math.pi * len(self.views) / n
         offset = math.remainder(offset, 2 * math.pi)
-        rgb, seen = self.ctx.look(offset)
-        seabed, below = self.ctx.look(offset, pitch_offset=math.radians(self.ctx.config.seabed_pitch_deg))
         heading = math.remainder(self.heading0 + offset, 2 * math.pi)
-        seen = tuple(replace(o, heading_deg=round(math.degrees(heading), 1)) for o in seen_below(seen, below))
-        self.views.append(View(heading, rgb, seen, seabed))
+        rgb, seabed, scene = self.ctx.describe_view(offset, math.degrees(heading))
+        self.views.append(View(heading, rgb, seabed, scene))
         self.result = SenseResult(tuple(self.views))
         if len(self.views) < n:
             return Status.RUNNING

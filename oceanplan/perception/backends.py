@@ -1,7 +1,7 @@
 """Perception's one protocol and its backend registry (names -> factories, imported lazily).
 
     perception = make_perception(config.vlm)                 # embedded: pixels only
-    scene = perception.describe(rgb, heading_deg=90.0, seabed=down, seabed_pitch_deg=-60.0)  # a phase
+    scene = perception.describe(rgb, heading_deg=90.0, seabed=down, seabed_pitch_deg=-60.0)  # a sense view, once
     targets = perception.detect(frame, heading_offset, pitch_offset)  # approach controller, every step
 
 `oracle` reads the simulator's ground truth instead of the pixels (ablations only) and needs the world.

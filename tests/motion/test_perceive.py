@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -10,6 +11,7 @@ import pytest
 
 from oceanplan.config import MotionConfig
 from oceanplan.motion import EXECUTORS, DeadReckoner, ExecutionContext, Status
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 from sim import OceanWorld
 from tests.motion.detectors import GroundTruthDetector
 
@@ -34,7 +36,7 @@ def test_sense_sweeps_around_and_finds_the_glider(context):
     headings = sorted(round(math.degrees(v.heading)) % 360 for v in views)
     assert headings == list(range(0, 360, 360 // len(views)))
     glider = ex.result.seen("glider")
-    assert glider and glider[0].heading_deg == 0.0  # the glider is due east, the start heading
+    assert glider and glider[0].heading_deg == pytest.approx(0.0, abs=0.1)  # due east, the start heading
     assert all(v.rgb.shape == (context.config.detect_size,) * 2 + (3,) for v in views)
 
 
@@ -57,6 +59,26 @@ def test_each_sense_view_has_a_seabed_frame_looking_down_at_its_heading(context,
     for view, (offset, _) in zip(views, seabed_calls):
         assert math.isclose(math.remainder(ex.heading0 + offset - view.heading, 2 * math.pi), 0.0, abs_tol=1e-9)
         assert view.seabed.shape == view.rgb.shape and not np.array_equal(view.seabed, view.rgb)
+
+
+def test_a_describer_is_asked_once_per_view_and_its_answer_decides_the_sweep(context):
+    calls = []
+
+    def describer(rgb, heading_deg, seabed, seabed_pitch_deg):
+        calls.append((rgb.shape, heading_deg, seabed.shape, seabed_pitch_deg))
+        seen = (Observation("warship", "bottom-far", 0.9, heading_deg),) if len(calls) == 3 else ()
+        return SceneDescription(seen, (LandscapeDescriptor("narrow canyon", "front"),), heading_deg)
+
+    detector = context.detector
+    ex = EXECUTORS["sense"](("auv", "warship"))  # the world's warship is out of sight: only the describer says so
+    assert run(ex, dataclasses.replace(context, describer=describer)) is Status.SUCCESS
+    n = context.config.sense_views
+    assert len(calls) == n and detector.calls == 0  # one perception call per view, none through the detector
+    assert all(c[3] == context.config.seabed_pitch_deg and c[0] == c[2] for c in calls)
+    views = ex.result.views
+    assert [v.scene.heading_deg for v in views] == [c[1] for c in calls]
+    assert math.isclose(math.remainder(math.radians(calls[2][1]) - views[2].heading, 2 * math.pi), 0.0, abs_tol=1e-9)
+    assert ex.result.seen("warship") == views[2].scene.objects
 
 
 def test_sense_fails_when_the_target_is_nowhere(context):
