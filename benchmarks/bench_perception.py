@@ -22,8 +22,11 @@ with the seabed frame whose objects count too, near objects and away from them),
 frame. The two mission starts' sense sweeps (8 views, 128 px, worlds 100-119) are a separate line;
 mind that the simulator paints each terrain tile (48 m) with the landscape at the tile's centre, so near
 the missions' small region discs the seabed's colour is often not its region's.
-Prints detection precision and recall (overall and by distance), position-category accuracy, landscape
-accuracy per image third, the confusion tables and timing.
+Prints detection precision and recall (overall and by distance) with, on the same frames, those of the
+detector without its learnt verifier (`--verifier rules`, the earlier hand thresholds) as the baseline,
+position-category accuracy, landscape accuracy per image third, the confusion tables and timing. The
+frames come from `oceanplan/perception/samples.py`, which the verifier's training also draws from, but
+on random worlds 100-115 and camera seed 1 only.
 """
 
 from __future__ import annotations
@@ -36,69 +39,22 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanplan.config import MotionConfig, VLMConfig
+from oceanplan.config import VLMConfig
 from oceanplan.perception.colour import LABELS
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.geometry import category, seen_below
 from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel, SeabedModel
-from oceanplan.perception.make_references import aim, target_point
-from oceanplan.perception.oracle import GroundTruthPerception, seabed_kinds
+from oceanplan.perception.oracle import seabed_kinds
 from oceanplan.perception.references import REFERENCE_DIR, load_references
+from oceanplan.perception.samples import CRUISE_MIN_ALTITUDE_M, CRUISE_Z_M, SEABED_PITCH, SIZES, frames, sense_views
+from oceanplan.perception.verifier import Verifier
 from oceanplan.types import POSITIONS
 from sim import OceanWorld
 
-SIZES = (64, 96, 128)
 BANDS = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m")
 ALTITUDES = ("0-5 m", "5-10 m", "10-15 m", "15-20 m", "20-25 m", "25+ m")
 CRUISE_DEPTH_M = (3.0, 12.0)
-CRUISE_MIN_ALTITUDE_M = 3.0
-CRUISE_Z_M = 9.0
-"""Depth of the sense views (both missions start and cruise at 9 m)."""
 MISSION_SEEDS = range(100, 120)
-SEABED_PITCH = math.radians(MotionConfig().seabed_pitch_deg)
-STANDOFF_M = 1.0
-"""Placements with the camera nearer than this to an object are skipped: the hull would touch it."""
-
-
-def frames(count: int, seeds: range, rng: np.random.Generator):
-    """Yield (scenario name, rgb, ground truth in view, kinds in view beyond visibility, true landscape kinds of
-    the left, front and right thirds 15 m ahead, the seabed frame, and the kinds where its thirds' centre
-    rays meet the seabed (None: not within the far plane)) for `count` frames."""
-    names = [("random", s) for s in seeds] + [("mission1", None), ("mission2", None), ("tiny", None)]
-    per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
-    made = 0
-    for (name, seed), quota in zip(names, per_world):
-        world = OceanWorld(name, seed=seed)
-        try:
-            objects = list(world.ground_truth().objects)
-            k = here = 0
-            while here < quota:
-                k += 1
-                size = SIZES[made % len(SIZES)]
-                if k % 5 == 0:  # a random direction near a random object: often nothing in view
-                    o = objects[rng.integers(len(objects))]
-                    x, y = o.x + rng.uniform(-40, 40), o.y + rng.uniform(-40, 40)
-                    z = min(world.heights.height_at(x, y) + rng.uniform(1.5, 8), -1.0)
-                    world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), rng.uniform(-0.3, 0.2))
-                else:
-                    o = objects[k % len(objects)]
-                    reach = world.scenario.visibility_m + 0.6 * o.radius_m
-                    aim(world, target_point(world, o.name), rng.uniform(1.5 + 0.2 * o.radius_m, reach),
-                        rng.uniform(0, 360), rng.uniform(-36, 36), rng.uniform(-30, 30), rng.uniform(0.3, 4.0))
-                seen = world.objects_in_view(size, size)
-                if seen and seen[0].distance_m < STANDOFF_M:
-                    continue
-                level = tuple(d.kind for d in GroundTruthPerception(world, VLMConfig()).landscapes())
-                rgb, beyond = world.camera(size, size).rgb, _beyond(world)
-                x, y, z, _, _, yaw = world.ground_truth().pose
-                world.set_pose(x, y, z, yaw, 0.0)  # the sense action holds the vehicle level
-                seabed = world.camera(size, size, pitch_offset=SEABED_PITCH).rgb
-                under = seabed_kinds(world, yaw, SEABED_PITCH, 2.0 * world.scenario.visibility_m)
-                yield name, rgb, seen, beyond, level, seabed, under
-                made += 1
-                here += 1
-        finally:
-            world.close()
 
 
 def cruise_frames(count: int, seeds: range, rng: np.random.Generator):
@@ -141,33 +97,6 @@ def mission_sweeps(name: str, seeds: range = MISSION_SEEDS, views: int = 8, size
             world.close()
 
 
-def sense_views(count: int, seeds: range, rng: np.random.Generator):
-    """Yield (level frame, its seabed frame, kinds visible in either) for `count` views of a sense sweep taken
-    level at the missions' cruise depth (9 m), within 25 m across of an object or, one in three, 40-120 m
-    away: what the missions detect from. The mission worlds with objects on canyon floors come first."""
-    names = [("mission1", None), ("mission2", None)] + [("random", s) for s in seeds]
-    per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
-    for (name, seed), quota in zip(names, per_world):
-        world = OceanWorld(name, seed=seed)
-        try:
-            objects, k = list(world.ground_truth().objects), 0
-            while k < quota:
-                o = objects[k % len(objects)]
-                r, a = (rng.uniform(0, 25) if k % 3 != 2 else rng.uniform(40, 120)), rng.uniform(-math.pi, math.pi)
-                x, y = o.x + r * math.cos(a), o.y + r * math.sin(a)
-                if float(world.heights.height_at(x, y)) + CRUISE_MIN_ALTITUDE_M > -CRUISE_Z_M:
-                    continue
-                world.set_pose(x, y, -CRUISE_Z_M, rng.uniform(-math.pi, math.pi), 0.0)
-                size = SIZES[k % len(SIZES)]
-                least = max(3, round(VLMConfig().min_area * size * size))
-                kinds = {v.kind for pitch in (0.0, SEABED_PITCH)
-                         for v in world.objects_in_view(size, size, pitch_offset=pitch) if v.pixels >= least}
-                yield (world.camera(size, size).rgb, world.camera(size, size, pitch_offset=SEABED_PITCH).rgb, kinds)
-                k += 1
-        finally:
-            world.close()
-
-
 def score_thirds(model: SeabedModel, rgb: np.ndarray, truth: tuple[str | None, ...], table: Counter) -> tuple[int, int]:
     """Add a seabed frame's thirds to the confusion `table`; (right, scored)."""
     right = scored = 0
@@ -179,40 +108,26 @@ def score_thirds(model: SeabedModel, rgb: np.ndarray, truth: tuple[str | None, .
     return right, scored
 
 
-def _beyond(world: OceanWorld) -> set[str]:
-    """Kinds of objects in the camera's field of view farther than the visibility range but nearer than the
-    render's far plane (2x visibility): still faintly drawn, so detecting them is neither right nor wrong."""
-    gt = world.ground_truth()
-    x, y, z, _, pitch, yaw = gt.pose
-    fov = math.radians(world.scenario.camera_fov_deg)
-    kinds = set()
-    for o in gt.objects:
-        dx, dy, dz = o.x - x, o.y - y, o.z - z
-        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-        bearing = abs(math.remainder(math.atan2(dy, dx) - yaw, 2 * math.pi))
-        elevation = abs(math.atan2(dz, math.hypot(dx, dy)) - pitch)
-        margin = math.atan2(o.radius_m, max(dist, 1e-6))
-        if (dist - o.radius_m < 2 * world.scenario.visibility_m and bearing < fov / 2 + margin
-                and elevation < fov / 2 + margin):
-            kinds.add(o.kind)
-    return kinds
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=360)
     parser.add_argument("--seeds", type=int, default=8, help="random worlds (the missions and tiny are added)")
     parser.add_argument("--first-seed", type=int, default=100,
-                        help="seed of the first random world (the detector was tuned on worlds 0-3 and 100-107; "
-                             "use 200 with --seed 2 for worlds and placements it never saw)")
+                        help="seed of the first random world (the detector was tuned on worlds 0-3 and 100-107 and its "
+                             "verifier trained on 100-115; use 200 with --seed 2 for worlds and placements they "
+                             "never saw)")
     parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
     parser.add_argument("--cruise", type=int, default=360, help="seabed frames from a cruise depth")
     parser.add_argument("--views", type=int, default=360, help="sense views (level + seabed frame) at 9 m")
     parser.add_argument("--references", type=Path, default=REFERENCE_DIR, help="reference folder to compare")
+    parser.add_argument("--verifier", choices=("learnt", "rules"), default="learnt",
+                        help="the detector's check (vlm.verifier); with learnt, rules is the same-run baseline")
     args = parser.parse_args(argv)
     config = VLMConfig()
     refs = load_references(args.references)
-    detector = Detector(refs, config)
+    detector = Detector(refs, config, Verifier.load(args.references) if args.verifier == "learnt" else None)
+    baseline = Detector(refs, config) if args.verifier == "learnt" else None
+    base = Counter()
     landscape = LandscapeModel.from_references(refs, detector.model.basis)
     seabed_model = SeabedModel.from_references(refs, detector.model.basis, detector.background)
     land_table: Counter = Counter()
@@ -233,6 +148,7 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         found = {d.label: d for d in detector.detect(rgb)}
         seconds.append((w, time.perf_counter() - t0))
+        rules = {d.label for d in baseline.detect(rgb)} if baseline else set()
         t0 = time.perf_counter()
         score_thirds(seabed_model, seabed, under, land_table)
         land_seconds.append(time.perf_counter() - t0)
@@ -249,6 +165,10 @@ def main(argv: list[str] | None = None) -> int:
         present = {v.kind for v in seen}
         for kind in classes:
             truth, det = visible.get(kind), found.get(kind)
+            if truth is not None:
+                base["tp" if kind in rules else "fn"] += 1
+            elif kind in rules and kind not in present:
+                base["fp"] += kind not in beyond
             if truth is not None:
                 band = min(int(truth.distance_m / 5.0), len(BANDS) - 1)
                 bands[band][0] += det is not None
@@ -281,8 +201,9 @@ def main(argv: list[str] | None = None) -> int:
             missions[name][0] += right
             missions[name][1] += scored
     sense = {"level frame only": Counter(), "level + seabed frame": Counter()}
-    for rgb, seabed, kinds in sense_views(args.views, range(args.first_seed, args.first_seed + args.seeds),
-                                          np.random.default_rng(args.seed + 2)):
+    worlds = range(args.first_seed, args.first_seed + args.seeds)
+    for rgb, seabed, in_level, in_seabed in sense_views(args.views, worlds, np.random.default_rng(args.seed + 2)):
+        kinds = in_level | in_seabed
         level = detector.observations(rgb)
         for counts, found in zip(sense.values(), (level, seen_below(level, detector.observations(seabed)))):
             labels = {o.label for o in found}
@@ -298,6 +219,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"detections of objects beyond the visibility range, in view (not scored): {beyond_hits}")
     print(f"detection precision: {precision:.3f} ({tp}/{tp + fp})   target >= 0.95")
     print(f"detection recall:    {recall:.3f} ({tp}/{tp + fn})   target >= 0.95")
+    if baseline:
+        print(f"  same frames, verifier = rules (the colour evidence and size thresholds only): precision "
+              f"{base['tp'] / max(1, base['tp'] + base['fp']):.3f} ({base['tp']}/{base['tp'] + base['fp']}), recall "
+              f"{base['tp'] / max(1, base['tp'] + base['fn']):.3f} ({base['tp']}/{base['tp'] + base['fn']})")
     print(f"position accuracy:   {accuracy:.3f} ({right}/{sum(pos_table.values())})   target >= 0.90")
     print("recall by distance: " + ", ".join(f"{b}: {f / max(1, n):.3f} ({f}/{n})" for b, (f, n) in zip(BANDS, bands)))
     land_right = sum(c for (a, b), c in land_table.items() if a == b)

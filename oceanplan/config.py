@@ -98,8 +98,11 @@ class VLMConfig:
     """Folder of reference images; empty means the shipped oceanplan/perception/references."""
     fov_deg: float = 80.0
     """Horizontal field of view of the camera (degrees): turns apparent sizes into the 'close' decision."""
+    verifier: str = field(default="learnt", metadata={"choices": lambda: ("learnt", "rules")})
+    """How the embedded detector accepts a colour blob: learnt (the trained verifier in the references folder,
+    verifier.pt) or rules (the colour evidence reaching min_confidence, a warship's least size and fill)."""
     min_confidence: float = 0.4
-    """Detections below this confidence are dropped."""
+    """With verifier = rules, detections below this colour evidence are dropped."""
     min_area: float = 0.001
     """Least object area as a fraction of the frame (and at least 3 pixels); smaller specks are not reported."""
     base_url: str = "http://127.0.0.1:8000/v1"

@@ -6,12 +6,16 @@ of one class are dilated so a reef's separate blobs join and split into connecte
 biggest component of each class, with the others of comparable size, becomes that class's detection
 (the missions never show two objects of a class at once, and one observation per class is what the
 planners use). A detection that is a part of a bigger one in another class's colours (PART_OF) is
-dropped. Confidence: 1 - exp(-mean log-likelihood ratio over 'none'), scaled down for specks near the
-least area. The box gives the sector and the close model (geometry.py) decides 'close'."""
+dropped. Colour evidence: 1 - exp(-mean log-likelihood ratio over 'none'), scaled down for specks near
+the least area. With a verifier (verifier.py, the default) every blob with some evidence is a candidate
+and the verifier's probability decides and becomes the confidence; without one ("rules"), the evidence
+must reach `min_confidence` and a warship its least size and fill. The box gives the sector and the
+close model (geometry.py) decides 'close'."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import cv2
@@ -21,6 +25,7 @@ from oceanplan.config import VLMConfig
 from oceanplan.perception.colour import CAMERA_NOISE, LABELS, ColourModel, PixelFeatures
 from oceanplan.perception.geometry import CLOSE_M, CloseModel, sector
 from oceanplan.perception.references import References
+from oceanplan.perception.verifier import Candidate
 from oceanplan.types import Observation
 
 _KERNEL = np.ones((3, 3), np.uint8)
@@ -40,6 +45,10 @@ enclosed by a wreck to be dropped (Mission 2 shows one beside the warship); of a
 touch in the image only the bigger is reported."""
 MERGE = 0.25
 """Components of a class at least this share of its biggest one belong to the same object."""
+CANDIDATE_CONFIDENCE = 0.02
+"""With a verifier, blobs from this colour evidence on are candidates; the verifier decides."""
+Check = Callable[[Candidate], float | None]
+"""A verifier's decision on a candidate: its confidence when accepted, None when rejected."""
 PRIORS = (0.03, 0.15, 0.005)
 """Prior probability that a pixel shows a coral reef, a glider, a warship (grey like far seabed: rarest)."""
 
@@ -70,8 +79,9 @@ def _box_area(bbox: tuple[int, int, int, int]) -> int:
 class Detector:
     """Colour-model pixel classifier + connected components; build once, call per frame."""
 
-    def __init__(self, refs: References, config: VLMConfig) -> None:
+    def __init__(self, refs: References, config: VLMConfig, verifier: Check | None = None) -> None:
         self.config = config
+        self.verifier = verifier
         self.model = ColourModel.from_references(refs)
         self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
                                           np.float32))[:, None, None]
@@ -128,17 +138,21 @@ class Detector:
             core_px = int(core.sum())
             evidence = 1.0 - math.exp(-float(ratio[core].mean()))
             confidence = min(1.0, max(0.0, evidence * min(1.0, core_px / (3.0 * min_px))))
-            if confidence < self.config.min_confidence:
-                continue
             kind = LABELS[k]
-            if kind == "warship" and (core_px < WARSHIP_FILL * _box_area(_box(core))
-                                      or core_px < WARSHIP_AREA * h * w):
+            if confidence < (CANDIDATE_CONFIDENCE if self.verifier else self.config.min_confidence):
                 continue
-            kept.append((k, whole))
             bbox, pixels = _box(whole), int(whole.sum())
             cues = CloseModel.features(pixels, bbox, float(np.median(features.sat[core])),
                                        float(np.percentile(features.brightness[core], 90)),
                                        float(np.median(features.contrast[core])), (w, h), self.config.fov_deg)
+            if self.verifier is not None:
+                confidence = self.verifier(Candidate(kind, confidence, pixels, bbox, (w, h), cues))
+                if confidence is None:
+                    continue
+            elif kind == "warship" and (core_px < WARSHIP_FILL * _box_area(_box(core))
+                                        or core_px < WARSHIP_AREA * h * w):
+                continue
+            kept.append((k, whole))
             close = self.close_model is not None and self.close_model.close(kind, cues)
             found.append((Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))),
                           cues))

@@ -11,17 +11,20 @@ from oceanplan.perception.detector import Detector
 from oceanplan.perception.geometry import seen_below
 from oceanplan.perception.landscape import LandscapeModel, SeabedModel
 from oceanplan.perception.references import REFERENCE_DIR, load_references
+from oceanplan.perception.verifier import Verifier
 from oceanplan.types import Observation, SceneDescription
 
 
 class EmbeddedPerception:
-    """Offline default: colour models and size thresholds learnt from the shipped reference images."""
+    """Offline default: colour models learnt from the shipped reference images, and the detection verifier
+    trained beside them (or, with vlm.verifier = "rules", fixed thresholds)."""
 
     name = "embedded"
 
     def __init__(self, config: VLMConfig) -> None:
-        refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
-        self.detector = Detector(refs, config)
+        folder = Path(config.references) if config.references else REFERENCE_DIR
+        refs = load_references(folder)
+        self.detector = Detector(refs, config, Verifier.load(folder) if config.verifier == "learnt" else None)
         self.landscape = LandscapeModel.from_references(refs, self.detector.model.basis)
         self.seabed = SeabedModel.from_references(refs, self.detector.model.basis, self.detector.background)
 

@@ -38,7 +38,10 @@ SEABED_MIN_CONFIDENCE = 0.6
 """Least confidence of a detection in a frame looking down at the seabed. That frame fills with close seabed
 texture, where specks of reef or glider colour are commoner than in a level view: on 800 seabed frames from
 9 m depth (Mission 1 worlds 101-103, Mission 2 worlds 201-203, random worlds 100-103) the three false
-detections scored 0.41-0.51, while 95 % of true ones scored over 0.59 (gliders), 0.85 (wrecks), 1.0 (reefs)."""
+detections scored 0.41-0.51, while 95 % of true ones scored over 0.59 (gliders), 0.85 (wrecks), 1.0 (reefs).
+That was the colour evidence of the rules detector; with the learnt verifier the confidence is its probability
+and the same cut holds it to 0.6 where its acceptance threshold is lower (the benchmark's sense views measure
+the two together)."""
 
 
 def trusted_below(down: tuple[Observation, ...]) -> tuple[Observation, ...]:

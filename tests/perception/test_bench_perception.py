@@ -42,6 +42,6 @@ def test_score_thirds_skips_thirds_that_meet_no_seabed(embedded):
 def test_sense_views_hold_the_cruise_depth_and_label_both_frames():
     views = list(bench.sense_views(6, range(200, 201), np.random.default_rng(0)))
     assert len(views) == 6
-    assert all(rgb.shape == seabed.shape and not np.array_equal(rgb, seabed) for rgb, seabed, _ in views)
-    assert any("warship" in kinds for _, _, kinds in views)  # Mission 1's wreck, seen from above
-    assert all(kinds <= {"coral_reef", "glider", "warship"} for _, _, kinds in views)
+    assert all(rgb.shape == seabed.shape and not np.array_equal(rgb, seabed) for rgb, seabed, _, _ in views)
+    assert any("warship" in below and "warship" not in level for _, _, level, below in views)  # Mission 1's wreck
+    assert all(level | below <= {"coral_reef", "glider", "warship"} for _, _, level, below in views)
