@@ -16,8 +16,8 @@ from oceanplan.types import Observation, SceneDescription
 
 
 class EmbeddedPerception:
-    """Offline default: colour models learnt from the shipped reference images, and the detection verifier
-    trained beside them (or, with vlm.verifier = "rules", fixed thresholds)."""
+    """Offline default: colour models learnt from the shipped reference images, with fixed thresholds or
+    (vlm.verifier = "learnt") the detection verifier trained beside them."""
 
     name = "embedded"
 
