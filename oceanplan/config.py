@@ -162,7 +162,7 @@ class MotionConfig:
     approach_max_steps: int = 120
     """Control cycles approach may spend before FAILURE."""
     approach_search_steps: int = 3
-    """Looks around (a camera sweep and a quarter turn each) without seeing the target before FAILURE."""
+    """Looks around in a row (a camera sweep and a quarter turn each) without seeing the target before FAILURE."""
     approach_stop_m: float = 3.0
     """Forward-laser range under which approach stops advancing."""
     photos: int = 3

@@ -11,8 +11,8 @@
   top/bottom-far pitch, center-far advance, close stop (SUCCESS). The forward laser stops the
   vehicle short of anything ahead (SUCCESS when that is the centred target; otherwise it levels
   out); when the target is out of view the executor looks around with the camera, level and then
-  down at the seabed, and turns to where it is (diving when it lies below). FAILURE when it is never
-  seen within ``approach_search_steps`` looks, or the step budget runs out.
+  down at the seabed, and turns to where it is (diving when it lies below). FAILURE when it is not
+  seen in ``approach_search_steps`` looks in a row, or the step budget runs out.
 """
 
 from __future__ import annotations
@@ -126,6 +126,8 @@ class ApproachExecutor(Executor):
         cfg, world = self.ctx.config, self.ctx.world
         _, seen = self.ctx.look()
         mine = next((o for o in seen if o.label == self.label), None)
+        if mine is not None:  # a small far target flickers in and out of the detections: looks in a row count
+            self.looks_unseen = 0
         laser = world.laser()
         blocked = laser.hit and laser.range_m < cfg.approach_stop_m
         # the laser ranges along the nose: blocked with the target off-centre, it ranges something else
@@ -141,6 +143,8 @@ class ApproachExecutor(Executor):
                     return Status.FAILURE
                 self.heading_cmd = self.ctx.heading() + math.pi / 2  # nothing around: turn and look again
                 self.pitch_cmd = 0.0
+            else:
+                self.looks_unseen = 0
         elif mine.position == "left-far":
             self.heading_cmd = self.ctx.heading() + TURN_STEP_RAD
         elif mine.position == "right-far":

@@ -151,6 +151,24 @@ def test_approach_fails_when_the_target_is_never_seen(tmp_path):
         world.close()
 
 
+def test_approach_gives_up_only_after_looks_in_a_row_without_the_target(tmp_path):
+    world = OceanWorld(EMPTY)
+    try:
+        answers = iter([False, False, True] * 3 + [False] * 3)  # the target flickers, then is gone
+        def detector(rgb, heading_offset=0.0, pitch_offset=0.0):
+            shown = heading_offset == 0.0 and pitch_offset == 0.0 and next(answers)
+            return (Observation("warship", "left-far", 0.9),) if shown else ()
+
+        s = world.state
+        ctx = ExecutionContext(world, detector, DeadReckoner(s.x, s.y, s.z, world.time), tmp_path,
+                               config=MotionConfig(policy="scripted"))
+        ex = EXECUTORS["approach"](("warship",))
+        assert run(ex, ctx) is Status.FAILURE
+        assert ex.steps == 3 * 3 + ctx.config.approach_search_steps  # each sighting restarted the count
+    finally:
+        world.close()
+
+
 def test_step_before_start_is_an_error():
     with pytest.raises(RuntimeError, match="before start"):
         EXECUTORS["approach"](("glider",)).step()
