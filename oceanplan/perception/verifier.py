@@ -7,7 +7,7 @@ place in the frame, colour evidence and the close model's cues (geometry.py) giv
 that it is the object, trained on simulator frames labelled from ground truth by `train_verifier.py`
 (random worlds only: neither the benchmark's worlds nor the missions' are seen). The probability
 becomes the detection's confidence. Chosen with `[vlm] verifier = "learnt"`; the default is still the
-rules, because Mission 2 measured worse with the verifier (README, Results).
+rules, because with the verifier Mission 2 hit the reef twice on its held-out seeds (README, Results).
 """
 
 from __future__ import annotations
