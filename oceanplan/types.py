@@ -166,3 +166,13 @@ class SceneDescription:
 
     def seen(self, label: str) -> tuple[Observation, ...]:
         return tuple(o for o in self.objects if o.label == label)
+
+    def seen_near(self, label: str, reference: str | None) -> tuple[Observation, ...]:
+        """Sightings of `label` beside `reference` (all of them when there is none): in an area where the
+        reference is seen too, or anywhere when the reference is close by."""
+        if reference is None:
+            return self.seen(label)
+        refs = self.seen(reference)
+        if any(r.position == "close" for r in refs):
+            return self.seen(label)
+        return tuple(o for o in self.seen(label) if o.area in {r.area for r in refs})

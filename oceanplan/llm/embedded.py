@@ -30,6 +30,9 @@ from oceanplan.llm.semantic_map import SemanticMap, Sighting
 from oceanplan.types import AREA_PHRASE, AREAS, SceneDescription, area_of
 
 OPPOSITE = {"left": "right", "right": "left", "front": "back", "back": "front"}
+ALONGSIDE = {"front": ("left", "right"), "back": ("left", "right"), "left": ("front", "back"),
+             "right": ("front", "back")}
+"""The areas that pass along an object close in an area, rather than into it."""
 SEARCH_ORDER = ("left", "front", "right", "back")
 """Tie order among areas: turning left whenever the left is unexplored walks an expanding square."""
 FOLLOW_ORDER = ("front", "left", "right", "back")
@@ -81,10 +84,9 @@ class EmbeddedPlanner:
         g = self.ground(command)
         target, ref = g.target, g.reference
         in_view = scene.seen(target)
-        refs = [o for o in scene.objects if o.label == ref]
-        # with the reference close by, whatever target is in view is near it
+        refs = scene.seen(ref) if ref else ()
         near = any(o.position == "close" for o in refs)
-        matching = [o for o in in_view if ref is None or near or o.area in {r.area for r in refs}]
+        matching = scene.seen_near(target, ref)
         if matching:
             return self._survey(g, max(matching, key=lambda o: o.confidence))
         if refs and not near:
@@ -160,16 +162,22 @@ class EmbeddedPlanner:
             where = AREA_PHRASE[d.area] + (f", {d.distance_m:.0f} m away" if d.distance_m else "")
             out.append(Candidate(f"the {d.kind} {where}", d.area, "landscape", score - cost * d.distance_m, hint,
                                  d.seen_phase or semantic_map.phase, d.distance_m))
-        objects = {(o.label, o.area): semantic_map.phase for o in scene.objects}
+        objects = {(o.label, o.area): (semantic_map.phase, o.position == "close") for o in scene.objects}
         for s in reversed(semantic_map.objects()):
             if s.phase >= recent:
-                objects.setdefault((s.name, self._area_now(s, scene)), s.phase)
-        objs = [(label, area, phase) for (label, area), phase in objects.items()
-                if label != g.target and area in open_areas]
-        for (label, area, phase), (score, hint) in zip(objs, self._match(
-                [self.labels.get(lb, lb.replace("_", " ")) for lb, _, _ in objs], hints)):
+                objects.setdefault((s.name, self._area_now(s, scene)), (s.phase, s.position == "close"))
+        # a close object is searched around, never driven into: along it, on a side where no view sees it
+        # close (a wide view sees a close object in the next view's area too)
+        blocked = {area for (_, area), (_, close) in objects.items() if close}
+        objs = [(label, side, f"close {AREA_PHRASE[area]}, passing it {AREA_PHRASE[side]}", phase)
+                if close else (label, area, AREA_PHRASE[area], phase)
+                for (label, area), (phase, close) in objects.items() if label != g.target
+                for side in (ALONGSIDE[area] if close else (area,))]
+        objs = [o for o in objs if o[1] in open_areas and o[1] not in blocked]
+        for (label, area, where, phase), (score, hint) in zip(objs, self._match(
+                [self.labels.get(lb, lb.replace("_", " ")) for lb, *_ in objs], hints)):
             name = self.labels.get(label, label)
-            out.append(Candidate(f"the {name} {AREA_PHRASE[area]}", area, "object", score, hint, phase))
+            out.append(Candidate(f"the {name} {where}", area, "object", score, hint, phase))
         described = {c.area for c in out if c.distance_m == 0.0}
         prior = self._prior(hints)
         for area in open_areas:

@@ -12,6 +12,8 @@ The policy only ever climbs ("up"), so each leg would end shallower than it bega
 drift to the surface, where nothing on the seabed is in view: like an AUV's depth autopilot, the
 executor pitches back down towards the cruise depth (the launch depth) while the laser is clear and
 the DVL altitude allows (measured on Mission 1: without it the vehicle surfaced within 15 legs).
+Below the cruise depth - after approach dived to what it photographed - it climbs back, so the next
+leg does not skim the seabed into what stands on it.
 The area counts as **reached** when dead reckoning has carried the vehicle ``navigate_distance_m``
 along that direction (36 m, the length of a training course); FAILURE when the policy's step
 budget is spent first.
@@ -39,11 +41,11 @@ MAX_TURN_STEPS = 5
 LOOKAHEAD_M = 15.0
 """Line-of-sight guidance aims this far ahead on the leg's line."""
 DEPTH_GAIN = 0.08
-"""Nose-down pitch (rad) per metre above the cruise depth ..."""
+"""Pitch (rad) per metre off the cruise depth ..."""
 MAX_DIVE_RAD = math.radians(20.0)
 """... at most this steep ..."""
 MIN_DIVE_ALTITUDE_M = 3.0
-"""... and only while the seabed is farther below than this."""
+"""... and down only while the seabed is farther below than this."""
 
 
 @dataclass(frozen=True)
@@ -114,9 +116,12 @@ class NavigateExecutor(Executor):
         return max(-MAX_OFFSET_TURNS, min(MAX_OFFSET_TURNS, round(angle / TURN_RAD)))
 
     def _depth_hold(self) -> float:
-        """Pitch back down towards the cruise depth when the way ahead and below is clear, else level."""
+        """Pitch towards the cruise depth: up when below it, down when above it and the way ahead and
+        below is clear, else level."""
         cruise, world = self.ctx.cruise_z, self.ctx.world
         above = 0.0 if cruise is None else self.ctx.estimator.z - cruise
+        if above < -0.5:
+            return min(MAX_DIVE_RAD, -DEPTH_GAIN * above)
         if above < 0.5:
             return 0.0
         laser = world.laser()

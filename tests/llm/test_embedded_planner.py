@@ -179,3 +179,23 @@ def test_a_sighting_not_confirmed_after_one_look_back_is_dropped(embedded):
     assert embedded.plan("Survey the warship", Scene(), m.update(Scene())).text.startswith("Return to")  # phase 2
     h = embedded.plan("Survey the warship", Scene(), m.update(Scene()).update(Scene()))  # phase 3: not again
     assert not h.text.startswith("Return to")
+
+
+def test_a_close_reference_is_searched_alongside_not_driven_into(embedded, session):
+    """Beside the reef it just approached, the glider is looked for on either side of it: a navigate
+    into the reef ahead would hit it (Mission 2 seed 302 did). The far sighting that led there is the
+    same reef, now close."""
+    m = EMPTY.update(Scene((Obs("coral_reef", "center-far", heading_deg=0.0),), heading_deg=0.0))
+    h = embedded.plan("Search the glider near coral reef", Scene((Obs("coral_reef", "close"),), heading_deg=0.0), m)
+    scored = dict(h.scores)
+    assert "the coral reef in front" not in scored
+    assert {"the coral reef close in front, passing it on the left",
+            "the coral reef close in front, passing it on the right"} <= set(scored)
+    assert h.text.startswith("Search near the coral reef close in front, passing it on the left")
+    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, left)"
+    # seen close in the left view too (seed 302's sweep): neither the left nor the front is a way past it
+    left_view = EMPTY.update(Scene((Obs("coral_reef", "close", heading_deg=90.0),), heading_deg=0.0))
+    h = embedded.plan("Search the glider near coral reef", Scene((Obs("coral_reef", "close"),), heading_deg=0.0),
+                      left_view)
+    assert h.area in ("right", "back")
+    assert not any(c.startswith("the coral reef") and c.endswith(("on the left", "in front")) for c in dict(h.scores))

@@ -66,6 +66,15 @@ def test_navigate_returns_to_the_cruise_depth_after_climbing(context, tiny):
     assert tiny.ground_truth().collisions == 0
 
 
+def test_navigate_climbs_back_to_the_cruise_depth_after_a_dive(context, tiny):
+    tiny.set_pose(100, 100, -12.0, 0.0)  # 3 m below the launch depth, as after approach dived to a target
+    context.sense_motion()
+    _, status = navigate(context, "front")
+    assert status is Status.SUCCESS
+    assert -9.5 < tiny.ground_truth().pose[2] < -8.0
+    assert tiny.ground_truth().collisions == 0
+
+
 def test_without_a_cruise_depth_navigate_holds_its_depth(tiny, tmp_path):
     ctx = make_context(tiny, GroundTruthDetector(tiny), tmp_path, MotionConfig(policy="scripted"))
     ctx = dataclasses.replace(ctx, cruise_z=None)
