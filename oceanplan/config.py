@@ -98,10 +98,10 @@ class VLMConfig:
     """Folder of reference images; empty means the shipped oceanplan/perception/references."""
     fov_deg: float = 80.0
     """Horizontal field of view of the camera (degrees): turns apparent sizes into the 'close' decision."""
-    verifier: str = field(default="rules", metadata={"choices": lambda: ("rules", "learnt")})
-    """How the embedded detector accepts a colour blob: rules (the colour evidence reaching min_confidence, a
-    warship's least size and fill; the missions' default) or learnt (the trained verifier in the references
-    folder, verifier.pt: better on the perception benchmark, not yet on Mission 2; see the README)."""
+    verifier: str = field(default="learnt", metadata={"choices": lambda: ("rules", "learnt")})
+    """How the embedded detector accepts a colour blob: learnt (the trained verifier in the references
+    folder, verifier.pt, the default) or rules (the colour evidence reaching min_confidence, a warship's
+    least size and fill: no weights, and the baseline in benchmarks/bench_perception.py)."""
     min_confidence: float = 0.4
     """With verifier = rules, detections below this colour evidence are dropped."""
     min_area: float = 0.001

@@ -60,7 +60,7 @@ SWAPS = {
     "planner fast-downward": {"planner": dataclasses.replace(Config().planner, engine="fast-downward")},
     "llm no-llm": {"llm": dataclasses.replace(Config().llm, backend="no-llm")},
     "vlm oracle": {"vlm": dataclasses.replace(Config().vlm, backend="oracle")},
-    "vlm learnt verifier": {"vlm": dataclasses.replace(Config().vlm, verifier="learnt")},
+    "vlm rules verifier": {"vlm": dataclasses.replace(Config().vlm, verifier="rules")},
     "scripted navigate": {"motion": MotionConfig(policy="scripted")},
 }
 

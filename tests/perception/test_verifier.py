@@ -29,9 +29,9 @@ def test_the_shipped_verifier_comes_with_the_config_and_figures_that_made_it():
     assert meta["loss_curve"][-1]["loss"] < meta["loss_curve"][0]["loss"]
 
 
-def test_the_embedded_backend_keeps_its_rules_unless_the_learnt_check_is_configured(embedded):
-    assert embedded.detector.verifier is None
-    assert isinstance(EmbeddedPerception(VLMConfig(verifier="learnt")).detector.verifier, Verifier)
+def test_the_embedded_backend_uses_the_learnt_check_unless_rules_are_configured(embedded):
+    assert isinstance(embedded.detector.verifier, Verifier)
+    assert EmbeddedPerception(VLMConfig(verifier="rules")).detector.verifier is None
 
 
 def test_a_verifier_rejects_below_its_threshold_and_reports_its_probability():
