@@ -328,12 +328,14 @@ class OceanWorld:
                 s.z + ahead * math.sin(pitch)]
 
     def camera(self, width: int | None = None, height: int | None = None, heading_offset: float = 0.0,
-               pitch_offset: float = 0.0, with_depth: bool = False) -> CameraImage:
-        """A photo from the nose camera, turned by the given offsets (rad) — for photos and sweeps."""
+               pitch_offset: float = 0.0, with_depth: bool = False,
+               rng: np.random.Generator | None = None) -> CameraImage:
+        """A photo from the nose camera, turned by the given offsets (rad) — for photos and sweeps. Its
+        noise comes from `rng` when given: a recording (a video) must not change what the sensors read next."""
         w, h = width or self.camera_size[0], height or self.camera_size[1]
         yaw, pitch = self.state.yaw + heading_offset, self.state.pitch + pitch_offset
         rgb, dist = self._camera(w, h).capture(self._nose(self.state.yaw, self.state.pitch), yaw, pitch,
-                                               self.rng, self.scenario.noise.camera)
+                                               self.rng if rng is None else rng, self.scenario.noise.camera)
         return CameraImage(rgb, dist if with_depth else None, yaw, pitch, self.scenario.camera_fov_deg)
 
     def laser(self) -> LaserReading:

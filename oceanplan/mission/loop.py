@@ -21,6 +21,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from oceanplan.config import Config
 from oceanplan.errors import NoPlanError
 from oceanplan.llm.planner import make_planner
@@ -81,6 +83,7 @@ class Mission:
         self.flags: dict[str, int] = {str(f): 0 for f in Flag}
         self.phases: list[dict] = []
         self.frames = FrameRecorder(config.mission.video_frames)
+        self._video_rng = np.random.default_rng([self.world.seed, 11])  # the video draws no sensor noise
         self.proposals = 0
         self.invalid_plans = 0
         self._last_views: tuple = ()
@@ -101,7 +104,7 @@ class Mission:
         """Called by the motion context after every dead-reckoning step: feed the replanner."""
         w = self.world
         self.replanner.observe(feedback(w.time, w.imu(), w.dvl(), w.laser(), control.speed))
-        self.frames.offer(lambda: w.camera(96, 96).rgb)
+        self.frames.offer(lambda: w.camera(96, 96, rng=self._video_rng).rgb)
 
     # ---- the loop --------------------------------------------------------------------------------
     def run(self) -> Outcome:

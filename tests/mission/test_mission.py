@@ -45,6 +45,16 @@ def test_same_seed_and_config_give_the_same_report(tmp_path):
     assert reports[0] == reports[1]
 
 
+def test_recording_the_video_does_not_change_the_mission(tmp_path):
+    """The video's frames draw their own noise: with it off, the sensors read exactly the same."""
+    with_video, without = (run_mission(COMMAND, "tiny", seed=5, out=tmp_path / str(n), config=dataclasses.replace(
+        short(), mission=MissionConfig(max_phases=2, video_frames=n))) for n in (20, 0))
+    for r in (with_video, without):
+        for key in ("wall_time_s", "startup_s", "out_dir", "config_hash"):
+            r.pop(key)
+    assert with_video == without
+
+
 def test_speed_drop_ends_in_rescue_through_a_re_solve(tmp_path):
     report = run_mission(COMMAND, "mission3_speed_drop", out=tmp_path)
     assert not report["success"] and report["end"] == "speed_drop"
