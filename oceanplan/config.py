@@ -179,10 +179,11 @@ class MotionConfig:
 class MissionConfig:
     """The end-to-end mission (oceanplan/mission)."""
 
-    max_phases: int = 120
-    """LLM phases (heuristic → plan → execution) before the mission gives up."""
+    max_phases: int = 400
+    """LLM phases (heuristic → plan → execution) before the mission gives up: a guard against phases
+    that take no time; at about 30 s a phase, the simulated-time budget ends a mission first."""
     max_sim_time_s: float = 7200.0
-    """Simulated seconds before the mission gives up."""
+    """Simulated seconds before the mission gives up (its battery: two hours)."""
     explored_radius_m: float = 25.0
     """An area counts as explored when a point sensed before lies this close to where navigating there leads."""
     recall_range_m: float = 300.0

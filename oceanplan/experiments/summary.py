@@ -36,8 +36,10 @@ def summarize(reports: list[dict]) -> dict:
             "successes": len(done),
             "success_rate": round(len(done) / len(runs), 3),
             "mean_time_s": _mean([r["sim_time_s"] for r in done]),
-            # an unfinished run counts the whole time it spent: a lower bound on its completion time
-            "mean_time_all_s": _mean([r["sim_time_s"] for r in runs if r.get("sim_time_s") is not None]),
+            # penalised mean (PAR-1, as planning competitions score): a run that did not complete the
+            # mission - budget spent, wrong target reported - counts the whole budget it had
+            "mean_time_all_s": _mean([r["sim_time_s"] if r.get("success") else r["budget_s"]
+                                      for r in runs if r.get("budget_s") is not None]),
             "median_time_s": round(statistics.median([r["sim_time_s"] for r in done]), 1) if done else None,
             "mean_wall_s": _mean([r["wall_time_s"] for r in runs if r.get("wall_time_s") is not None]),
             "collisions": sum(r.get("collisions") or 0 for r in runs),
@@ -68,7 +70,7 @@ def _hint_texts() -> tuple[str, ...]:
 
 
 def table(rows: dict[str, dict]) -> str:
-    """Times: mean of the successful runs, and of all runs (unfinished ones count the time they spent)."""
+    """Times: mean of the successful runs, and of all runs (a failed one counts its whole budget)."""
     head = (f"{'variant':<16} {'success':>9} {'mean time s':>12} {'× full':>7} {'all runs s':>11} {'× full':>7} "
             f"{'collisions':>10} {'invalid plans':>14} {'cite XML':>9} {'flags 0/1/2/3':>14}")
     lines = [head, "-" * len(head)]

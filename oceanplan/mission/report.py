@@ -84,6 +84,7 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict
         "end_detail": outcome.trigger.detail,
         "target": mission.target,
         "sim_time_s": round(world.time, 2),
+        "budget_s": mission.config.mission.max_sim_time_s,
         "wall_time_s": round(wall_time_s, 2),
         "startup_s": round(startup_s, 2),
         "distance_m": round(distance_m(traj), 2),

@@ -33,19 +33,24 @@ def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):
 
 
 def test_summary_ratios_and_invalid_plan_counts():
-    reports = [{"label": "full", "seed": 1, "success": True, "sim_time_s": 100.0, "wall_time_s": 5.0,
+    reports = [{"label": "full", "seed": 1, "success": True, "sim_time_s": 100.0, "budget_s": 1000.0,
+                "wall_time_s": 5.0,
                 "collisions": 0, "replans": {"1": 2}, "invalid_plans": 0},
-               {"label": "no-llm", "seed": 1, "success": True, "sim_time_s": 300.0, "wall_time_s": 9.0,
+               {"label": "no-llm", "seed": 1, "success": True, "sim_time_s": 300.0, "budget_s": 1000.0,
+                "wall_time_s": 9.0,
                 "collisions": 1, "replans": {"1": 7}, "invalid_plans": 0},
                {"label": "no-task-planner", "seed": 1, "success": False, "sim_time_s": 50.0, "wall_time_s": 2.0,
                 "collisions": 0, "replans": {}, "invalid_plans": 2}]
-    reports.append({"label": "no-llm", "seed": 2, "success": False, "sim_time_s": 900.0, "collisions": 0})
-    reports.append({"label": "full", "seed": 2, "success": True, "sim_time_s": 100.0, "collisions": 0,
+    # a wrong report ends a run early: it counts its whole budget, not the 90 s it took
+    reports.append({"label": "no-llm", "seed": 2, "success": False, "sim_time_s": 90.0, "budget_s": 900.0,
+                    "collisions": 0})
+    reports.append({"label": "full", "seed": 2, "success": True, "sim_time_s": 100.0, "budget_s": 1000.0,
+                    "collisions": 0,
                     "phases": [{"heuristic": "Explore the bright plain in front: coral reefs grow on bright shallow "
                                               "plains with ample sunlight"}]})
     rows = summarize(reports)["variants"]
     assert rows["no-llm"]["time_ratio_vs_full"] == 3.0  # successful runs only
-    assert rows["no-llm"]["time_ratio_all_vs_full"] == 6.0  # the unfinished run counts its 900 s
+    assert rows["no-llm"]["time_ratio_all_vs_full"] == 6.0  # the failed run counts its 900 s budget
     assert rows["no-task-planner"]["runs_with_invalid_plan"] == 1 and rows["no-task-planner"]["success_rate"] == 0
     assert rows["full"]["runs_citing_knowledge"] == 1 and rows["no-llm"]["runs_citing_knowledge"] == 0
 

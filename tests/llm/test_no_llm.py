@@ -32,3 +32,16 @@ def test_only_exact_names_ground(planner):
     assert planner.plan("find the glider", SceneDescription(), SemanticMap()).target == "glider"
     with pytest.raises(UngroundableCommand):
         planner.plan("look for the underwater drone", SceneDescription(), SemanticMap())
+
+
+def test_a_target_is_surveyed_only_beside_the_object_the_command_names(planner):
+    """Mission 2's decoy: a glider by the warship is not 'the glider near coral reef'."""
+    command = "Search the glider near coral reef"
+    by_wreck = SceneDescription((Observation("glider", "left-far"), Observation("warship", "left-far"),
+                                 Observation("coral_reef", "right-far")))
+    assert not planner.plan(command, by_wreck, SemanticMap()).text.startswith("Survey")
+    by_reef = SceneDescription((Observation("glider", "right-far"), Observation("coral_reef", "right-far")))
+    h = planner.plan(command, by_reef, SemanticMap())
+    assert h.text == "Survey the glider near the coral reef in view" and h.reference == "coral_reef"
+    at_reef = SceneDescription((Observation("glider", "left-far"), Observation("coral_reef", "close")))
+    assert planner.plan(command, at_reef, SemanticMap()).s_goal == "(reported glider)"
