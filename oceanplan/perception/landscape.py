@@ -80,14 +80,18 @@ def seabed_cues(rgb: np.ndarray, basis: WaterBasis, background: np.ndarray | Non
         if not near.any() or not far.any():
             near = far = sel
         a = along[sel]
-        m = float(np.median(a))
+        # one median call per pixel set: these medians are most of the seabed model's fit at startup
+        m, chroma1, chroma2, tex, rg, gb, g = np.median(np.stack([
+            a, p1[sel] / (a + 8.0), p2[sel] / (a + 8.0), texture[sel], red_green[sel], green_blue[sel], green[sel]]),
+            axis=1)
+        near_along, near_rg, near_gb, near_g = np.median(np.stack([along[near], red_green[near], green_blue[near],
+                                                                   green[near]]), axis=1)
+        far_along, far_g = np.median(np.stack([along[far], green[far]]), axis=1)
+        m = float(m)
         q10, q25, q75, q90 = np.percentile(a, (10, 25, 75, 90))
-        out[k] = (m / 255.0, np.log(m + 8.0), np.median(p1[sel] / (a + 8.0)), np.median(p2[sel] / (a + 8.0)),
-                  np.median(texture[sel]), q90 / 255.0, q10 / 255.0,
-                  (np.median(along[near]) - np.median(along[far])) / (m + 8.0), (q75 - q25) / (m + 8.0),
-                  np.median(red_green[sel]), np.median(green_blue[sel]), np.median(red_green[near]),
-                  np.median(green_blue[near]), np.percentile(red_green[sel], 75), np.median(green[sel]),
-                  np.median(green[near]) - np.median(green[far]))
+        out[k] = (m / 255.0, np.log(m + 8.0), chroma1, chroma2, tex, q90 / 255.0, q10 / 255.0,
+                  (near_along - far_along) / (m + 8.0), (q75 - q25) / (m + 8.0), rg, gb, near_rg, near_gb,
+                  np.percentile(red_green[sel], 75), g, near_g - far_g)
     return out
 
 
