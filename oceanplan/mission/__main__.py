@@ -35,10 +35,10 @@ def _parser() -> argparse.ArgumentParser:
 def run_mission(command: str, scenario: str, config_path: Path | None = None, seed: int | None = None,
                 out: Path | None = None, console: Console | None = None, config=None) -> dict:
     """Run one mission and write its outputs; returns the report."""
-    from oceanplan.mission.loop import Mission
+    started = time.perf_counter()
+    from oceanplan.mission.loop import Mission  # the heavy imports (torch, pybullet, unified-planning)
     from oceanplan.mission.report import build_report, write_media
 
-    started = time.perf_counter()
     config = config or load_config(config_path)
     out = out or Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
     mission = Mission(command, scenario, config, seed, out, on_event=console.event if console else None)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -58,6 +59,19 @@ class Outcome:
     success: bool = False
 
 
+class _Stages:
+    """Seconds each named part of the set-up took (the report's startup breakdown)."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+
+    def __call__(self, name: str, make: Callable[[], object]):
+        t0 = time.perf_counter()
+        made = make()
+        self.seconds[name] = round(self.seconds.get(name, 0.0) + time.perf_counter() - t0, 3)
+        return made
+
+
 class Mission:
     """A whole mission on one simulated world; `run()` returns the report's raw material."""
 
@@ -67,12 +81,19 @@ class Mission:
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.events = EventLog(self.out_dir / "events.jsonl")
         self.on_event = on_event or (lambda event: None)
-        self.world = OceanWorld(scenario, seed)
-        self.problem = pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
-        self.session = PlanningSession(self.problem, config.planner.engine, config.planner.htn)
-        self.perception = make_perception(config.vlm, self.world, log=lambda text: self.log("vlm", text=text))
-        self.llm = make_planner(config.llm, self.problem, log=lambda text: self.log("llm", text=text))
-        self.context = make_context(self.world, self.perception.detect, self.out_dir, config.motion)
+        clock = _Stages()
+        self.world = clock("world", lambda: OceanWorld(scenario, seed))
+        self.problem = clock("task planner", lambda: pddl_io.read_problem(pddl_io.default_domain(),
+                                                                          pddl_io.default_problem()))
+        self.session = clock("task planner", lambda: PlanningSession(self.problem, config.planner.engine,
+                                                                     config.planner.htn))
+        self.perception = clock("perception", lambda: make_perception(
+            config.vlm, self.world, log=lambda text: self.log("vlm", text=text)))
+        self.llm = clock("llm planner", lambda: make_planner(config.llm, self.problem,
+                                                            log=lambda text: self.log("llm", text=text)))
+        self.context = clock("motion", lambda: make_context(self.world, self.perception.detect, self.out_dir,
+                                                            config.motion))
+        self.startup_stages = clock.seconds
         self.context = dataclasses.replace(self.context, monitor=self._monitor,
                                            describer=self.perception.describe)
         self.replanner = Replanner(config.replan)

@@ -87,6 +87,9 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict
         "budget_s": mission.config.mission.max_sim_time_s,
         "wall_time_s": round(wall_time_s, 2),
         "startup_s": round(startup_s, 2),
+        # what the set-up stages did not take is the loop's imports and the config
+        "startup_stages_s": {"imports and config": round(startup_s - sum(mission.startup_stages.values()), 3),
+                             **mission.startup_stages},
         "distance_m": round(distance_m(traj), 2),
         "energy_wh": round(energy_wh(traj), 3),
         "energy_model": f"{HOTEL_W:.0f} W hotel + propulsion {PROPULSION_W_AT_CRUISE:.0f} W at "
