@@ -7,9 +7,9 @@ biggest component of each class, with the others of comparable size, becomes tha
 (the missions never show two objects of a class at once, and one observation per class is what the
 planners use). A detection that is a part of a bigger one in another class's colours (PART_OF) is
 dropped. Colour evidence: 1 - exp(-mean log-likelihood ratio over 'none'), scaled down for specks near
-the least area. Without a verifier ("rules", the default) the evidence must reach `min_confidence` and a
-warship its least size and fill; with one (verifier.py, "learnt") every blob with some evidence is a
-candidate and the verifier's probability decides and becomes the confidence. The box gives the sector and the
+the least area. With a verifier (verifier.py, "learnt", the default) every blob with some evidence is a
+candidate and the verifier's probability decides and becomes the confidence; without one ("rules") the
+evidence must reach `min_confidence` and a warship its least size and fill. The box gives the sector and the
 close model (geometry.py) decides 'close'."""
 
 from __future__ import annotations
