@@ -35,7 +35,7 @@ class RandomExplorer:
     def names_in(self, command: str) -> tuple[str, str | None]:
         """The target (the first class named) and the reference (the next one named, if any)."""
         text = command.lower()
-        first = {}
+        first: dict[str, int] = {}
         for name, words in self.names.items():
             at = [text.find(word) for word in words if word in text]
             if at:
