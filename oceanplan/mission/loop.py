@@ -18,7 +18,8 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -65,11 +66,11 @@ class _Stages:
     def __init__(self) -> None:
         self.seconds: dict[str, float] = {}
 
-    def __call__(self, name: str, make: Callable[[], object]):
+    @contextmanager
+    def __call__(self, name: str) -> Iterator[None]:
         t0 = time.perf_counter()
-        made = make()
+        yield
         self.seconds[name] = round(self.seconds.get(name, 0.0) + time.perf_counter() - t0, 3)
-        return made
 
 
 class Mission:
@@ -82,17 +83,17 @@ class Mission:
         self.events = EventLog(self.out_dir / "events.jsonl")
         self.on_event = on_event or (lambda event: None)
         clock = _Stages()
-        self.world = clock("world", lambda: OceanWorld(scenario, seed))
-        self.problem = clock("task planner", lambda: pddl_io.read_problem(pddl_io.default_domain(),
-                                                                          pddl_io.default_problem()))
-        self.session = clock("task planner", lambda: PlanningSession(self.problem, config.planner.engine,
-                                                                     config.planner.htn))
-        self.perception = clock("perception", lambda: make_perception(
-            config.vlm, self.world, log=lambda text: self.log("vlm", text=text)))
-        self.llm = clock("llm planner", lambda: make_planner(config.llm, self.problem,
-                                                            log=lambda text: self.log("llm", text=text)))
-        self.context = clock("motion", lambda: make_context(self.world, self.perception.detect, self.out_dir,
-                                                            config.motion))
+        with clock("world"):
+            self.world = OceanWorld(scenario, seed)
+        with clock("task planner"):
+            self.problem = pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
+            self.session = PlanningSession(self.problem, config.planner.engine, config.planner.htn)
+        with clock("perception"):
+            self.perception = make_perception(config.vlm, self.world, log=lambda text: self.log("vlm", text=text))
+        with clock("llm planner"):
+            self.llm = make_planner(config.llm, self.problem, log=lambda text: self.log("llm", text=text))
+        with clock("motion"):
+            self.context = make_context(self.world, self.perception.detect, self.out_dir, config.motion)
         self.startup_stages = clock.seconds
         self.context = dataclasses.replace(self.context, monitor=self._monitor,
                                            describer=self.perception.describe)

@@ -6,8 +6,8 @@ range when a fixed confidence threshold decides. A small network over each candi
 place in the frame, colour evidence and the close model's cues (geometry.py) gives the probability
 that it is the object, trained on simulator frames labelled from ground truth by `train_verifier.py`
 (random worlds only: neither the benchmark's worlds nor the missions' are seen). The probability
-becomes the detection's confidence. Chosen with `[vlm] verifier = "learnt"`; the default is still the
-rules, because with the verifier Mission 2 hit the reef twice on its held-out seeds (README, Results).
+becomes the detection's confidence. It is the default (`[vlm] verifier = "learnt"`); "rules" keeps the
+fixed thresholds, the perception benchmark's baseline.
 """
 
 from __future__ import annotations
