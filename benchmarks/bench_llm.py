@@ -24,8 +24,6 @@ import sys
 import time
 from pathlib import Path
 
-import torch
-
 from oceanplan.config import LLMConfig
 from oceanplan.llm.embedded import EmbeddedPlanner
 from oceanplan.llm.grounding import Grounder, UngroundableCommand
@@ -198,9 +196,10 @@ def main() -> None:
     problem, knowledge, config = default_problem(), load_knowledge(), LLMConfig(threads=args.threads)
     t0 = time.perf_counter()
     planner = EmbeddedPlanner(problem, knowledge, config)
+    planner.encoder.wait()
     static = dict(planner.encoder._cache)  # names, hints, landscape kinds: embedded once at start
     print(f"model load: {planner.load_s:.2f} s (planner ready after {time.perf_counter() - t0:.2f} s), "
-          f"{torch.get_num_threads()} CPU threads, load average {os.getloadavg()[0]:.2f}")
+          f"{args.threads or 'default'} CPU threads in its worker process, load average {os.getloadavg()[0]:.2f}")
     session = PlanningSession(problem)
     known = sum(1 for c in CASES if c[2] is not None)
     print(f"commands: {len(CASES)} ({known} with a target, {len(CASES) - known} unknown targets)")

@@ -4,7 +4,9 @@
 
 Each run is `python -m oceanplan.mission COMMAND --scenario S --quiet` in a new interpreter, so the
 imports count as they do for a user; the figures come from its report.json (`startup_s`,
-`startup_stages_s`, `wall_time_s`). Targets (issue 6): Mission 1 wall time ≤ 60 s, startup ≤ 5 s.
+`startup_stages_s`, `first_heuristic_s`, `wall_time_s`). Targets (issue 6): Mission 1 wall time ≤ 60 s,
+startup ≤ 5 s. Startup ends when the vehicle starts its first sense sweep; the language model may still
+be loading in its worker process then, and `first_heuristic_s` is when it first answered.
 The load average is printed first: a second job on a 2-core machine slows both.
 """
 
@@ -49,12 +51,14 @@ def main() -> None:
             r = run_once(args.command, args.scenario, args.seed, Path(tmp) / str(i))
             reports.append(r)
             stages = ", ".join(f"{k} {r['startup_stages_s'][k]:.2f}" for k in STAGES)
-            print(f"run {i + 1}: startup {r['startup_s']:.2f} s ({stages}); wall {r['wall_time_s']:.1f} s; "
+            print(f"run {i + 1}: startup {r['startup_s']:.2f} s ({stages}); first heuristic "
+                  f"{r['first_heuristic_s']:.2f} s; wall {r['wall_time_s']:.1f} s; "
                   f"sim {r['sim_time_s']:.0f} s, {len(r['phases'])} phases, success {r['success']}")
     startup = statistics.median(r["startup_s"] for r in reports)
     wall = statistics.median(r["wall_time_s"] for r in reports)
-    print(f"median startup {startup:.2f} s (target ≤ 5 s), median wall {wall:.1f} s (target ≤ 60 s), "
-          f"max wall {max(r['wall_time_s'] for r in reports):.1f} s")
+    first = statistics.median(r["first_heuristic_s"] for r in reports)
+    print(f"median startup {startup:.2f} s (target ≤ 5 s), median first heuristic {first:.2f} s, "
+          f"median wall {wall:.1f} s (target ≤ 60 s), max wall {max(r['wall_time_s'] for r in reports):.1f} s")
     for stage in STAGES:
         print(f"  {stage:<18} median {statistics.median(r['startup_stages_s'][stage] for r in reports):.2f} s")
 

@@ -53,8 +53,8 @@ class LLMConfig:
     knowledge: str = ""
     """Marine-knowledge XML file; empty means the shipped oceanplan/data/marine_knowledge.xml."""
     threads: int = 1
-    """CPU threads of torch for the embedded model, process-wide (0: torch's default). One thread keeps a phase
-    under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
+    """CPU threads of torch in the embedded model's worker process (0: torch's default). One thread keeps a
+    phase under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
     ground_threshold: float = 0.55
     """Least cosine similarity between a command's words and a target's names to ground it."""
     temperature: float = 0.1

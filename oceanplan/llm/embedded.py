@@ -70,12 +70,16 @@ class EmbeddedPlanner:
         self.config = config or LLMConfig()
         check_against(knowledge, target_names(problem))
         self.encoder = Encoder(self.config.threads)
-        self.load_s = self.encoder.load_s
         self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold)
         self.labels = {t.name: t.label for t in knowledge.targets}
         self._priors: dict[tuple[str, ...], float] = {}
-        self.encoder.embed([h.where for t in knowledge.targets for h in t.hints]
-                           + [kind for kind, _ in knowledge.landscapes] + list(self.labels.values()))
+        self.encoder.prefetch([h.where for t in knowledge.targets for h in t.hints]
+                              + [kind for kind, _ in knowledge.landscapes] + list(self.labels.values()))
+
+    @property
+    def load_s(self) -> float:
+        """Seconds the model took to load in its worker process (waits for it)."""
+        return self.encoder.load_s
 
     def ground(self, command: str) -> Grounding:
         return self.grounder.ground(command)

@@ -77,7 +77,7 @@ class Grounder:
         self.others = [o.lower() for o in knowledge.others]
         self.targets = knowledge.names()
         self.labels = {t.name: t.label for t in knowledge.targets}
-        encoder.embed(self.names + self.others)
+        encoder.prefetch(self.names + self.others)
         self._cache: dict[str, Grounding] = {}
 
     def _best(self, text: str) -> tuple[_Match | None, _Match | None]:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from oceanplan.config import load_config
 from oceanplan.errors import OceanPlanError
+from oceanplan.llm import EMBEDDING_BACKENDS, encoder
 from oceanplan.mission.console import Console
 from sim.scenario import ScenarioError
 
@@ -36,16 +37,19 @@ def run_mission(command: str, scenario: str, config_path: Path | None = None, se
                 out: Path | None = None, console: Console | None = None, config=None) -> dict:
     """Run one mission and write its outputs; returns the report."""
     started = time.perf_counter()
+    config = config or load_config(config_path)
+    if config.llm.backend in EMBEDDING_BACKENDS:  # the model loads on another core while the rest is set up
+        encoder.start(config.llm.threads)
     from oceanplan.mission.loop import Mission  # the heavy imports (torch, pybullet, unified-planning)
     from oceanplan.mission.report import build_report, write_media
 
-    config = config or load_config(config_path)
     out = out or Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
     mission = Mission(command, scenario, config, seed, out, on_event=console.event if console else None)
     startup_s = time.perf_counter() - started
     try:
         outcome = mission.run()
-        report = build_report(mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s)
+        report = build_report(mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s,
+                              first_heuristic_s=mission.first_heuristic_at and mission.first_heuristic_at - started)
         write_media(mission, report)
     finally:
         mission.close()

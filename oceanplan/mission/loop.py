@@ -110,6 +110,8 @@ class Mission:
         self.invalid_plans = 0
         self._last_views: tuple = ()
         self.target = ""
+        self.first_heuristic_at = 0.0
+        """perf_counter() when the LLM planner first answered (the report's `first_heuristic_s`)."""
 
     # ---- logging ---------------------------------------------------------------------------------
     def log(self, kind: str, **data) -> dict:
@@ -171,6 +173,7 @@ class Mission:
             Literal("explored", (a,)) for a in explored}
         self.map = dataclasses.replace(self.map, explored=frozenset()).update(scene, explored)
         heuristic = self.llm.plan(self.command, scene, self.map)
+        self.first_heuristic_at = self.first_heuristic_at or time.perf_counter()
         self.landscapes.add(scene, x, y, heading, phase)
         # heading back towards a remembered landscape may cross explored ground: the heuristic decides
         if heuristic.area:

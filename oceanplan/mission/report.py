@@ -54,7 +54,8 @@ def command_reference(command: str) -> str | None:
     return min(hits)[2] if hits else None
 
 
-def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict:
+def build_report(mission, outcome, wall_time_s: float, startup_s: float,
+                 first_heuristic_s: float | None) -> dict:
     world, estimator = mission.world, mission.context.estimator
     traj = world.trajectory
     truth = {o.name: o for o in world.ground_truth().objects}
@@ -90,6 +91,8 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float) -> dict
         # what the set-up stages did not take is the loop's imports and the config
         "startup_stages_s": {"imports and config": round(startup_s - sum(mission.startup_stages.values()), 3),
                              **mission.startup_stages},
+        # the first sweep runs while the language model may still be loading: its first answer came then
+        "first_heuristic_s": first_heuristic_s and round(first_heuristic_s, 2),
         "distance_m": round(distance_m(traj), 2),
         "energy_wh": round(energy_wh(traj), 3),
         "energy_model": f"{HOTEL_W:.0f} W hotel + propulsion {PROPULSION_W_AT_CRUISE:.0f} W at "

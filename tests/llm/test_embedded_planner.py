@@ -125,7 +125,7 @@ def test_model_is_loaded_once_and_unknown_objects_are_tolerated(embedded, auv_pr
     from oceanplan.llm.embedded import EmbeddedPlanner
 
     again = EmbeddedPlanner(auv_problem, knowledge)
-    assert again.encoder.model is embedded.encoder.model and again.load_s == embedded.load_s > 0
+    assert again.encoder.process_id == embedded.encoder.process_id and again.load_s == embedded.load_s > 0
     h = again.plan("look for coral", Scene((Obs("rock", "left-far"),), (Land("bright plain", "right"),)), EMPTY)
     assert h.area == "right" and "the rock on the left" in dict(h.scores)
 

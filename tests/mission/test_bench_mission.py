@@ -14,6 +14,6 @@ def test_one_tiny_run_prints_its_startup_stages_and_wall_time():
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[1].startswith("run 1: startup ") and "success True" in lines[1]
-    assert "median startup" in lines[2] and "target ≤ 5 s" in lines[2]
+    assert lines[1].startswith("run 1: startup ") and "first heuristic" in lines[1] and "success True" in lines[1]
+    assert "median startup" in lines[2] and "target ≤ 5 s" in lines[2] and "median first heuristic" in lines[2]
     assert [line.split()[0] for line in lines[3:]] == ["imports", "world", "task", "perception", "llm", "motion"]

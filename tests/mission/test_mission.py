@@ -33,6 +33,7 @@ def test_tiny_mission_end_to_end(tmp_path):
     stages = report["startup_stages_s"]
     assert {"imports and config", "world", "perception", "llm planner", "motion"} <= set(stages)
     assert sum(stages.values()) == pytest.approx(report["startup_s"], abs=0.02) and min(stages.values()) >= 0
+    assert report["startup_s"] < report["first_heuristic_s"] < report["wall_time_s"]
     for name in ("events.jsonl", "report.json", "trajectory.png", "camera.gif", "report_warship.json"):
         assert (tmp_path / name).is_file(), name
     assert len(list((tmp_path / "photos").glob("warship_*.png"))) == 3
@@ -43,7 +44,7 @@ def test_tiny_mission_end_to_end(tmp_path):
 def test_same_seed_and_config_give_the_same_report(tmp_path):
     reports = [run_mission(COMMAND, "tiny", seed=5, out=tmp_path / str(i), config=short()) for i in range(2)]
     for r in reports:
-        for key in ("wall_time_s", "startup_s", "startup_stages_s", "out_dir"):
+        for key in ("wall_time_s", "startup_s", "startup_stages_s", "first_heuristic_s", "out_dir"):
             r.pop(key)
     assert reports[0] == reports[1]
 
@@ -53,7 +54,7 @@ def test_recording_the_video_does_not_change_the_mission(tmp_path):
     with_video, without = (run_mission(COMMAND, "tiny", seed=5, out=tmp_path / str(n), config=dataclasses.replace(
         short(), mission=MissionConfig(max_phases=2, video_frames=n))) for n in (20, 0))
     for r in (with_video, without):
-        for key in ("wall_time_s", "startup_s", "startup_stages_s", "out_dir", "config_hash"):
+        for key in ("wall_time_s", "startup_s", "startup_stages_s", "first_heuristic_s", "out_dir", "config_hash"):
             r.pop(key)
     assert with_video == without
 
