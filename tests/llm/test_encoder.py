@@ -20,6 +20,7 @@ from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.planner import BACKENDS
 
 TEXTS = ["the aborted warship", "a canyon on the left", "coral reef", "an underwater glider"]
+TEXTS = [f"{t} (encoder test)" for t in TEXTS]  # not embedded before: a text's last bits depend on its batch
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +42,7 @@ def test_the_worker_embeds_as_the_model_does_in_process(enc):
     got = enc.embed(TEXTS)
     assert got.shape == (4, 384) and got.dtype == np.float32
     np.testing.assert_array_equal(got, expected)  # bit for bit: same threads, same batch
-    assert enc.load_s > 0 and Encoder().process_id == enc.process_id  # one worker per process
+    assert enc.load_s > 0 and Encoder(1).process_id == enc.process_id  # one worker per thread count
 
 
 def test_prefetched_requests_are_answered_in_order_and_cached(enc):
@@ -94,15 +95,15 @@ def test_a_killed_client_leaves_no_worker_behind():
 
 
 def test_a_forked_process_starts_its_own_worker(monkeypatch, enc):
-    monkeypatch.setattr(encoder._WORKER, "owner", os.getpid() + 1)  # as a forked child sees it
-    original = encoder._WORKER
+    original = encoder._WORKERS[1]
+    monkeypatch.setattr(original, "owner", os.getpid() + 1)  # as a forked child sees it
     try:
         fresh = encoder.start(1)
-        assert fresh is not original and fresh.proc.pid != original.proc.pid
+        assert fresh is not original and fresh.proc.pid != original.proc.pid and not fresh.cache
         fresh.proc.kill()
         fresh.proc.wait()
     finally:
-        encoder._WORKER = original
+        encoder._WORKERS[1] = original
 
 
 def test_embedding_backends_are_registered_backends():
