@@ -79,12 +79,18 @@ def _box_area(bbox: tuple[int, int, int, int]) -> int:
 class Detector:
     """Colour-model pixel classifier + connected components; build once, call per frame."""
 
-    def __init__(self, refs: References, config: VLMConfig, verifier: Check | None = None) -> None:
+    def __init__(self, refs: References, config: VLMConfig, verifier: Check | None = None,
+                 fitted: tuple[ColourModel, CloseModel] | None = None) -> None:
+        """Fits the colour and close models on `refs`, unless `fitted` brings them (perception/fitted.py
+        keeps them fitted with this config and verifier)."""
         self.config = config
         self.verifier = verifier
-        self.model = ColourModel.from_references(refs)
         self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
                                           np.float32))[:, None, None]
+        if fitted is not None:
+            self.model, self.close_model = fitted
+            return
+        self.model = ColourModel.from_references(refs)
         self.close_model: CloseModel | None = None  # calibration runs the detector before it has one
         self.close_model = CloseModel.fit(self._calibration(refs))
 

@@ -2,31 +2,34 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 
 from oceanplan.config import VLMConfig
 from oceanplan.perception.detector import Detector
+from oceanplan.perception.fitted import load_or_fit
 from oceanplan.perception.geometry import seen_below
-from oceanplan.perception.landscape import LandscapeModel, SeabedModel
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.perception.verifier import Verifier
 from oceanplan.types import Observation, SceneDescription
 
 
 class EmbeddedPerception:
-    """Offline default: colour models learnt from the shipped reference images, with fixed thresholds or
-    (vlm.verifier = "learnt") the detection verifier trained beside them."""
+    """Offline default: colour models learnt from the shipped reference images (fitted once per machine:
+    fitted.py), with fixed thresholds or (vlm.verifier = "learnt") the detection verifier trained beside them."""
 
     name = "embedded"
 
     def __init__(self, config: VLMConfig) -> None:
         folder = Path(config.references) if config.references else REFERENCE_DIR
-        refs = load_references(folder)
-        self.detector = Detector(refs, config, Verifier.load(folder) if config.verifier == "learnt" else None)
-        self.landscape = LandscapeModel.from_references(refs, self.detector.model.basis)
-        self.seabed = SeabedModel.from_references(refs, self.detector.model.basis, self.detector.background)
+        refs = load_references(folder)  # a folder without its images fails here, with the remedy
+        verifier = Verifier.load(folder) if config.verifier == "learnt" else None
+        fitted = load_or_fit(folder, refs, config, verifier)
+        self.detector = Detector(refs, config, verifier, fitted=(fitted.colour, fitted.close))
+        self.landscape = fitted.landscape
+        self.seabed = dataclasses.replace(fitted.seabed, background=self.detector.background)
 
     def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
                pitch_offset: float = 0.0) -> tuple[Observation, ...]:
