@@ -190,6 +190,10 @@ class MissionConfig:
     """Landscapes seen in earlier phases and not explored yet are offered to the LLM planner up to this far away."""
     video_frames: int = 400
     """At most this many forward-camera frames go into the mission video (0: no video)."""
+    torch_threads: int = 1
+    """CPU threads of torch in the mission's process: the navigate policy and the detection verifier (0:
+    torch's default). Their batches of one gain nothing from more; one leaves the other core to the
+    language model's worker, and to the other runs of an experiment."""
 
 
 @dataclass(frozen=True)

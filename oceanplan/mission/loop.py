@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from oceanplan.config import Config
 from oceanplan.errors import NoPlanError
@@ -79,6 +80,8 @@ class Mission:
     def __init__(self, command: str, scenario: str, config: Config, seed: int | None, out_dir: Path,
                  on_event: Callable[[dict], None] | None = None) -> None:
         self.command, self.config, self.out_dir = command, config, Path(out_dir)
+        if config.mission.torch_threads > 0:
+            torch.set_num_threads(config.mission.torch_threads)
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.events = EventLog(self.out_dir / "events.jsonl")
         self.on_event = on_event or (lambda event: None)
