@@ -13,6 +13,7 @@ from __future__ import annotations
 import atexit
 import os
 import pickle
+import queue
 import subprocess
 import sys
 import tempfile
@@ -27,11 +28,12 @@ from oceanplan.errors import OceanPlanError
 _LOCK = threading.Lock()
 _WORKERS: dict[int, _Worker] = {}  # by torch threads
 _CACHE_LIMIT = 20_000
+_GONE = object()  # the reader's last frame: the worker's output ended
 _ROOT = str(Path(__file__).resolve().parents[2])  # where `oceanplan` is importable from
 
 
 class _Worker:
-    """One worker process, and the requests sent to it that it has not answered yet."""
+    """One worker process, the requests sent to it that it has not answered yet, and the embeddings it gave."""
 
     def __init__(self, threads: int) -> None:
         self.threads, self.owner = threads, os.getpid()
@@ -46,16 +48,29 @@ class _Worker:
         self.load_s = 0.0
         self.dim = 0
         self._error = ""
+        self._frames: queue.Queue = queue.Queue()
+        threading.Thread(target=self._read, name="encoder-reader", daemon=True).start()
+
+    def _read(self) -> None:
+        """Every frame the worker writes, as it comes, so it never blocks on a full pipe while this process
+        is still sending (pipelined requests cannot deadlock)."""
+        while True:
+            try:
+                self._frames.put(pickle.load(self.proc.stdout))
+            except Exception:  # the end of its output, or a broken frame: the worker is gone either way
+                self._frames.put(_GONE)
+                return
 
     def _receive(self):
-        try:
-            return pickle.load(self.proc.stdout)
-        except (EOFError, pickle.UnpicklingError, OSError):
+        frame = self._frames.get()
+        if frame is _GONE:
+            self._frames.put(_GONE)  # and for every later call
             self.proc.kill()
             self._stderr.seek(0)
             tail = self._stderr.read().decode(errors="replace").strip().splitlines()[-3:]
             self._fail(f"the embedded language model's process ended (exit {self.proc.wait()})"
                        + (": " + " / ".join(tail) if tail else ""))
+        return frame
 
     def _fail(self, message: str) -> None:
         self._error = message

@@ -8,6 +8,7 @@ import pickle
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 from pathlib import Path
 
@@ -53,6 +54,21 @@ def test_prefetched_requests_are_answered_in_order_and_cached(enc):
     assert sims.shape == (1, 2) and sims[0, 1] == pytest.approx(1.0, abs=1e-5)
     assert not enc._worker.pending and not enc._worker.requested
     assert enc.embed([]).shape == (0, 384)
+
+
+def test_requests_bigger_than_a_pipe_do_not_deadlock(enc):
+    answers = [f"sand ripple number {i}" for i in range(60)]  # 60 x 1.5 kB of answers: more than a pipe holds
+    long_text = "kelp " * 16_000  # an 80 kB request, sent while the worker is writing those answers
+    done = threading.Event()
+
+    def client():
+        enc.prefetch(answers)
+        enc.prefetch([long_text])
+        enc.embed([*answers, long_text])
+        done.set()
+
+    threading.Thread(target=client, daemon=True).start()
+    assert done.wait(60)
 
 
 def test_a_worker_that_cannot_load_sends_its_error(monkeypatch):
