@@ -48,8 +48,9 @@ def run_mission(command: str, scenario: str, config_path: Path | None = None, se
     startup_s = time.perf_counter() - started
     try:
         outcome = mission.run()
+        first = (mission.first_heuristic_at - started) if mission.first_heuristic_at else None
         report = build_report(mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s,
-                              first_heuristic_s=mission.first_heuristic_at and mission.first_heuristic_at - started)
+                              first_heuristic_s=first)
         write_media(mission, report)
     finally:
         mission.close()

@@ -92,7 +92,7 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float,
         "startup_stages_s": {"imports and config": round(startup_s - sum(mission.startup_stages.values()), 3),
                              **mission.startup_stages},
         # the first sweep runs while the language model may still be loading: its first answer came then
-        "first_heuristic_s": first_heuristic_s and round(first_heuristic_s, 2),
+        "first_heuristic_s": None if first_heuristic_s is None else round(first_heuristic_s, 2),
         "distance_m": round(distance_m(traj), 2),
         "energy_wh": round(energy_wh(traj), 3),
         "energy_model": f"{HOTEL_W:.0f} W hotel + propulsion {PROPULSION_W_AT_CRUISE:.0f} W at "
