@@ -36,7 +36,7 @@ class _Worker:
     """One worker process, the requests sent to it that it has not answered yet, and the embeddings it gave."""
 
     def __init__(self, threads: int) -> None:
-        self.threads, self.owner = threads, os.getpid()
+        self.owner = os.getpid()
         self._stderr = tempfile.TemporaryFile()  # noqa: SIM115 - lives as long as the worker; closed by close()
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (_ROOT, os.environ.get("PYTHONPATH")))))
         self.proc = subprocess.Popen(
