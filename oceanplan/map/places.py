@@ -1,0 +1,241 @@
+"""Candidate places for the language model: few, named stably, described in words.
+
+A place is a block of a fixed coarse grid (`BLOCK_M`, about one sense sweep across), named
+`region_<i>_<j>` by its column i (east) and row j (north) from the map's south-west corner, so
+`(explored region_12_7)` means the same patch of seabed in every phase. Candidates are frontier
+patches (unexplored blocks at the edge of seen ground, grouped by connectivity and compass octant),
+landscape patches (unexplored ground whose believed landscape is clear, beyond the frontier), the
+blocks holding the most target probability anywhere (so a far, rich place can win), and sightings;
+each scored by the probability a visit finds per second spent (search theory's rate):
+pd * mass / (distance / speed + look_s), where mass is what the place's block holds.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from oceanplan.errors import InputError
+from oceanplan.map.belief import DEPTH_TRENDS, BeliefMap, Sighting
+
+BLOCK_M = 50.0
+"""Edge of a named block (m): about the sense sweep's footprint across."""
+EXPLORED_AT = 0.6
+"""A block is explored once this share of its cells was covered."""
+SURE = 0.55
+"""A believed landscape or depth trend is put in words when it is at least this probable."""
+MAX_SIGHTINGS = 2
+"""Sightings take at most this many of the k places (the newest, one per label)."""
+COMPASS = ("north", "north-east", "east", "south-east", "south", "south-west", "west", "north-west")
+TREND_WORDS = {"deeper seabed": "deepening seabed", "shallower seabed": "rising seabed",
+               "level seabed": "level seabed"}
+_NAME = re.compile(r"region_(\d+)_(\d+)")
+
+
+@dataclass(frozen=True)
+class Place:
+    """A place the LLM planner may choose, as a PDDL area object with the words that describe it."""
+
+    name: str
+    x: float
+    y: float
+    kind: str
+    """'frontier', 'landscape', 'sighting'; strategies add their own ('waypoint', 'direction')."""
+    area_m2: float
+    probability: float
+    """Target probability mass the place's patch holds."""
+    distance_m: float
+    bearing_deg: float
+    """Compass bearing from the vehicle (0 = north, clockwise)."""
+    text: str
+    score: float = 0.0
+    """pd * (mass of the block a visit searches) / (travel + look seconds): probability found per second."""
+
+
+def name_of(bi: int, bj: int) -> str:
+    return f"region_{bi}_{bj}"
+
+
+def place(name: str, *, block_m: float = BLOCK_M, size_m: float | None = None) -> tuple[float, float]:
+    """The centre (x, y) of a named block (clipped into the map when `size_m` is given)."""
+    m = _NAME.fullmatch(name)
+    if m is None:
+        raise InputError(f"{name!r} is not a place name like 'region_12_7'", where="places")
+    x, y = (int(m.group(1)) + 0.5) * block_m, (int(m.group(2)) + 0.5) * block_m
+    if size_m is not None:
+        if x - 0.5 * block_m >= size_m or y - 0.5 * block_m >= size_m:
+            raise InputError(f"{name!r} lies outside the {size_m:g} m map", where="places")
+        x, y = min(x, 0.5 * (x - 0.5 * block_m + size_m)), min(y, 0.5 * (y - 0.5 * block_m + size_m))
+    return x, y
+
+
+def bearing_deg(x: float, y: float, tx: float, ty: float) -> float:
+    """Compass bearing (0 = north, clockwise) from (x, y) to (tx, ty)."""
+    return (90.0 - math.degrees(math.atan2(ty - y, tx - x))) % 360.0
+
+
+def where_words(distance_m: float, bearing: float) -> str:
+    if distance_m < 15.0:
+        return "here"
+    far = f"{distance_m / 1000:.1f} km" if distance_m >= 995 else f"{round(distance_m, -1):.0f} m"
+    return f"about {far} {COMPASS[int(((bearing + 22.5) % 360) // 45)]}"
+
+
+class Blocks:
+    """Per-block summaries of the map: coverage share, target mass, mean landscape and depth belief."""
+
+    def __init__(self, bm: BeliefMap, block_m: float = BLOCK_M) -> None:
+        f = block_m / bm.cell_m
+        if abs(f - round(f)) > 1e-6 or f < 1:
+            raise InputError(f"block {block_m!r} m is not a whole number of {bm.cell_m:g} m cells", where="places")
+        self.f = f = round(f)
+        self.bm, self.block_m = bm, block_m
+        self.nb = nb = -(-bm.n // f)
+        pad = nb * f - bm.n
+
+        def total(a: np.ndarray) -> np.ndarray:
+            """Sums over blocks (cv2's area resampling is the mean over whole f x f squares)."""
+            if pad:
+                a = np.pad(a, ((0, pad), (0, pad)) + ((0, 0),) * (a.ndim - 2))
+            planes = [a] if a.ndim == 2 else [np.ascontiguousarray(a[..., i]) for i in range(a.shape[2])]
+            means = [cv2.resize(p, (nb, nb), interpolation=cv2.INTER_AREA) for p in planes]
+            return (means[0] if a.ndim == 2 else np.stack(means, axis=2)).astype(np.float64) * (f * f)
+
+        self.cells = total(np.ones((bm.n, bm.n), np.float32))
+        self.coverage = total(bm.covered.astype(np.float32)) / self.cells
+        self.mass = total(bm.probability)
+        self.landscape = total(bm.landscape_belief()) / self.cells[..., None]
+        self.depth = total(bm.depth_belief()) / self.cells[..., None]
+        self.area = self.cells * bm.cell_m**2
+        span = np.minimum((np.arange(nb) + 1) * block_m, bm.size_m) + np.arange(nb) * block_m
+        self.cx = 0.5 * span  # centre of each block's part inside the map, along either axis
+
+    @property
+    def explored(self) -> np.ndarray:
+        return self.coverage >= EXPLORED_AT
+
+    def frontier(self) -> np.ndarray:
+        """Unexplored blocks partly seen, or next to explored ones."""
+        grown = cv2.dilate(self.explored.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+        return ~self.explored & ((self.coverage > 0) | grown)
+
+    def words(self, bj: int, bi: int) -> str:
+        """'an unexplored narrow canyon on deepening seabed' for one block."""
+        cov = self.coverage[bj, bi]
+        state = "an unexplored" if cov == 0 else ("a partly explored" if cov < EXPLORED_AT else "an explored")
+        land = self.landscape[bj, bi]
+        noun = self.bm.kinds[int(land.argmax())] if land.max() >= SURE else "seabed"
+        depth = self.depth[bj, bi]
+        trend = TREND_WORDS[DEPTH_TRENDS[int(depth.argmax())]] if depth.max() >= SURE else ""
+        if noun == "seabed":
+            return f"{state} {trend or noun}"
+        return f"{state} {noun}" + (f" on {trend}" if trend else "")
+
+
+def _ha(area_m2: float) -> str:
+    ha = area_m2 / 1e4
+    return f"{ha:.2g} ha" if ha < 10 else f"{ha:.0f} ha"
+
+
+def _make(blocks: Blocks, members: np.ndarray, kind: str, x: float, y: float, pd: float,
+          speed_mps: float, look_s: float) -> Place:
+    """The place of a patch (boolean block mask): its best block to visit by rate, named by that block."""
+    mass = blocks.mass[members]
+    bj_all, bi_all = np.nonzero(members)
+    dist = np.hypot(blocks.cx[bi_all] - x, blocks.cx[bj_all] - y)
+    rate = pd * mass / (dist / speed_mps + look_s)
+    best = int(rate.argmax())
+    bj, bi = int(bj_all[best]), int(bi_all[best])
+    px, py, d = float(blocks.cx[bi]), float(blocks.cx[bj]), float(dist[best])
+    b = bearing_deg(x, y, px, py)
+    area, held = float(blocks.area[members].sum()), float(mass.sum())
+    text = f"{blocks.words(bj, bi)} {where_words(d, b)}, {_ha(area)}, {100 * held:.2g} % of the target probability"
+    return Place(name_of(bi, bj), px, py, kind, area, held, d, b, text, float(rate[best]))
+
+
+def _patches(mask: np.ndarray, octant: np.ndarray, key: np.ndarray | None = None) -> list[np.ndarray]:
+    """Connected patches of `mask`, split by compass octant from the vehicle (and by `key` when given)."""
+    out = []
+    label = octant if key is None else octant * 64 + key
+    for value in np.unique(label[mask]):
+        part = (mask & (label == value)).astype(np.uint8)
+        count, comp = cv2.connectedComponents(part, connectivity=8)
+        out += [comp == i for i in range(1, count)]
+    return out
+
+
+def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_mps: float = 1.5,
+               look_s: float = 10.0, revisit: bool = False, block_m: float = BLOCK_M) -> tuple[Place, ...]:
+    """Up to k places, best first by probability found per second. Explored blocks are offered only
+    with `revisit` (everything seen: look again where the target is still most probable)."""
+    blocks = Blocks(belief_map, block_m)
+    pd, nb = belief_map.pd, blocks.nb
+    bx, by = np.meshgrid(blocks.cx, blocks.cx)
+    octant = (((90.0 - np.degrees(np.arctan2(by - y, bx - x))) % 360.0 + 22.5) // 45).astype(int) % 8
+    frontier = blocks.frontier()
+    land = blocks.landscape
+    sure = ~blocks.explored & ~frontier & (land.max(axis=2) >= SURE)
+    places = [_make(blocks, m, "frontier", x, y, pd, speed_mps, look_s) for m in _patches(frontier, octant)]
+    places += [_make(blocks, m, "landscape", x, y, pd, speed_mps, look_s)
+               for m in _patches(sure, octant, land.argmax(axis=2))]
+    # the richest blocks anywhere (a far, rich place can win) and the best by rate, each on its own
+    taken = frontier | sure
+    open_ = ~taken if revisit else ~taken & ~blocks.explored
+    dist = np.hypot(bx - x, by - y)
+    rate = np.where(open_, pd * blocks.mass / (dist / speed_mps + look_s), -1.0)
+    richest = np.argsort(np.where(open_, blocks.mass, -1.0), axis=None)[::-1][:k]
+    for flat in dict.fromkeys([*richest.tolist(), *np.argsort(rate, axis=None)[::-1][:k].tolist()]):
+        bj, bi = divmod(int(flat), nb)
+        if open_[bj, bi]:
+            one = np.zeros((nb, nb), bool)
+            one[bj, bi] = True
+            places.append(_make(blocks, one, "landscape", x, y, pd, speed_mps, look_s))
+    places.sort(key=lambda p: -p.score)
+    sightings = _sightings(blocks, x, y, speed_mps, look_s)
+    names = {p.name for p in sightings}
+    chosen = sightings + [p for p in places if p.name not in names][:max(k - len(sightings), 0)]
+    return tuple(sorted(chosen, key=lambda p: -p.score)[:k])
+
+
+def _sightings(blocks: Blocks, x: float, y: float, speed_mps: float, look_s: float) -> list[Place]:
+    """The newest sighting of each label (most confident among equals), at most MAX_SIGHTINGS, newest first."""
+    bm = blocks.bm
+    latest: dict[str, Sighting] = {}
+    for s in sorted(bm.sightings, key=lambda s: (s.time_s, s.confidence)):
+        latest[s.label] = s
+    out: list[Place] = []
+    for s in sorted(latest.values(), key=lambda s: -s.time_s)[:MAX_SIGHTINGS]:
+        p = place_at(bm, s.x, s.y, x, y, "sighting", f"the {s.label.replace('_', ' ')} seen (confidence "
+                     f"{s.confidence:.2f})", speed_mps=speed_mps, look_s=look_s, blocks=blocks)
+        if p.name not in {q.name for q in out}:
+            out.append(p)
+    return out
+
+
+def place_at(belief_map: BeliefMap, tx: float, ty: float, x: float, y: float, kind: str, text: str = "", *,
+             speed_mps: float = 1.5, look_s: float = 10.0, block_m: float = BLOCK_M,
+             blocks: Blocks | None = None) -> Place:
+    """A place at a given point (a pattern's waypoint, a sighting), named by the block holding it, seen
+    from the vehicle at (x, y); `text` leads its words."""
+    blocks = blocks or Blocks(belief_map, block_m)
+    size = belief_map.size_m
+    tx, ty = min(max(tx, 0.0), size - 1e-6), min(max(ty, 0.0), size - 1e-6)
+    bi, bj = int(tx // blocks.block_m), int(ty // blocks.block_m)
+    d, b = math.hypot(tx - x, ty - y), bearing_deg(x, y, tx, ty)
+    mass = float(blocks.mass[bj, bi])
+    lead = text or blocks.words(bj, bi)
+    rate = belief_map.pd * mass / (d / speed_mps + look_s)
+    return Place(name_of(bi, bj), tx, ty, kind, float(blocks.area[bj, bi]), mass, d, b,
+                 f"{lead} {where_words(d, b)}", rate)
+
+
+def explored_blocks(belief_map: BeliefMap, *, block_m: float = BLOCK_M, threshold: float = EXPLORED_AT
+                    ) -> tuple[str, ...]:
+    """Names of the blocks whose coverage share reached `threshold`."""
+    blocks = Blocks(belief_map, block_m)
+    bj, bi = np.nonzero(blocks.coverage >= threshold)
+    return tuple(name_of(int(i), int(j)) for j, i in zip(bj, bi))

@@ -1,0 +1,1 @@
+"""Belief-map tests (a package, so `test_places` here and in tests/task are distinct modules)."""
