@@ -52,6 +52,12 @@ def map_image(world, size_px: int = 800, extent: tuple[float, float, float, floa
         return int((x - x0) / px), int((y0 + span - y) / px)
 
     traj = world.trajectory
+    if len(traj) == 1:  # a world that has not moved yet (a preview): the start and its heading
+        c, yaw = to_px(*traj[0, 1:3]), float(traj[0, 6])
+        tip = (int(c[0] + 28 * math.cos(yaw)), int(c[1] - 28 * math.sin(yaw)))
+        cv2.arrowedLine(canvas, c, tip, (255, 255, 255), 4, cv2.LINE_AA, tipLength=0.35)
+        cv2.arrowedLine(canvas, c, tip, (40, 40, 230), 2, cv2.LINE_AA, tipLength=0.35)
+        cv2.circle(canvas, c, 7, (60, 200, 60), -1, cv2.LINE_AA)
     if len(traj) > 1:
         pts = np.array([to_px(x, y) for x, y in traj[:, 1:3]], np.int32)
         cv2.polylines(canvas, [pts], False, (255, 255, 255), 4, cv2.LINE_AA)

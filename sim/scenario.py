@@ -4,9 +4,10 @@
 
 Shipped scenarios live in ``sim/scenarios/`` inside the package (found through importlib.resources,
 so an installed wheel has them); :func:`names` lists them, :func:`load` takes a name or a path.
-``random`` is generated from the seed instead of read from a file. Every key is checked: an unknown
-key, a wrong type or an out-of-range value raises :class:`ScenarioError` naming the file, the key and
-what was expected.
+``random`` and ``procedural:<family>`` (:mod:`sim.procedural`) are generated from the seed instead of read
+from a file. Every key is checked: an unknown key, a wrong type or an out-of-range value raises
+:class:`ScenarioError` naming the file, the key and what was expected; :func:`check` then tests that the
+world is usable (start and targets reachable at cruise depth).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from sim.currents import CurrentSpec
 from sim.faults import FAULT_TYPES, Fault, Trigger
 from sim.objects import OBJECT_KINDS, ObjectSpec
 from sim.sensors import NoiseSpec
-from sim.terrain import REGION_KINDS, RegionDisc, Terrain
+from sim.terrain import REGION_KINDS, RegionDisc, Terrain, WorldTerrain
 from sim.vehicle import VehicleParams
 
 
@@ -34,12 +35,23 @@ class ScenarioError(ValueError):
 
 @dataclass(frozen=True)
 class Start:
-    """Initial vehicle pose: position (m), depth below the surface (m) and heading (rad, ENU)."""
+    """Initial vehicle pose: position (m), depth below the surface (m) and heading (rad, ENU).
+    ``random_heading`` (``heading_deg = "random"`` in a file): the world draws the heading from its seed
+    (:func:`start_heading`), so a mission cannot lean on one fixed first view; ``heading`` then holds
+    the draw for the scenario's own seed."""
 
     x: float
     y: float
     depth_m: float
     heading: float = 0.0
+    random_heading: bool = False
+
+
+def start_heading(start: Start, seed: int) -> float:
+    """The start heading (rad) a world with ``seed`` uses: drawn uniformly from the seed when random."""
+    if not start.random_heading:
+        return start.heading
+    return float(np.random.default_rng([int(seed), 101]).uniform(-math.pi, math.pi))
 
 
 @dataclass(frozen=True)
@@ -162,11 +174,15 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
     samples = world.get("tile_samples", int, 25, lambda v: 5 <= v <= 129, "an integer in [5, 129]")
     visibility = world.get("visibility_m", _NUM, 25.0, lambda v: v >= 15, "a visibility >= 15 m")
     world.done()
+    seed = top.get("seed", int, 0)
     st = top.section("start")
     inside = dict(check=lambda v: 0 <= v <= size, expected=f"a coordinate inside the {size:g} m world [0, {size:g}]")
+    heading = st.get("heading_deg", (int, float, str), 0.0, lambda v: not isinstance(v, str) or v == "random",
+                     'a heading in degrees or "random"')
     start = Start(st.get("x", _NUM, size / 2, **inside), st.get("y", _NUM, size / 2, **inside),
                   st.get("depth_m", _NUM, 8.0, lambda v: v >= 0, "a depth >= 0 m"),
-                  math.radians(st.get("heading_deg", _NUM, 0.0)))
+                  0.0 if heading == "random" else math.radians(heading), heading == "random")
+    start = replace(start, heading=start_heading(start, seed)) if start.random_heading else start
     st.done()
     regions = []
     for k, r in enumerate(top.get("regions", list, [], expected="a list of region tables")):
@@ -211,10 +227,13 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
     fov = cam.get("fov_deg", _NUM, 80.0, lambda v: 20 <= v <= 150, "a field of view in [20, 150] degrees")
     cam.done()
     noise_sec = top.section("noise")
-    noise = NoiseSpec(**{k: noise_sec.get(k, _NUM, getattr(NoiseSpec(), k), lambda v: v >= 0, "a std >= 0")
+    # every noise key is a magnitude: standard deviations, and the compass bias whose sign the seed draws
+    noise = NoiseSpec(**{k: noise_sec.get(k, _NUM, getattr(NoiseSpec(), k), lambda v: v >= 0,
+                                          "a bias >= 0 degrees (the seed draws its sign)"
+                                          if k == "heading_bias_deg" else "a std >= 0")
                          for k in NoiseSpec.__dataclass_fields__})
     noise_sec.done()
-    scen = Scenario(name=name, seed=top.get("seed", int, 0), size_m=size, start=start,
+    scen = Scenario(name=name, seed=seed, size_m=size, start=start,
                     description=top.get("description", str, ""), regions=tuple(regions),
                     objects=tuple(objects), faults=faults, current=current, vehicle=vehicle, noise=noise,
                     visibility_m=visibility, camera_size=size_px, camera_fov_deg=fov, tile_m=tile_m,
@@ -228,16 +247,41 @@ def _shipped() -> dict[str, resources.abc.Traversable]:
     return {f.name.rsplit(".", 1)[0]: f for f in root.iterdir() if f.name.endswith((".toml", ".json"))}
 
 
+PROCEDURAL = "procedural:"
+"""Prefix of the generated worlds' names: ``procedural:<family>`` (:mod:`sim.procedural`)."""
+
+
 def names() -> list[str]:
-    """Names :func:`load` accepts (the shipped files plus ``random``)."""
-    return sorted([*_shipped(), "random"])
+    """Names :func:`load` accepts (the shipped files, ``random`` and ``procedural:<family>``)."""
+    from sim.procedural import FAMILIES
+
+    return sorted([*_shipped(), "random", *(PROCEDURAL + f for f in FAMILIES)])
+
+
+def is_generated(name: object) -> bool:
+    """Whether ``name`` is a world generated from the seed (then the seed picks the whole world)."""
+    return isinstance(name, str) and (name == "random" or name.startswith(PROCEDURAL))
+
+
+def reseed(scen: Scenario, seed: int) -> Scenario:
+    """``scen`` with another seed (and the start heading that seed draws, where it is random)."""
+    start = replace(scen.start, heading=start_heading(scen.start, seed))
+    return replace(scen, seed=int(seed), start=start)
 
 
 def load(name_or_path: str | Path, seed: int | None = None) -> Scenario:
-    """A shipped scenario by name, ``random`` (generated from ``seed``), or a TOML/JSON file path.
-    ``seed``, when given, replaces the file's seed."""
+    """A shipped scenario by name, ``random`` or ``procedural:<family>`` (generated from ``seed``,
+    default 0), or a TOML/JSON file path. ``seed``, when given, replaces the file's seed."""
     if str(name_or_path) == "random":
         return random_scenario(0 if seed is None else seed)
+    if str(name_or_path).startswith(PROCEDURAL):
+        from sim.procedural import FAMILIES, generate
+
+        family = str(name_or_path)[len(PROCEDURAL):]
+        if family not in FAMILIES:
+            raise ScenarioError(f"{name_or_path}: unknown procedural family {family!r} "
+                                f"(allowed: {', '.join(PROCEDURAL + f for f in FAMILIES)})")
+        return generate(family, 0 if seed is None else seed)
     shipped = _shipped()
     if str(name_or_path) in shipped:
         entry = shipped[str(name_or_path)]
@@ -252,7 +296,62 @@ def load(name_or_path: str | Path, seed: int | None = None) -> Scenario:
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as e:
         raise ScenarioError(f"{source}: not valid {'JSON' if source.endswith('.json') else 'TOML'}: {e}") from e
     scen = parse(data, source)
-    return scen if seed is None else replace(scen, seed=int(seed))
+    return scen if seed is None else reseed(scen, seed)
+
+
+def resolve(scenario: Scenario | str | Path, seed: int | None = None) -> Scenario:
+    """What a world built from ``scenario`` with ``seed`` runs: a Scenario as it is; a generated name
+    (``procedural:...``) is generated from ``seed``; a shipped name or a file loads as it is (the world's
+    seed then replaces only the noise, currents and seeded draws)."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    return load(scenario, seed if str(scenario).startswith(PROCEDURAL) else None)
+
+
+_BOUNDING_M = {"warship": 19.0, "glider": 1.2, "coral_reef": 5.5}
+"""Bounding-sphere radii of the objects (as built in sim/objects.py) and, below, their default height
+above the seabed."""
+_LIFT_M = {"warship": 1.6, "glider": 4.0, "coral_reef": 0.0}
+
+
+def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scenario:
+    """Test that a world is usable and return it, else raise :class:`ScenarioError` listing every problem:
+    the start and all objects (and their paths) inside the square, unique names, the start at least
+    ``clearance_m`` above the seabed and outside every object's bounding sphere, and every object
+    reachable — the straight line at cruise (start) depth from the start to the point above it stays
+    ``clearance_m`` above the seabed (sampled every ``step_m``; objects on the way are not obstacles here:
+    the vehicle can avoid them)."""
+    terrain = scen.terrain if scen.terrain is not None else WorldTerrain(scen.seed, scen.size_m, scen.regions)
+    problems: list[str] = []
+    st, size, cruise_z = scen.start, scen.size_m, -scen.start.depth_m
+
+    def outside(x: float, y: float) -> bool:
+        return not (0.0 <= x <= size and 0.0 <= y <= size)
+
+    if outside(st.x, st.y):
+        problems.append(f"the start ({st.x:g}, {st.y:g}) is outside the {size:g} m world")
+    names_seen = [o.name for o in scen.objects]
+    if len(set(names_seen)) != len(names_seen):
+        problems.append(f"object names are not unique: {names_seen}")
+    ground = float(terrain.height(st.x, st.y))
+    if cruise_z - ground < clearance_m:
+        problems.append(f"the start at depth {st.depth_m:g} m is within {clearance_m:g} m of the seabed "
+                        f"(seabed depth {-ground:.1f} m)")
+    for o in scen.objects:
+        if outside(o.x, o.y) or any(outside(*q) for q in o.path):
+            problems.append(f"object {o.name!r} (or its path) leaves the {size:g} m world")
+        z = o.z if o.z is not None else float(terrain.height(o.x, o.y)) + _LIFT_M[o.kind]
+        if math.dist((st.x, st.y, cruise_z), (o.x, o.y, z)) < _BOUNDING_M[o.kind]:
+            problems.append(f"the start is inside object {o.name!r}")
+        n = max(2, math.ceil(math.hypot(o.x - st.x, o.y - st.y) / step_m) + 1)
+        t = np.linspace(0.0, 1.0, n)
+        line = terrain.height(st.x + t * (o.x - st.x), st.y + t * (o.y - st.y))
+        if (high := float(np.max(line))) > cruise_z - clearance_m:
+            problems.append(f"object {o.name!r} is not reachable at cruise depth {st.depth_m:g} m: the seabed "
+                            f"rises to {-high:.1f} m depth on the straight line from the start")
+    if problems:
+        raise ScenarioError(f"{scen.name}: " + "; ".join(problems))
+    return scen
 
 
 def random_scenario(seed: int, size_m: float = 2000.0) -> Scenario:

@@ -19,7 +19,7 @@ ATMOSPHERE_KPA = 101.325
 
 @dataclass(frozen=True)
 class NoiseSpec:
-    """Standard deviations of the sensor noise (all Gaussian, seeded per world)."""
+    """Standard deviations of the sensor noise (all Gaussian, seeded per world), and the compass bias."""
 
     camera: float = 2.0
     """Pixel noise in 0-255 units."""
@@ -30,9 +30,16 @@ class NoiseSpec:
     laser: float = 0.02
     depth: float = 0.02
     gps: float = 1.5
+    heading_bias_deg: float = 0.0
+    """A constant compass (IMU yaw) bias in degrees, its sign drawn from the world seed: real compasses
+    carry one, so dead reckoning on the DVL and the compass drifts sideways with distance run. The
+    procedural worlds set COMPASS_BIAS_DEG; the shipped scenarios keep 0 until their results are re-measured."""
 
 
-NO_NOISE = NoiseSpec(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+COMPASS_BIAS_DEG = 0.2
+"""The procedural worlds' compass bias: about 3.5 m of sideways drift per km run."""
+
+NO_NOISE = NoiseSpec(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, heading_bias_deg=0.0)
 """For noise-free runs: ``dataclasses.replace(scenario, noise=NO_NOISE)``."""
 
 

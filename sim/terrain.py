@@ -8,6 +8,8 @@ streamer, the collision check and the renderer never care where heights come fro
   **canyon** region (a plateau cut by narrow meandering channels). Regions are seeded Voronoi cells,
   optionally overridden by discs a scenario places, and blended smoothly at their borders.
 * :class:`GridTerrain` — a stored height grid (the short navigate courses of :mod:`sim.course`).
+* :class:`SlopeTerrain` — the generated worlds of :mod:`sim.procedural`: a continental slope cut by
+  meandering canyons that deepens toward their axes, plains and hills from noise, and shallow rises.
 
 Coordinates are ENU metres: x east, y north, z up, the sea surface at z = 0 (so seabed heights are
 negative).
@@ -15,6 +17,7 @@ negative).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -184,3 +187,198 @@ class GridTerrain:
 
     def region(self, x, y) -> np.ndarray:
         return np.full(np.broadcast(np.asarray(x), np.asarray(y)).shape, REGION_KINDS.index(self.kind))
+
+
+# ---------------------------------------------------------------------------------- SlopeTerrain
+SLOPE_PLAIN_Z = -15.0
+"""Mean plain (and canyon plateau) level of a :class:`SlopeTerrain` before the slope and rises."""
+SLOPE_DEPTH_M = 8.0
+"""Extra depth at a canyon axis: the seabed deepens toward it like a continental slope."""
+SLOPE_LENGTH_M = 500.0
+"""Distance from a canyon axis over which that extra depth fades (smoothstep) to nothing."""
+CHANNEL_DEPTH_M = 4.5
+"""Depth of a channel below its rims; its floor (the inner 40 % of the width) is flat."""
+RIM_M = 30.0
+"""How far beyond a channel's walls the seabed still counts (and is painted) as canyon."""
+HILL_RELIEF_M = 24.0
+"""Hills rise from -40 m by up to this much, so their tops stay near -15 m, below any cruise depth."""
+
+
+@dataclass(frozen=True)
+class Canyon:
+    """A meandering channel: its axis as a polyline of (x, y) points and its width (m)."""
+
+    axis: tuple[tuple[float, float], ...]
+    width_m: float
+
+
+@dataclass(frozen=True)
+class Rise:
+    """A broad shallowing of the seabed: ``height_m`` at (x, y), fading to nothing at ``radius_m``."""
+
+    x: float
+    y: float
+    radius_m: float
+    height_m: float
+
+
+def _smoothstep(t: np.ndarray) -> np.ndarray:
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def segment_distance(x: np.ndarray, y: np.ndarray, a: np.ndarray, b: np.ndarray, reach: float) -> np.ndarray:
+    """Distance (m) from each point (flat arrays ``x``, ``y``) to the nearest of the segments a[k]-b[k]
+    (arrays (m, 2)), ``inf`` beyond ``reach``. Segments whose box lies farther than ``reach`` from all
+    the points are skipped, so the cost follows the nearby segments; points go in chunks so a large map
+    stays small in memory."""
+    out = np.full(x.shape, np.inf)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    chunk = 40_000
+    for k in range(0, x.size, chunk):
+        px, py = x[k:k + chunk], y[k:k + chunk]
+        near = ((hi[:, 0] >= px.min() - reach) & (lo[:, 0] <= px.max() + reach)
+                & (hi[:, 1] >= py.min() - reach) & (lo[:, 1] <= py.max() + reach))
+        if not near.any():
+            continue
+        ax, ay = a[near, 0], a[near, 1]
+        dx, dy = b[near, 0] - ax, b[near, 1] - ay
+        inv = 1.0 / np.maximum(dx * dx + dy * dy, 1e-12)
+        rx, ry = px[:, None] - ax, py[:, None] - ay
+        t = (rx * dx + ry * dy) * inv
+        np.clip(t, 0.0, 1.0, out=t)
+        rx -= t * dx
+        ry -= t * dy
+        d = np.sqrt((rx * rx + ry * ry).min(axis=1))
+        out[k:k + chunk] = np.where(d <= reach, d, np.inf)
+    return out
+
+
+class SlopeTerrain:
+    """A generated continental-slope seabed (:mod:`sim.procedural`), a pure function of its parts.
+
+    Canyons are meandering channels ``CHANNEL_DEPTH_M`` deep with ``RIM_M`` of canyon rock either side;
+    toward every canyon axis the whole seabed deepens by up to ``SLOPE_DEPTH_M`` over ``SLOPE_LENGTH_M``
+    and each :class:`Rise` lifts it, so depth under the vehicle hints at what lies beyond the camera's
+    range. Elsewhere seeded noise splits plain from hill (about ``hill_share`` of the area); ``plains``
+    discs force a plain. Same three landscape kinds (and textures) as :class:`WorldTerrain`.
+
+    Cheap on the streamer's 25 x 25 grids: the broad slope is read from a 5 m raster of the distance to
+    the axes (built once, bilinear), exact segment distances are taken only within a channel's reach,
+    and a kind whose weight is zero over a query is not evaluated.
+    """
+
+    finite = False  # heights exist beyond the mapped square; tiles stream there too
+    SLOPE_CELL_M = 5.0
+
+    def __init__(self, seed: int, size_m: float, canyons: tuple[Canyon, ...] = (),
+                 plains: tuple[RegionDisc, ...] = (), rises: tuple[Rise, ...] = (), hill_share: float = 0.4,
+                 blend_m: float = 30.0):
+        self.seed, self.size_m = int(seed), float(size_m)
+        self.canyons, self.plains, self.rises = tuple(canyons), tuple(plains), tuple(rises)
+        self.blend_m = blend_m
+        # fbm(500 m, 2 octaves) is close to uniform on [-0.45, 0.45] in its middle: a threshold for the share
+        self._hill_threshold = 0.9 * (0.5 - hill_share) if hill_share > 0 else np.inf
+        self._segments = [(np.asarray(c.axis[:-1], float), np.asarray(c.axis[1:], float)) for c in self.canyons]
+        self._boxes = [(*np.min(c.axis, axis=0), *np.max(c.axis, axis=0)) for c in self.canyons]
+        self._slope: np.ndarray | None = None
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        return (0.0, 0.0, self.size_m, self.size_m)
+
+    def axis_distance(self, x, y) -> np.ndarray:
+        """Exact distance (m) to the nearest canyon axis (``inf`` without canyons; for generators and tests)."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        d = np.full(x.size, np.inf)
+        for a, b in self._segments:
+            d = np.minimum(d, segment_distance(x.ravel(), y.ravel(), a, b, np.inf))
+        return d.reshape(x.shape)
+
+    def _slope_grid(self) -> np.ndarray:
+        """The slope's depth factor (1 on an axis, 0 from ``SLOPE_LENGTH_M`` on) on a raster covering the
+        square plus that length around it (beyond it every point is out of reach of all canyons)."""
+        if self._slope is None:
+            import cv2  # a dependency of the tile streamer already
+
+            cell, pad = self.SLOPE_CELL_M, SLOPE_LENGTH_M
+            n = math.ceil((self.size_m + 2 * pad) / cell) + 1
+            img = np.full((n, n), 255, np.uint8)
+            for c in self.canyons:  # pixel (row j, column i) is the point (i cell - pad, j cell - pad)
+                pts = np.round((np.asarray(c.axis) + pad) / cell * 16).astype(np.int32)
+                cv2.polylines(img, [pts], False, 0, 1, cv2.LINE_8, shift=4)
+            dist = cv2.distanceTransform(img, cv2.DIST_L2, cv2.DIST_MASK_PRECISE).astype(float) * cell
+            self._slope = 1.0 - _smoothstep(dist / SLOPE_LENGTH_M) if self.canyons else np.zeros((n, n))
+        return self._slope
+
+    def slope(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Depth factor of the slope toward the nearest canyon axis (0..1) at flat arrays of points."""
+        grid = self._slope_grid()
+        n, cell, pad = grid.shape[0], self.SLOPE_CELL_M, SLOPE_LENGTH_M
+        gx = np.clip((x + pad) / cell, 0.0, n - 1.0)
+        gy = np.clip((y + pad) / cell, 0.0, n - 1.0)
+        i, j = np.minimum(gx.astype(int), n - 2), np.minimum(gy.astype(int), n - 2)
+        fx, fy = gx - i, gy - j
+        top = grid[j, i] + fx * (grid[j, i + 1] - grid[j, i])
+        bottom = grid[j + 1, i] + fx * (grid[j + 1, i + 1] - grid[j + 1, i])
+        return top + fy * (bottom - top)
+
+    def _canyon_fields(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per point (flat arrays): the channel cut (0..1) and the canyon weight (0..1)."""
+        cut, weight = np.zeros(x.shape), np.zeros(x.shape)
+        if not x.size:
+            return cut, weight
+        lo_x, lo_y, hi_x, hi_y = x.min(), y.min(), x.max(), y.max()
+        for canyon, (a, b), (x0, y0, x1, y1) in zip(self.canyons, self._segments, self._boxes):
+            half = 0.5 * canyon.width_m
+            reach = half + RIM_M + self.blend_m
+            if x1 < lo_x - reach or x0 > hi_x + reach or y1 < lo_y - reach or y0 > hi_y + reach:
+                continue  # the whole canyon is out of reach: skip it cheaply
+            d = segment_distance(x, y, a, b, reach)
+            if not np.isfinite(d).any():
+                continue
+            cut = np.maximum(cut, 1.0 - _smoothstep((d / half - 0.4) / 0.6))
+            weight = np.maximum(weight, _smoothstep((half + RIM_M + 0.5 * self.blend_m - d) / self.blend_m))
+        return cut, weight
+
+    def _weights(self, x: np.ndarray, y: np.ndarray, canyon_w: np.ndarray) -> np.ndarray:
+        """Weights of plain, hill, canyon (shape (3, n), summing to 1)."""
+        if np.isfinite(self._hill_threshold):
+            hill = _smoothstep((fbm(x, y, 500.0, self.seed + 21, 2) - self._hill_threshold) / 0.12 + 0.5)
+        else:
+            hill = np.zeros(x.shape)
+        for k, disc in enumerate(self.plains):
+            d = np.hypot(x - disc.x, y - disc.y)
+            near = d < 1.15 * disc.radius_m + self.blend_m
+            if near.any():  # a ragged edge: the radius wanders by up to 15 %
+                d = d + 0.15 * disc.radius_m * value_noise(x, y, 0.5 * disc.radius_m, self.seed + 31 + k)
+                hill = hill * (1.0 - _smoothstep((disc.radius_m + self.blend_m - d) / self.blend_m))
+        rest = 1.0 - canyon_w
+        return np.stack([rest * (1.0 - hill), rest * hill, canyon_w])
+
+    def height(self, x, y) -> np.ndarray:
+        """Seabed z (m, negative below the surface) at the given points (arrays broadcast)."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        shape, x, y = x.shape, x.ravel(), y.ravel()
+        cut, canyon_w = self._canyon_fields(x, y)
+        w = self._weights(x, y, canyon_w)
+        s = self.seed
+        h = np.zeros(x.shape)
+        if w[0].any() or w[2].any():  # plain; the canyon plateau is the same sand, rougher
+            sand = SLOPE_PLAIN_Z + 0.8 * fbm(x, y, 80.0, s + 1, 3) + 0.25 * value_noise(x, y, 6.0, s + 2)
+            h += (w[0] + w[2]) * sand
+        if w[1].any():
+            bumps = np.clip(fbm(x, y, 110.0, s + 3, 3) + 0.15, 0.0, 1.0) ** 0.8
+            h += w[1] * (-40.0 + HILL_RELIEF_M * bumps + 1.0 * value_noise(x, y, 12.0, s + 4))
+        if w[2].any():
+            h += w[2] * 0.7 * value_noise(x, y, 9.0, s + 7)
+        h -= SLOPE_DEPTH_M * self.slope(x, y) + CHANNEL_DEPTH_M * cut
+        for r in self.rises:
+            h += r.height_m * (1.0 - _smoothstep(np.hypot(x - r.x, y - r.y) / r.radius_m))
+        return h.reshape(shape)
+
+    def region(self, x, y) -> np.ndarray:
+        """Index into :data:`REGION_KINDS` of the dominant landscape at the given points."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        shape, x, y = x.shape, x.ravel(), y.ravel()
+        return np.argmax(self._weights(x, y, self._canyon_fields(x, y)[1]), axis=0).reshape(shape)

@@ -88,7 +88,7 @@ class OceanWorld:
         self.client = connect()
         self.dt = dt
         self.imu_window_s = imu_window_s
-        self._setup(scenario if isinstance(scenario, Scenario) else scenario_mod.load(scenario), seed)
+        self._setup(scenario_mod.resolve(scenario, seed), seed)
 
     # ----------------------------------------------------------------- building
     def _setup(self, scen: Scenario, seed: int | None) -> None:
@@ -105,6 +105,9 @@ class OceanWorld:
         self._cameras: dict[tuple[int, int], Camera] = {}
         self.camera_size = scen.camera_size
         self.rng = np.random.default_rng([self.seed, 7])
+        # the IMU yaw's constant error (rad; ground truth); its own stream, so the other noise is unchanged
+        sign = 1.0 if np.random.default_rng([self.seed, 102]).random() < 0.5 else -1.0
+        self.compass_bias = sign * math.radians(scen.noise.heading_bias_deg)
         self.objects = [SceneObject(self.client, spec, self.heights.height_at, k)
                         for k, spec in enumerate(scen.objects)]
         self._moving = [o for o in self.objects if o.spec.path]
@@ -118,7 +121,7 @@ class OceanWorld:
         self.collisions = 0
         self._in_contact = False
         self._last_hit = -math.inf
-        self.state = VehicleState(st.x, st.y, -st.depth_m, yaw=st.heading)
+        self.state = VehicleState(st.x, st.y, -st.depth_m, yaw=scenario_mod.start_heading(st, self.seed))
         self._traj: list[tuple[float, ...]] = []
         self._vel_hist: deque = deque(maxlen=max(2, round(self.imu_window_s / self.dt) + 1))
         self._record()
@@ -151,8 +154,7 @@ class OceanWorld:
 
     def reset(self, seed: int | None = None, scenario: Scenario | str | None = None) -> SensorReadings:
         """Rebuild the world (optionally with another seed or scenario) and return the first readings."""
-        scen = self.scenario if scenario is None else (
-            scenario if isinstance(scenario, Scenario) else scenario_mod.load(scenario))
+        scen = self.scenario if scenario is None else scenario_mod.resolve(scenario, seed)
         self._setup(scen, self.seed if seed is None else seed)
         return self.sensors()
 
@@ -358,7 +360,7 @@ class OceanWorld:
         rates = (rates[0], rates[1], math.remainder(v1[5] - v0[5], 2 * math.pi) / span)
         return ImuReading(noisy(to_body(acc, s.roll, s.pitch, s.yaw), n.accel, self.rng),
                           noisy(rates, n.gyro, self.rng),
-                          noisy((s.roll, s.pitch, s.yaw), n.attitude, self.rng), span)
+                          noisy((s.roll, s.pitch, s.yaw + self.compass_bias), n.attitude, self.rng), span)
 
     def dvl(self) -> DvlReading:
         s, n = self.state, self.scenario.noise
