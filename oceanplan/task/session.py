@@ -113,9 +113,12 @@ class PlanningSession:
     def __exit__(self, *exc) -> None:
         self.close()
 
-    def solve(self, task: PlanningTask | None = None) -> Plan:
-        """A validated plan for `task` (default: the base problem's own state and goal)."""
+    def solve(self, task: PlanningTask | None = None, base: Problem | None = None) -> Plan:
+        """A validated plan for `task` (default: the base problem's own state and goal). A new `base` (the
+        same domain with this phase's place objects, `oceanplan.task.places`) is prepared afresh."""
         t0 = time.perf_counter()
+        if base is not None and base is not self.base:
+            self.base, self._original, self._prepared, self._goal = base, None, None, None
         original = self._set_task(task)
         if self._prepared is None:
             self._prepared = _Prepared(original, self._engine, self._spec, self.htn)
