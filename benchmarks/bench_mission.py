@@ -7,7 +7,7 @@ imports count as they do for a user; the figures come from its report.json (`sta
 `startup_stages_s`, `first_heuristic_s`, `wall_time_s`). Targets (issue 6): Mission 1 wall time ≤ 60 s,
 startup ≤ 5 s. Startup ends when the vehicle starts its first sense sweep; the language model may still
 be loading in its worker process then, and `first_heuristic_s` is when it first answered.
-The load average is printed first: a second job on a 2-core machine slows both.
+The load average is printed first: a second job on a two-core CPU slows both.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The navigate Q-network: the paper's convolutions -> flatten -> feed-forward -> four Q values.
 
-Sized for a 2-core CPU (facts.md): half the Nature-DQN width (16/32/32 channels) with a 256-unit
+Sized for training on two CPU cores: half the Nature-DQN width (16/32/32 channels) with a 256-unit
 fully connected layer trains at ~10 ms per batch-64 update, a fifth of the full-width cost.
 :class:`NavigateCNN` is the stable-baselines3 features extractor used in training;
 :class:`QNetwork` is the same network standing alone (identical parameter names to SB3's

@@ -55,7 +55,7 @@ class TrainConfig:
     image_size: int = 64
     """Camera image edge (pixels)."""
     channels: tuple[int, int, int] = (16, 32, 32)
-    """Conv channels (half the Nature-DQN width: ~10 ms per update on 2 cores)."""
+    """Conv channels (half the Nature-DQN width: ~10 ms per update on two CPU cores)."""
     features_dim: int = 256
     """Width of the fully connected layer before the Q head."""
     gamma: float = 0.95
@@ -98,7 +98,7 @@ class TrainConfig:
     test_episodes: int = len(TEST_SEEDS)
     """Held-out test seeds (from 5000 upward) evaluated once on the selected checkpoint."""
     torch_threads: int = 1
-    """Torch CPU threads (the env and the learner share a 2-core machine)."""
+    """Torch CPU threads (the env and the learner share the CPU cores)."""
     out: str = "runs"
     """Folder the run's folder is created in."""
     name: str = ""

@@ -1,6 +1,6 @@
 """Train the detection verifier (verifier.py) on simulator frames labelled from ground truth.
 
-    python -m oceanplan.perception.train_verifier             # ~10 min on 2 cores; writes references/verifier.*
+    python -m oceanplan.perception.train_verifier             # ~10 min on two CPU cores; writes references/verifier.*
     python -m oceanplan.perception.train_verifier --smoke     # seconds: a test that the loop runs
 
 Candidates are what the embedded detector finds with a check that accepts every blob (colour evidence
