@@ -170,10 +170,22 @@ def _target_seen_from_cruise(terrain: SlopeTerrain, x: float, y: float) -> None:
         raise _Redraw
 
 
-def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
-    canyons = _canyons(rng, size, 2, 5)
+def _slope(rng: np.random.Generator, size: float, lo: int, hi: int) -> tuple[list[Canyon], int, SlopeTerrain]:
+    """Between `lo` and `hi` canyons, the terrain seed, and the seabed of the canyons alone."""
+    canyons = _canyons(rng, size, lo, hi)
     tseed = int(rng.integers(2**30))
-    base = SlopeTerrain(tseed, size, tuple(canyons))
+    return canyons, tseed, SlopeTerrain(tseed, size, tuple(canyons))
+
+
+def _plain_centre(rng: np.random.Generator, size: float, canyons: list[Canyon], base: SlopeTerrain,
+                  margin_m: float, axis_m: float) -> tuple[float, float]:
+    """The middle of an open plain at least `axis_m` from every canyon axis."""
+    return _spot(rng, size, margin_m, lambda x, y: _axis_distance(canyons, x, y) >= axis_m
+                 and _open_plain(base, x, y, 150.0))
+
+
+def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
+    canyons, tseed, base = _slope(rng, size, 2, 5)
     wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
     start = _around(rng, wx, wy, 200.0, 1500.0, size, 200.0)
     reef = _spot(rng, size, 250.0, lambda x, y: _axis_distance(canyons, x, y) >= 350.0
@@ -186,11 +198,8 @@ def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
 
 
 def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
-    canyons = _canyons(rng, size, 1, 3)
-    tseed = int(rng.integers(2**30))
-    base = SlopeTerrain(tseed, size, tuple(canyons))
-    centre = _spot(rng, size, 450.0, lambda x, y: _axis_distance(canyons, x, y) >= 700.0
-                   and _open_plain(base, x, y, 150.0))
+    canyons, tseed, base = _slope(rng, size, 1, 3)
+    centre = _plain_centre(rng, size, canyons, base, 450.0, 700.0)
     plains = [RegionDisc("plain", *centre, float(rng.uniform(200.0, 300.0)))]
     for _ in range(int(rng.integers(1, 4))):  # other plains, without reefs
         r = float(rng.uniform(150.0, 250.0))
@@ -224,11 +233,8 @@ def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
 
 
 def _against_knowledge(rng: np.random.Generator, seed: int, size: float) -> Scenario:
-    canyons = _canyons(rng, size, 2, 4)
-    tseed = int(rng.integers(2**30))
-    base = SlopeTerrain(tseed, size, tuple(canyons))
-    centre = _spot(rng, size, 400.0, lambda x, y: _axis_distance(canyons, x, y) >= 600.0
-                   and _open_plain(base, x, y, 150.0))
+    canyons, tseed, base = _slope(rng, size, 2, 4)
+    centre = _plain_centre(rng, size, canyons, base, 400.0, 600.0)
     wx, wy = _around(rng, *centre, 0.0, 60.0, size, 300.0)
     start = _around(rng, wx, wy, 150.0, 600.0, size, 200.0)
     reef = _spot(rng, size, 250.0, lambda x, y: _axis_distance(canyons, x, y) >= 350.0
