@@ -35,8 +35,6 @@ LANDSCAPE_PSEUDO = 0.02
 RIDGE_M = 10.0
 """The depth plane's slope is shrunk unless the soundings spread well beyond this (a straight track
 fixes no slope across it)."""
-MISS_CAP = 64
-"""Looks beyond this many count no more: (1 - pd)^64 is already nil, and float64 must not underflow."""
 
 
 @dataclass(frozen=True)
@@ -78,9 +76,10 @@ class BeliefMap:
         self.looks = np.zeros((n, n), np.int32)
         """Camera frames whose footprint covered each cell."""
         self.misses = np.zeros((n, n), np.int32)
-        """Independent looks that saw nothing (frames of one sweep count once): the posterior's exponent."""
+        """Independent looks that saw nothing (frames of one sweep count once)."""
+        self.survival = np.ones((n, n), np.float32)
+        """P(not detected yet | target in the cell): the product of (1 - pd) over those looks."""
         self.first_look = np.full((n, n), np.inf)
-        self.last_look = np.full((n, n), -np.inf)
         self._sweep = np.full((n, n), -1, np.int64)
         self._sweep_ids: dict[Hashable, int] = {}
         self.loglik = np.zeros((n, n, len(kinds)), np.float32)
@@ -96,7 +95,6 @@ class BeliefMap:
         self.x = self.y = 0.5 * size_m
         self.time_s = 0.0
         self.weights: dict[str, float] = {}
-        self._miss_table = (1.0 - pd) ** np.arange(MISS_CAP + 1)
         self._prior = np.full((n, n), 1.0 / (n * n))
         self._posterior: np.ndarray | None = None
         self._landscape: np.ndarray | None = None
@@ -117,11 +115,12 @@ class BeliefMap:
     # ---- evidence in -------------------------------------------------------------------------------
     def look(self, x: float, y: float, heading_rad: float, fov_deg: float, range_m: float,
              landscape: Mapping[str, float] | None = None, time_s: float = 0.0, *,
-             sweep: Hashable | None = None, near_m: float = 0.0) -> int:
+             sweep: Hashable | None = None, near_m: float = 0.0, pd: float | None = None) -> int:
         """One camera frame's seabed footprint (the sector of half-angle fov/2 about `heading_rad`, ENU: 0 =
         east, counter-clockwise, from `near_m` out to the horizontal `range_m`) looked at, seeing nothing of
         the target. Frames with the same `sweep` key count one look per cell: overlapping views of one
-        sweep are not independent chances. Returns the number of cells covered."""
+        sweep are not independent chances. `pd` overrides the map's detection probability for this look (a
+        seabed near the edge of the visibility is seen worse). Returns the number of cells covered."""
         self.x, self.y, self.time_s = x, y, max(self.time_s, time_s)
         c, n = self.cell_m, self.n
         r = max(float(range_m), 0.0)
@@ -142,16 +141,16 @@ class BeliefMap:
         self.n_looks += 1
         win = (slice(iy0, iy1), slice(ix0, ix1))
         self.looks[win][mask] += 1
-        first, last = self.first_look[win], self.last_look[win]
+        first = self.first_look[win]
         first[mask] = np.minimum(first[mask], time_s)
-        last[mask] = np.maximum(last[mask], time_s)
-        if sweep is None:
-            self.misses[win][mask] += 1
-        else:
+        miss = mask
+        if sweep is not None:
             sid = self._sweep_ids.setdefault(sweep, len(self._sweep_ids))
             seen = self._sweep[win]
-            self.misses[win][mask & (seen != sid)] += 1
+            miss = mask & (seen != sid)
             seen[mask] = sid
+        self.misses[win][miss] += 1
+        self.survival[win][miss] *= np.float32(1.0 - (self.pd if pd is None else pd))
         if landscape:
             self.loglik[win][mask] += self._log_evidence(landscape)
             self.frames[win][mask] += 1
@@ -268,10 +267,11 @@ class BeliefMap:
         return belief
 
     def depth_belief(self) -> np.ndarray:
-        """(n, n, 3) P(deeper, shallower, level seabed | cell) than under the vehicle now, from a weighted
-        least-squares plane through the soundings within `trend_radius_m`; logistic in the predicted depth
-        difference (`level_m` either side counts as level, `trend_scale_m` wide), fading to no opinion
-        beyond the radius, where a plane is an extrapolation."""
+        """(n, n, 3) P(deeper, shallower, level seabed | cell) than the median of all soundings so far (a
+        reference that moves slowly, so a place does not turn "deeper" because the vehicle climbed), from a
+        weighted least-squares plane through the soundings within `trend_radius_m` of the vehicle; logistic
+        in the predicted depth difference (`level_m` either side counts as level, `trend_scale_m` wide),
+        fading to no opinion beyond the radius, where a plane is an extrapolation."""
         key = (self.x, self.y, self._n_sound)
         if self._depth is not None and self._depth[0] == key:
             return self._depth[1]
@@ -285,10 +285,11 @@ class BeliefMap:
             w = np.exp(-r2[near] / (2 * (0.5 * big_r) ** 2))
             a = np.stack([np.ones_like(w), dx[near], dy[near]], axis=1)
             normal = (a * w[:, None]).T @ a + np.diag([0.0, 1.0, 1.0]) * w.sum() * RIDGE_M**2
-            _, gx, gy = np.linalg.solve(normal + 1e-9 * np.eye(3), (a * w[:, None]).T @ s[near, 2])
+            z0, gx, gy = np.linalg.solve(normal + 1e-9 * np.eye(3), (a * w[:, None]).T @ s[near, 2])
             c = self.centres.astype(np.float32)
             cx, cy = c[None, :] - np.float32(self.x), c[:, None] - np.float32(self.y)
-            deeper = -(np.float32(gx) * cx + np.float32(gy) * cy)  # m deeper than here (seabed_z falls with depth)
+            below = np.float32(np.median(s[:, 2]) - z0)  # how much deeper than the median the seabed is here
+            deeper = below - (np.float32(gx) * cx + np.float32(gy) * cy)  # seabed_z falls as it deepens
             sc, lv = np.float32(self.trend_scale_m), np.float32(self.level_m)
             fade = np.exp(-np.maximum(np.sqrt(cx * cx + cy * cy) - np.float32(big_r), 0) / np.float32(big_r))
             p_deep, p_shallow = _sigmoid((deeper - lv) / sc), _sigmoid((-deeper - lv) / sc)
@@ -337,9 +338,9 @@ class BeliefMap:
 
     @property
     def probability(self) -> np.ndarray:
-        """The normalised target posterior: prior * (1 - pd)^misses over the map."""
+        """The normalised target posterior: prior * survival over the map."""
         if self._posterior is None:
-            post = self._prior * self._miss_table[np.minimum(self.misses, MISS_CAP)]
+            post = self._prior * self.survival
             self._posterior = post / post.sum()
             self._posterior.flags.writeable = False
         return self._posterior
@@ -366,7 +367,7 @@ class BeliefMap:
         """A small JSON-able summary for the event log."""
         p = self.probability
         nz = p[p > 0]
-        survive = self._miss_table[np.minimum(self.misses, MISS_CAP)]
+        survive = self.survival
         return {"covered_ha": round(float(self.covered.sum()) * self.cell_m**2 / 1e4, 2),
                 "track_m": round(self.track_m, 1),
                 "recovered_fraction": round(self.recovered_fraction, 3),

@@ -17,10 +17,12 @@ from oceanplan.types import SceneDescription
 
 SEABED_FAR_PITCH_DEG = 20.0
 """The far edge of the seabed frame (pitched 60 degrees down, 80 degrees field of view) looks this far down."""
-MIN_REACH_M = 12.0
-"""A level frame shows what stands on the seabed at least this far, however low the vehicle is."""
-SIGHT_RANGE_M = {"close": 4.0}
-"""Estimated range of a sighting by position category; the others lie at about half the footprint."""
+MIN_REACH_M = 20.0
+"""A level frame shows what stands on the seabed this far, however low the vehicle is (within the visibility)."""
+CLEAR_VIEW_M = 10.0
+"""Within this of the visibility limit the seabed is seen worse: detection falls linearly to 0 at the limit."""
+CLOSE_RANGE_M = 4.0
+"""Estimated range of a sighting perception calls 'close'; the others lie at about half the footprint."""
 THIRD_RAD = {"left-far": 1.0, "right-far": -1.0}
 """Where in the view a sighting lies, in thirds of the field of view from its centre (+ left)."""
 
@@ -30,6 +32,12 @@ def reach_m(altitude_m: float, visibility_m: float) -> float:
     looks from this altitude (or the level frame's, close to the bottom)."""
     within = math.sqrt(max(visibility_m**2 - altitude_m**2, 0.0))
     return min(within, max(altitude_m / math.tan(math.radians(SEABED_FAR_PITCH_DEG)), MIN_REACH_M))
+
+
+def detection(pd: float, altitude_m: float, visibility_m: float) -> float:
+    """The chance one look detects a target on the seabed below: `pd` in clear view, less as the seabed
+    nears the visibility limit, nothing beyond it (the camera sees water)."""
+    return pd * min(max((visibility_m - altitude_m) / CLEAR_VIEW_M, 0.0), 1.0)
 
 
 def landscape_evidence(scene: SceneDescription, kinds: Sequence[str]) -> dict[str, float] | None:
@@ -45,12 +53,13 @@ def landscape_evidence(scene: SceneDescription, kinds: Sequence[str]) -> dict[st
 def observe_views(belief: BeliefMap, views: Sequence, x: float, y: float, altitude_m: float,
                   visibility_m: float, fov_deg: float, time_s: float) -> None:
     """Fold one sense sweep into the map: footprints, landscape evidence and sightings."""
-    reach = reach_m(altitude_m, visibility_m)
+    reach = reach_m(altitude_m, visibility_m) or MIN_REACH_M  # beyond the visibility: looked at, seen nothing
+    pd = detection(belief.pd, altitude_m, visibility_m)
     third = math.radians(fov_deg) / 3
     for view in views:
         belief.look(x, y, view.heading, fov_deg, reach, landscape_evidence(view.scene, belief.kinds), time_s,
-                    sweep=time_s)  # overlapping views of one sweep are one look per cell
+                    sweep=time_s, pd=pd)  # overlapping views of one sweep are one look per cell
         for obs in view.scene.objects:
-            r = SIGHT_RANGE_M.get(obs.position, 0.5 * reach)
+            r = CLOSE_RANGE_M if obs.position == "close" else 0.5 * reach
             bearing = view.heading + THIRD_RAD.get(obs.position, 0.0) * third
             belief.sight(obs.label, x + r * math.cos(bearing), y + r * math.sin(bearing), obs.confidence, time_s)

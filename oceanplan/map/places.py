@@ -22,6 +22,8 @@ import numpy as np
 from oceanplan.errors import InputError
 from oceanplan.map.belief import DEPTH_TRENDS, BeliefMap, Sighting
 
+LOOK_S = 30.0
+"""What searching a place costs beyond the travel: a phase's sweep, planning and its shortest leg."""
 BLOCK_M = 50.0
 """Edge of a named block (m): about the sense sweep's footprint across."""
 EXPLORED_AT = 0.6
@@ -107,12 +109,21 @@ class Blocks:
 
         self.cells = total(np.ones((bm.n, bm.n), np.float32))
         self.coverage = total(bm.covered.astype(np.float32)) / self.cells
-        self.mass = total(bm.probability)
+        prob = bm.probability
+        self.mass = total(prob)
+        # what a visit is worth: the mass of the block and its neighbours (~150 m), the ground a search
+        # there goes on to cover, so a big unexplored region beats a sliver left between two sweeps
+        self.reach = cv2.boxFilter(self.mass, -1, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
         self.landscape = total(bm.landscape_belief()) / self.cells[..., None]
         self.depth = total(bm.depth_belief()) / self.cells[..., None]
         self.area = self.cells * bm.cell_m**2
         span = np.minimum((np.arange(nb) + 1) * block_m, bm.size_m) + np.arange(nb) * block_m
         self.cx = 0.5 * span  # centre of each block's part inside the map, along either axis
+        # where a visit goes: the centre of the block's target probability, which leaves the ground seen
+        # already (a partly explored block is searched where it is not yet)
+        held = np.maximum(self.mass, 1e-300)
+        self.vx = np.where(self.mass > 0, total(prob * bm.centres[None, :]) / held, self.cx[None, :])
+        self.vy = np.where(self.mass > 0, total(prob * bm.centres[:, None]) / held, self.cx[:, None])
 
     @property
     def explored(self) -> np.ndarray:
@@ -146,11 +157,11 @@ def _make(blocks: Blocks, members: np.ndarray, kind: str, x: float, y: float, pd
     """The place of a patch (boolean block mask): its best block to visit by rate, named by that block."""
     mass = blocks.mass[members]
     bj_all, bi_all = np.nonzero(members)
-    dist = np.hypot(blocks.cx[bi_all] - x, blocks.cx[bj_all] - y)
-    rate = pd * mass / (dist / speed_mps + look_s)
+    dist = np.hypot(blocks.vx[members] - x, blocks.vy[members] - y)
+    rate = pd * blocks.reach[members] / (dist / speed_mps + look_s)
     best = int(rate.argmax())
     bj, bi = int(bj_all[best]), int(bi_all[best])
-    px, py, d = float(blocks.cx[bi]), float(blocks.cx[bj]), float(dist[best])
+    px, py, d = float(blocks.vx[bj, bi]), float(blocks.vy[bj, bi]), float(dist[best])
     b = bearing_deg(x, y, px, py)
     area, held = float(blocks.area[members].sum()), float(mass.sum())
     text = f"{blocks.words(bj, bi)} {where_words(d, b)}, {_ha(area)}, {100 * held:.2g} % of the target probability"
@@ -169,7 +180,7 @@ def _patches(mask: np.ndarray, octant: np.ndarray, key: np.ndarray | None = None
 
 
 def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_mps: float = 1.5,
-               look_s: float = 10.0, revisit: bool = False, block_m: float = BLOCK_M) -> tuple[Place, ...]:
+               look_s: float = LOOK_S, revisit: bool = False, block_m: float = BLOCK_M) -> tuple[Place, ...]:
     """Up to k places, best first by probability found per second. Explored blocks are offered only
     with `revisit` (everything seen: look again where the target is still most probable)."""
     blocks = Blocks(belief_map, block_m)
@@ -185,8 +196,8 @@ def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_m
     # the richest blocks anywhere (a far, rich place can win) and the best by rate, each on its own
     taken = frontier | sure
     open_ = ~taken if revisit else ~taken & ~blocks.explored
-    dist = np.hypot(bx - x, by - y)
-    rate = np.where(open_, pd * blocks.mass / (dist / speed_mps + look_s), -1.0)
+    dist = np.hypot(blocks.vx - x, blocks.vy - y)
+    rate = np.where(open_, pd * blocks.reach / (dist / speed_mps + look_s), -1.0)
     richest = np.argsort(np.where(open_, blocks.mass, -1.0), axis=None)[::-1][:k]
     for flat in dict.fromkeys([*richest.tolist(), *np.argsort(rate, axis=None)[::-1][:k].tolist()]):
         bj, bi = divmod(int(flat), nb)
@@ -217,7 +228,7 @@ def _sightings(blocks: Blocks, x: float, y: float, speed_mps: float, look_s: flo
 
 
 def place_at(belief_map: BeliefMap, tx: float, ty: float, x: float, y: float, kind: str, text: str = "", *,
-             speed_mps: float = 1.5, look_s: float = 10.0, block_m: float = BLOCK_M,
+             speed_mps: float = 1.5, look_s: float = LOOK_S, block_m: float = BLOCK_M,
              blocks: Blocks | None = None) -> Place:
     """A place at a given point (a pattern's waypoint, a sighting), named by the block holding it, seen
     from the vehicle at (x, y); `text` leads its words."""
@@ -228,7 +239,7 @@ def place_at(belief_map: BeliefMap, tx: float, ty: float, x: float, y: float, ki
     d, b = math.hypot(tx - x, ty - y), bearing_deg(x, y, tx, ty)
     mass = float(blocks.mass[bj, bi])
     lead = text or blocks.words(bj, bi)
-    rate = belief_map.pd * mass / (d / speed_mps + look_s)
+    rate = belief_map.pd * float(blocks.reach[bj, bi]) / (d / speed_mps + look_s)
     return Place(name_of(bi, bj), tx, ty, kind, float(blocks.area[bj, bi]), mass, d, b,
                  f"{lead} {where_words(d, b)}", rate)
 

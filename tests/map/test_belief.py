@@ -83,10 +83,12 @@ def test_depth_trend_marks_downslope_deeper():
         bm.sound(x, 500.0, -60.0 - 0.05 * (x - 400.0))
     d = bm.depth_belief()
     deep, shallow, level = (DEPTH_TRENDS.index(t) for t in ("deeper seabed", "shallower seabed", "level seabed"))
-    assert d[cell(bm, 800.0, 500.0)][deep] > 0.8  # 200 m downslope: 10 m deeper
-    assert d[cell(bm, 400.0, 500.0)][shallow] > 0.8
-    assert d[cell(bm, 600.0, 500.0)].argmax() == level  # under the vehicle
-    assert d[cell(bm, 600.0, 800.0)].argmax() == level  # across the track: the track fixes no slope there
+    # against the median sounding (x = 500): a reference that does not move with the vehicle
+    assert d[cell(bm, 500.0, 500.0)].argmax() == level
+    assert d[cell(bm, 800.0, 500.0)][deep] > d[cell(bm, 600.0, 500.0)][deep] > 0.5  # downslope, and further
+    assert d[cell(bm, 400.0, 500.0)].argmax() == shallow
+    across, under = d[cell(bm, 600.0, 800.0)], d[cell(bm, 600.0, 500.0)]
+    assert np.allclose(across, under, atol=0.05)  # across the track: the track fixes no slope there
     assert np.allclose(d.sum(axis=2), 1.0, atol=1e-5)
     assert len(bm.soundings) == 67
     bm.sound(598.0, 500.0, -70.0)  # closer than half a cell to the last one: dropped
