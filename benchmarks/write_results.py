@@ -19,6 +19,7 @@ run `--jobs` at a time. Its default seeds are validation seeds (10000-10019, see
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib.util
 import json
 import os
@@ -31,6 +32,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from oceanplan.experiments.__main__ import COMMANDS
+
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "results.md"
 RESULTS = ROOT / "docs" / "results"
@@ -39,8 +42,6 @@ VALIDATION_SEEDS = "10000-10019"
 
 BLOCK = re.compile(r"(?P<open><!-- results:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(?P<close><!-- /results -->)", re.S)
 
-STAGES = ("imports and config", "world", "task planner", "perception", "llm planner", "motion")
-MISSIONS = {1: "Search the aborted warship", 2: "Search the glider near coral reef"}
 SITUATIONS = {
     "speed_drop": ("1: thrust drops to 15 % at 20 s",
                    "flag 2 (speed drop, no impact) → state rewritten with `replanned` → re-solved → "
@@ -90,11 +91,18 @@ def _trim(report: dict) -> dict:
     return run
 
 
-def measure_bench_mission(args: argparse.Namespace) -> dict:
+@functools.cache
+def _bench_mission():
+    """benchmarks/bench_mission.py as a module (a script, not a package): its run_once and STAGES."""
     spec = importlib.util.spec_from_file_location("bench_mission", ROOT / "benchmarks" / "bench_mission.py")
     bench = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(bench)
-    command, scenario = MISSIONS[1], "mission1"
+    return bench
+
+
+def measure_bench_mission(args: argparse.Namespace) -> dict:
+    bench = _bench_mission()
+    command, scenario = COMMANDS[1]
     with tempfile.TemporaryDirectory() as tmp:
         runs = [_trim(bench.run_once(command, scenario, None, Path(tmp) / str(i))) for i in range(args.runs)]
     return {"command": f"python benchmarks/bench_mission.py --runs {args.runs}", "runs": runs}
@@ -151,7 +159,8 @@ def _median(runs: list[dict], key: str) -> float | None:
 def table_bench_mission(data: dict) -> str:
     runs = data["runs"]
     seen = {k for r in runs for k in r.get("startup_stages_s", {})}
-    order = [k for k in STAGES if k in seen] + sorted(seen - set(STAGES))
+    stages = _bench_mission().STAGES
+    order = [k for k in stages if k in seen] + sorted(seen - set(stages))
     stages = ", ".join(f"{k} {statistics.median(r['startup_stages_s'].get(k, 0.0) for r in runs):.2f}"
                        for k in order)
     walls = [r["wall_time_s"] for r in runs]
@@ -177,7 +186,7 @@ def table_missions(*datas: dict) -> str:
         row = data["summary"]["variants"]["full"]
         phases = [r["phases"] for r in data["runs"]]
         walls = [r["wall_time_s"] for r in data["runs"] if r.get("wall_time_s") is not None]
-        title = f"{data['mission']}: \"{MISSIONS[data['mission']]}\""
+        title = f"{data['mission']}: \"{COMMANDS[data['mission']][0]}\""
         lines.append(f"| {title} | {row['successes']}/{row['runs']} | {row['collisions']} | "
                      f"{_s(row['mean_time_s'])} / {_s(row['median_time_s'])} | "
                      f"{statistics.median(phases):g} ({min(phases)}-{max(phases)}) | "

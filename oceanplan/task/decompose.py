@@ -13,24 +13,17 @@ import time
 from collections import defaultdict
 from collections.abc import Sequence
 
-from unified_planning.model import Object, Problem
+from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 
-from oceanplan.task.problem import with_task
+from oceanplan.task.problem import with_objects, with_task
 from oceanplan.task.session import PlanningSession
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep, Timings
 
 
 def _one_target(base: Problem, slot: str) -> Problem:
     """`base` with all target objects replaced by a single one named `slot`."""
-    sub = Problem(f"{base.name}-one-target", environment=base.environment)
-    for fluent in base.fluents:
-        sub.add_fluent(fluent, default_initial_value=base.fluents_defaults.get(fluent))
-    sub.add_actions(base.actions)
-    target_type = base.user_type("target")
-    sub.add_objects([o for o in base.all_objects if o.type != target_type])
-    sub.add_object(Object(slot, target_type))
-    return sub
+    return with_objects(base, "target", [slot], "one-target")
 
 
 def survey_targets(base: Problem, task: PlanningTask, planner: str = "pyperplan") -> Plan:

@@ -11,7 +11,9 @@ from __future__ import annotations
 from collections import OrderedDict
 from collections.abc import Sequence
 
-from unified_planning.model import Object, Problem
+from unified_planning.model import Problem
+
+from oceanplan.task.problem import with_objects
 
 AREA_TYPE = "area"
 _CACHE: OrderedDict[tuple[int, tuple[str, ...]], tuple[Problem, Problem]] = OrderedDict()
@@ -27,12 +29,7 @@ def with_places(base: Problem, names: Sequence[str]) -> Problem:
         _CACHE.move_to_end(key)
         return hit[1]
     area = base.user_type(AREA_TYPE)
-    problem = Problem(f"{base.name}-places", environment=base.environment)
-    for fluent in base.fluents:
-        problem.add_fluent(fluent, default_initial_value=base.fluents_defaults.get(fluent))
-    problem.add_actions(base.actions)
-    problem.add_objects([o for o in base.all_objects if o.type != area])
-    problem.add_objects([Object(name, area) for name in dict.fromkeys(names)])
+    problem = with_objects(base, AREA_TYPE, names, "places")
     for fact, value in base.explicit_initial_values.items():
         if all(a.object().type != area for a in fact.args):
             problem.set_initial_value(fact, value)

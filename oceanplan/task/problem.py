@@ -4,13 +4,26 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from unified_planning.model import FNode, Problem
+from unified_planning.model import FNode, Object, Problem
 
 from oceanplan.errors import InputError
 from oceanplan.types import Literal, PlanningTask
 
 RESCUE_GOAL = "rescued"
 REPLANNED = "replanned"
+
+
+def with_objects(base: Problem, type_name: str, names: Iterable[str], suffix: str) -> Problem:
+    """`base`'s domain (fluents with their defaults, actions) and objects, with those of `type_name`
+    replaced by `names`; no state and no goal."""
+    problem = Problem(f"{base.name}-{suffix}", environment=base.environment)
+    for fluent in base.fluents:
+        problem.add_fluent(fluent, default_initial_value=base.fluents_defaults.get(fluent))
+    problem.add_actions(base.actions)
+    kind = base.user_type(type_name)
+    problem.add_objects([o for o in base.all_objects if o.type != kind])
+    problem.add_objects([Object(name, kind) for name in dict.fromkeys(names)])
+    return problem
 
 
 def atom(problem: Problem, literal: Literal) -> FNode:
