@@ -22,6 +22,11 @@ from sim._bullet import p
 
 OBJECT_KINDS = ("warship", "glider", "coral_reef")
 
+RADIUS_M = {"warship": 19.0, "glider": 1.2, "coral_reef": 5.5}
+"""Bounding-sphere radius (m) of each kind of object as built here."""
+LIFT_M = {"warship": 1.6, "glider": 4.0, "coral_reef": 0.0}
+"""Height (m) of each kind's origin above the seabed when its spec leaves ``z`` None."""
+
 
 @dataclass(frozen=True)
 class ObjectSpec:
@@ -74,7 +79,7 @@ def _warship_parts() -> tuple[list[Part], float]:
         # the broken-off stern section, lying askew behind a gap
         ("box", (4.5, 2.6, 2.0), (-16.5, 0.8, -0.4), (0.25, 0.05, 0.35), _GREY),
     ]
-    return parts, 19.0
+    return parts, RADIUS_M["warship"]
 
 
 def _glider_parts() -> tuple[list[Part], float]:
@@ -88,7 +93,7 @@ def _glider_parts() -> tuple[list[Part], float]:
         ("box", (0.15, 0.02, 0.25), (-0.9, 0, 0.25), (0, 0, 0), _BLACK),
         ("cylinder", (0.015, 0.7), (-0.95, 0, 0.5), (0.0, -0.6, 0.0), _BLACK),
     ]
-    return parts, 1.2
+    return parts, RADIUS_M["glider"]
 
 
 def _reef_parts(name_seed: int, height_at) -> tuple[list[Part], float]:
@@ -106,7 +111,7 @@ def _reef_parts(name_seed: int, height_at) -> tuple[list[Part], float]:
         else:
             rad = rng.uniform(0.45, 1.2)
             parts.append(("sphere", (rad,), (dx, dy, ground + 0.5 * rad), (0, 0, 0), colour))
-    return parts, 5.5
+    return parts, RADIUS_M["coral_reef"]
 
 
 def _shape(client: int, part: Part) -> tuple[int, int]:
@@ -150,14 +155,15 @@ class SceneObject:
         if spec.kind == "warship":
             parts, self.radius_m = _warship_parts()
             self.roll, self.pitch = 0.35, -0.07
-            z = ground + 1.6 if spec.z is None else spec.z
+            lift = LIFT_M["warship"]
         elif spec.kind == "glider":
             parts, self.radius_m = _glider_parts()
-            z = ground + 4.0 if spec.z is None else spec.z
+            lift = LIFT_M["glider"]
         else:
             parts, self.radius_m = _reef_parts(1000 + index,
                                                lambda dx, dy: height_at(spec.x + dx, spec.y + dy) - ground)
-            z = ground if spec.z is None else spec.z
+            lift = LIFT_M["coral_reef"]
+        z = ground + lift if spec.z is None else spec.z
         self.start = (spec.x, spec.y, z)
         self.x, self.y, self.z, self.yaw = spec.x, spec.y, z, spec.yaw
         self._parts = parts

@@ -31,7 +31,7 @@ from sim.currents import CurrentSpec
 from sim.objects import ObjectSpec
 from sim.scenario import Scenario, ScenarioError, Start, check
 from sim.sensors import COMPASS_BIAS_DEG, NoiseSpec
-from sim.terrain import REGION_KINDS, Canyon, RegionDisc, Rise, SlopeTerrain, segment_distance
+from sim.terrain import REGION_KINDS, Canyon, RegionDisc, Rise, SlopeTerrain, axis_distance
 
 SEED_RANGES: dict[str, tuple[int, int | None]] = {
     "development": (0, 9999),
@@ -57,15 +57,6 @@ class _Redraw(Exception):
     """A draw broke a rule; the generator draws again from the same stream (still deterministic)."""
 
 
-def _axis_distance(canyons: list[Canyon], x: float, y: float) -> float:
-    """Distance (m) from (x, y) to the nearest canyon axis (inf without canyons)."""
-    best = math.inf
-    for c in canyons:
-        pts = np.asarray(c.axis)
-        best = min(best, float(segment_distance(np.array([x]), np.array([y]), pts[:-1], pts[1:], math.inf)[0]))
-    return best
-
-
 def _meander(rng: np.random.Generator, size: float, length: float, margin: float) -> tuple | None:
     """A meandering polyline of ``length`` m in 30 m steps, or None if it leaves the square."""
     x, y = rng.uniform(margin, size - margin, 2)
@@ -89,7 +80,7 @@ def _canyons(rng: np.random.Generator, size: float, lo: int, hi: int, apart_m: f
             break
         length, width = rng.uniform(300.0, 1200.0), rng.uniform(40.0, 80.0)
         axis = _meander(rng, size, length, 150.0)
-        if axis is not None and all(_axis_distance(canyons, *q) >= apart_m for q in axis):
+        if axis is not None and bool((axis_distance(canyons, *np.transpose(axis)) >= apart_m).all()):
             canyons.append(Canyon(axis, float(width)))
     if len(canyons) < lo:
         raise _Redraw
@@ -180,7 +171,7 @@ def _slope(rng: np.random.Generator, size: float, lo: int, hi: int) -> tuple[lis
 def _plain_centre(rng: np.random.Generator, size: float, canyons: list[Canyon], base: SlopeTerrain,
                   margin_m: float, axis_m: float) -> tuple[float, float]:
     """The middle of an open plain at least `axis_m` from every canyon axis."""
-    return _spot(rng, size, margin_m, lambda x, y: _axis_distance(canyons, x, y) >= axis_m
+    return _spot(rng, size, margin_m, lambda x, y: axis_distance(canyons, x, y) >= axis_m
                  and _open_plain(base, x, y, 150.0))
 
 
@@ -188,7 +179,7 @@ def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
     canyons, tseed, base = _slope(rng, size, 2, 5)
     wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
     start = _around(rng, wx, wy, 200.0, 1500.0, size, 200.0)
-    reef = _spot(rng, size, 250.0, lambda x, y: _axis_distance(canyons, x, y) >= 350.0
+    reef = _spot(rng, size, 250.0, lambda x, y: axis_distance(canyons, x, y) >= 350.0
                  and math.dist((x, y), (wx, wy)) >= 300.0 and math.dist((x, y), start) >= 100.0
                  and _open_plain(base, x, y, 100.0))
     terrain = SlopeTerrain(tseed, size, tuple(canyons), (RegionDisc("plain", *reef, 120.0),))
@@ -204,7 +195,7 @@ def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
     for _ in range(int(rng.integers(1, 4))):  # other plains, without reefs
         r = float(rng.uniform(150.0, 250.0))
         spot = _spot(rng, size, 200.0, lambda x, y, r=r: math.dist((x, y), centre) >= 800.0
-                     and _axis_distance(canyons, x, y) >= r + 100.0 and _open_plain(base, x, y, 0.6 * r))
+                     and axis_distance(canyons, x, y) >= r + 100.0 and _open_plain(base, x, y, 0.6 * r))
         plains.append(RegionDisc("plain", *spot, r))
     terrain = SlopeTerrain(tseed, size, tuple(canyons), tuple(plains), (Rise(*centre, 450.0, REEF_RISE_M),))
     # the reef sits on the raised plain, low enough that its coral stays below cruise depth
@@ -237,7 +228,7 @@ def _against_knowledge(rng: np.random.Generator, seed: int, size: float) -> Scen
     centre = _plain_centre(rng, size, canyons, base, 400.0, 600.0)
     wx, wy = _around(rng, *centre, 0.0, 60.0, size, 300.0)
     start = _around(rng, wx, wy, 150.0, 600.0, size, 200.0)
-    reef = _spot(rng, size, 250.0, lambda x, y: _axis_distance(canyons, x, y) >= 350.0
+    reef = _spot(rng, size, 250.0, lambda x, y: axis_distance(canyons, x, y) >= 350.0
                  and math.dist((x, y), (wx, wy)) >= 400.0 and math.dist((x, y), start) >= 100.0
                  and _open_plain(base, x, y, 100.0))
     plains = (RegionDisc("plain", *centre, float(rng.uniform(200.0, 300.0))), RegionDisc("plain", *reef, 120.0))

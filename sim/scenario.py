@@ -23,7 +23,7 @@ import numpy as np
 
 from sim.currents import CurrentSpec
 from sim.faults import FAULT_TYPES, Fault, Trigger
-from sim.objects import OBJECT_KINDS, ObjectSpec
+from sim.objects import LIFT_M, OBJECT_KINDS, RADIUS_M, ObjectSpec
 from sim.sensors import NoiseSpec
 from sim.terrain import REGION_KINDS, RegionDisc, Terrain, WorldTerrain
 from sim.vehicle import VehicleParams
@@ -308,12 +308,6 @@ def resolve(scenario: Scenario | str | Path, seed: int | None = None) -> Scenari
     return load(scenario, seed if str(scenario).startswith(PROCEDURAL) else None)
 
 
-_BOUNDING_M = {"warship": 19.0, "glider": 1.2, "coral_reef": 5.5}
-"""Bounding-sphere radii of the objects (as built in sim/objects.py) and, below, their default height
-above the seabed."""
-_LIFT_M = {"warship": 1.6, "glider": 4.0, "coral_reef": 0.0}
-
-
 def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scenario:
     """Test that a world is usable and return it, else raise :class:`ScenarioError` listing every problem:
     the start and all objects (and their paths) inside the square, unique names, the start at least
@@ -340,8 +334,8 @@ def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scen
     for o in scen.objects:
         if outside(o.x, o.y) or any(outside(*q) for q in o.path):
             problems.append(f"object {o.name!r} (or its path) leaves the {size:g} m world")
-        z = o.z if o.z is not None else float(terrain.height(o.x, o.y)) + _LIFT_M[o.kind]
-        if math.dist((st.x, st.y, cruise_z), (o.x, o.y, z)) < _BOUNDING_M[o.kind]:
+        z = o.z if o.z is not None else float(terrain.height(o.x, o.y)) + LIFT_M[o.kind]
+        if math.dist((st.x, st.y, cruise_z), (o.x, o.y, z)) < RADIUS_M[o.kind]:
             problems.append(f"the start is inside object {o.name!r}")
         n = max(2, math.ceil(math.hypot(o.x - st.x, o.y - st.y) / step_m) + 1)
         t = np.linspace(0.0, 1.0, n)

@@ -17,7 +17,9 @@ negative).
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -254,6 +256,36 @@ def segment_distance(x: np.ndarray, y: np.ndarray, a: np.ndarray, b: np.ndarray,
     return out
 
 
+def _build_segments(canyon: Canyon) -> tuple[np.ndarray, np.ndarray]:
+    pts = np.asarray(canyon.axis, float)
+    a, b = pts[:-1], pts[1:]
+    a.setflags(write=False)
+    b.setflags(write=False)
+    return a, b
+
+
+_cached_segments = functools.lru_cache(maxsize=256)(_build_segments)
+
+
+def _axis_segments(canyon: Canyon) -> tuple[np.ndarray, np.ndarray]:
+    """A canyon's axis as segment start and end points (arrays (m, 2), read-only), built once per canyon."""
+    try:
+        return _cached_segments(canyon)
+    except TypeError:  # an axis given as lists is not hashable: build it afresh
+        return _build_segments(canyon)
+
+
+def axis_distance(canyons: Iterable[Canyon], x, y) -> np.ndarray:
+    """Exact distance (m) from the given points (arrays broadcast) to the nearest axis of ``canyons``
+    (``inf`` without canyons)."""
+    x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+    fx, fy = x.ravel(), y.ravel()
+    d = np.full(fx.shape, np.inf)
+    for c in canyons:
+        d = np.minimum(d, segment_distance(fx, fy, *_axis_segments(c), np.inf))
+    return d.reshape(x.shape)
+
+
 class SlopeTerrain:
     """A generated continental-slope seabed (:mod:`sim.procedural`), a pure function of its parts.
 
@@ -279,9 +311,9 @@ class SlopeTerrain:
         self.blend_m = blend_m
         # fbm(500 m, 2 octaves) is close to uniform on [-0.45, 0.45] in its middle: a threshold for the share
         self._hill_threshold = 0.9 * (0.5 - hill_share) if hill_share > 0 else np.inf
-        self._segments = [(np.asarray(c.axis[:-1], float), np.asarray(c.axis[1:], float)) for c in self.canyons]
+        self._segments = [_axis_segments(c) for c in self.canyons]
         self._boxes = [(*np.min(c.axis, axis=0), *np.max(c.axis, axis=0)) for c in self.canyons]
-        self._slope: np.ndarray | None = None
+        self._slope: GridTerrain | None = None
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -289,15 +321,11 @@ class SlopeTerrain:
 
     def axis_distance(self, x, y) -> np.ndarray:
         """Exact distance (m) to the nearest canyon axis (``inf`` without canyons; for generators and tests)."""
-        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-        d = np.full(x.size, np.inf)
-        for a, b in self._segments:
-            d = np.minimum(d, segment_distance(x.ravel(), y.ravel(), a, b, np.inf))
-        return d.reshape(x.shape)
+        return axis_distance(self.canyons, x, y)
 
-    def _slope_grid(self) -> np.ndarray:
-        """The slope's depth factor (1 on an axis, 0 from ``SLOPE_LENGTH_M`` on) on a raster covering the
-        square plus that length around it (beyond it every point is out of reach of all canyons)."""
+    def _slope_grid(self) -> GridTerrain:
+        """The slope's depth factor (1 on an axis, 0 from ``SLOPE_LENGTH_M`` on) as a bilinear raster covering
+        the square plus that length around it (beyond it every point is out of reach of all canyons)."""
         if self._slope is None:
             import cv2  # a dependency of the tile streamer already
 
@@ -308,20 +336,13 @@ class SlopeTerrain:
                 pts = np.round((np.asarray(c.axis) + pad) / cell * 16).astype(np.int32)
                 cv2.polylines(img, [pts], False, 0, 1, cv2.LINE_8, shift=4)
             dist = cv2.distanceTransform(img, cv2.DIST_L2, cv2.DIST_MASK_PRECISE).astype(float) * cell
-            self._slope = 1.0 - _smoothstep(dist / SLOPE_LENGTH_M) if self.canyons else np.zeros((n, n))
+            factor = 1.0 - _smoothstep(dist / SLOPE_LENGTH_M) if self.canyons else np.zeros((n, n))
+            self._slope = GridTerrain(factor, cell, "canyon", origin=(-pad, -pad))
         return self._slope
 
     def slope(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        """Depth factor of the slope toward the nearest canyon axis (0..1) at flat arrays of points."""
-        grid = self._slope_grid()
-        n, cell, pad = grid.shape[0], self.SLOPE_CELL_M, SLOPE_LENGTH_M
-        gx = np.clip((x + pad) / cell, 0.0, n - 1.0)
-        gy = np.clip((y + pad) / cell, 0.0, n - 1.0)
-        i, j = np.minimum(gx.astype(int), n - 2), np.minimum(gy.astype(int), n - 2)
-        fx, fy = gx - i, gy - j
-        top = grid[j, i] + fx * (grid[j, i + 1] - grid[j, i])
-        bottom = grid[j + 1, i] + fx * (grid[j + 1, i + 1] - grid[j + 1, i])
-        return top + fy * (bottom - top)
+        """Depth factor of the slope toward the nearest canyon axis (0..1) at the given points."""
+        return self._slope_grid().height(x, y)
 
     def _canyon_fields(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per point (flat arrays): the channel cut (0..1) and the canyon weight (0..1)."""
