@@ -58,9 +58,10 @@ class LLMConfig:
     ground_threshold: float = 0.55
     """Least cosine similarity between a command's words and a target's names to ground it."""
     temperature: float = 0.1
-    """Softmax temperature turning descriptor scores into probabilities."""
-    distance_cost: float = 0.05
-    """Score a remembered landscape loses per 100 m of distance: of equally promising places, the nearer first."""
+    """Softmax temperature of the no-task-planner ablation's sampled action sequences."""
+    prior_temperature: float = 0.05
+    """Temperature turning the similarity of a map cell's classes (landscape kinds, depth trends) to the
+    knowledge hints into prior weights exp((similarity - best) / temperature): lower trusts the hints more."""
     base_url: str = "http://127.0.0.1:8000/v1"
     """OpenAI-compatible server (vLLM, Ollama, llama.cpp server) for the openai backend."""
     model: str = "default"
@@ -184,16 +185,43 @@ class MissionConfig:
     that take no time; at about 30 s a phase, the simulated-time budget ends a mission first."""
     max_sim_time_s: float = 7200.0
     """Simulated seconds before the mission gives up (its battery: two hours)."""
-    explored_radius_m: float = 25.0
-    """An area counts as explored when a point sensed before lies this close to where navigating there leads."""
-    recall_range_m: float = 300.0
-    """Landscapes seen in earlier phases and not explored yet are offered to the LLM planner up to this far away."""
     video_frames: int = 400
     """At most this many forward-camera frames go into the mission video (0: no video)."""
     torch_threads: int = 1
     """CPU threads of torch in the mission's process: the navigate policy and the detection verifier (0:
     torch's default). Their batches of one gain nothing from more; one leaves the other core to the
     language model's worker, and to the other runs of an experiment."""
+
+
+def _search_strategy_names() -> tuple[str, ...]:
+    from oceanplan.search import STRATEGIES
+
+    return tuple(STRATEGIES)
+
+
+@dataclass(frozen=True)
+class SearchConfig:
+    """Where to look when the target is not in view (oceanplan/search, over the belief map oceanplan/map)."""
+
+    strategy: str = field(default="belief", metadata={"choices": _search_strategy_names})
+    """belief (the map's places, most target probability per unit of travel time, default), lawnmower,
+    expanding-square, oracle (straight to the true target: the lower bound) or random (the no-LLM ablation's)."""
+    prior: str = field(default="knowledge", metadata={"choices": lambda: ("knowledge", "uniform")})
+    """knowledge: the language model scores each cell's landscape and depth belief against the knowledge hints;
+    uniform: every cell alike (the same map with no knowledge)."""
+    cell_m: float = 5.0
+    """Edge of a belief-map cell (m)."""
+    pd: float = 0.8
+    """Probability that one look at a cell holding the target detects it."""
+    candidates: int = 6
+    """Places offered to the LLM planner each phase (PDDL area objects of that phase)."""
+    switch_ratio: float = 1.3
+    """A new place replaces the one being searched only when it is worth this many times more: no dithering
+    between two far places as their scores change."""
+    box_m: float = 0.0
+    """Side of the lawnmower's box around the start (m); 0: the box its track can cover in the time budget."""
+    lane_m: float = 0.0
+    """Lawnmower lane and expanding-square leg spacing (m); 0: the sense sweep's swath."""
 
 
 @dataclass(frozen=True)
@@ -206,6 +234,7 @@ class Config:
     replan: ReplanConfig = field(default_factory=ReplanConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
     mission: MissionConfig = field(default_factory=MissionConfig)
+    search: SearchConfig = field(default_factory=SearchConfig)
 
     def digest(self) -> str:
         """A short stable hash of the effective configuration, recorded with every result."""

@@ -19,6 +19,7 @@
     <synonym>ship</synonym>
     <synonym>battleship</synonym>
     <hint where="dark deep seabed or canyon">warships and wrecks lie on the dark deep seabed and at the bottom of canyons</hint>
+    <hint where="deeper seabed">on a continental slope the seabed deepens toward a canyon's axis over hundreds of metres, and wrecks settle at the bottom</hint>
   </target>
   <target name="glider" label="glider">
     <description>An underwater glider, a slender winged robot that drifts through the water column collecting data</description>
@@ -35,6 +36,7 @@
     <synonym>coral</synonym>
     <synonym>corals</synonym>
     <hint where="bright shallow plain with ample sunlight">coral reefs grow on bright shallow plains with ample sunlight</hint>
+    <hint where="shallower seabed">reefs grow where the seabed rises into sunlit shallows</hint>
   </target>
 
   <landscape kind="bright plain">a flat sandy seabed in shallow, sunlit water</landscape>

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from oceanplan.errors import InputError, OceanPlanError
+from oceanplan.types import AREAS
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -65,9 +66,31 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
         if obs.label not in known:
             raise InputError(f"unknown object {obs.label!r}; expected one of: {', '.join(sorted(known))}",
                              where="--seen")
-    semantic_map = SemanticMap().update(scene, explored=args.explored)
+    unknown = sorted(set(args.explored) - set(AREAS))
+    if unknown:
+        raise InputError(f"unknown area {unknown[0]!r}; expected one of: {', '.join(AREAS)}", where="--explored")
     planner = make_planner(config.llm, problem, log=log, backend=args.backend)
+    places = _places_around(planner, args.text, scene)
+    semantic_map = SemanticMap().update(scene, places, explored=args.explored)
     return planner.plan(args.text, scene, semantic_map).as_dict()
+
+
+def _places_around(planner, command: str, scene) -> tuple:
+    """Without a map, the four areas around the vehicle are the places: each one leg away, described by the
+    landscape given for it, and ranked by the planner's knowledge prior of that landscape."""
+    from oceanplan.map.belief import LANDSCAPE_KINDS
+    from oceanplan.map.places import Place
+    from oceanplan.types import AREA_PHRASE
+
+    kinds = {d.area: d.kind for d in scene.landscapes}
+    weights = planner.prior_weights(command, tuple(dict.fromkeys([*LANDSCAPE_KINDS, *kinds.values()])))
+    unseen = sum(weights.values()) / len(weights) if weights else 1.0
+    def text(area: str) -> str:
+        return f"the {kinds[area]} {AREA_PHRASE[area]}" if area in kinds else f"the unexplored area {AREA_PHRASE[area]}"
+
+    places = [Place(area, 0.0, 0.0, "frontier", 0.0, 0.0, 36.0, 0.0, text(area),
+                    weights.get(kinds.get(area, ""), unseen)) for area in AREAS]
+    return tuple(sorted(places, key=lambda p: -p.score))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -52,6 +52,18 @@ class Knowledge:
     def names(self) -> tuple[str, ...]:
         return tuple(t.name for t in self.targets)
 
+    def named_in(self, command: str) -> tuple[str, ...]:
+        """The targets a command names word for word (name, label or synonym), in the order it names them:
+        the grounding of the baselines, which have no language model."""
+        text = command.lower()
+        first: dict[str, int] = {}
+        for t in self.targets:
+            at = [text.find(w) for w in (t.name.replace("_", " "), t.label.lower(), *(s.lower() for s in t.synonyms))
+                  if w in text]
+            if at:
+                first[t.name] = min(at)
+        return tuple(sorted(first, key=first.get))
+
 
 def default_knowledge_path() -> Path:
     return Path(str(resources.files("oceanplan") / "data" / "marine_knowledge.xml"))

@@ -29,8 +29,9 @@ from oceanplan.errors import InputError
 from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.heuristic import Heuristic, Proposal
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.task.places import with_places
 from oceanplan.task.problem import with_task
-from oceanplan.types import AREAS, PlanStep, SceneDescription
+from oceanplan.types import PlanStep, SceneDescription
 
 _CONTENT = re.compile(r"[a-z]{3,}")
 _STEP = re.compile(r"^\s*([A-Za-z_][\w-]*)\s*(?:\((.*)\))?\s*$")
@@ -95,7 +96,8 @@ class EmbeddedProposer:
             if kind == "target":
                 args.append(heuristic.target)
             elif kind == "area":
-                args.append(heuristic.area or AREAS[int(self.rng.integers(len(AREAS)))])
+                areas = [o.name for o in self.problem.objects(param.type)]
+                args.append(heuristic.area if heuristic.area in areas else areas[int(self.rng.integers(len(areas)))])
             else:
                 args.append(next(o.name for o in self.problem.all_objects if o.type.name == kind))
         return tuple(args)
@@ -129,19 +131,27 @@ class NoTaskPlanner:
         self.proposer = proposer
         self.validator = PlanValidator(name="sequential_plan_validator")
 
+    def prior_weights(self, command: str, classes: tuple[str, ...]) -> dict[str, float]:
+        return self.heuristics.prior_weights(command, classes)
+
     def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
         heuristic = self.heuristics.plan(command, scene, semantic_map)
+        # this phase's places are the areas a sequence may name (a bare domain's own areas without a map)
+        names = [p.name for p in semantic_map.places]
+        problem = with_places(self.problem, names) if names else self.problem
+        self.proposer.problem = problem
         try:
             steps = self.proposer.propose(heuristic)
         except InputError as exc:  # an unusable answer is an invalid plan, counted as such
             proposal = Proposal((), False, f"unusable answer: {exc}")
         else:
-            proposal = Proposal(steps, *self.validate(heuristic, steps))
+            proposal = Proposal(steps, *self.validate(heuristic, steps, problem))
         return dataclasses.replace(heuristic, backend=self.name, proposal=proposal)
 
-    def validate(self, heuristic: Heuristic, steps: tuple[PlanStep, ...]) -> tuple[bool, str]:
+    def validate(self, heuristic: Heuristic, steps: tuple[PlanStep, ...],
+                 base: Problem | None = None) -> tuple[bool, str]:
         """UP's verdict on the sequence for the heuristic's task: (valid, reason)."""
-        problem = with_task(self.problem, heuristic.task)
+        problem = with_task(base or self.problem, heuristic.task)
         plan = SequentialPlan([ActionInstance(problem.action(s.action), [problem.object(a) for a in s.args])
                                for s in steps], environment=problem.environment)
         verdict = self.validator.validate(problem, plan)

@@ -22,6 +22,7 @@ from oceanplan.llm.answer import parse_answer
 from oceanplan.llm.heuristic import Heuristic
 from oceanplan.llm.knowledge import Knowledge
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.task.places import with_places
 from oceanplan.types import SceneDescription
 
 
@@ -40,13 +41,14 @@ class OpenAIPlanner:
         self._fallback = None
 
     def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
-        messages = prompts.messages(self.problem, self.knowledge, command, scene, semantic_map)
+        problem = with_places(self.problem, [p.name for p in semantic_map.places])
+        messages = prompts.messages(problem, self.knowledge, command, scene, semantic_map)
         reason = ""
         try:
             for attempt in range(self.config.reprompts + 1):
                 content = self.chat.complete(messages)
                 try:
-                    answer = parse_answer(content, self.problem)
+                    answer = parse_answer(content, problem)
                 except InputError as exc:
                     reason = f"invalid answer: {exc}"
                     self.chat.log(f"llm rejected answer {attempt + 1}: {exc}")
@@ -59,7 +61,15 @@ class OpenAIPlanner:
         except TransportError as exc:
             reason = str(exc)
         self.chat.log(f"llm falling back to the embedded backend: {reason}")
+        heuristic = self._embedded().plan(command, scene, semantic_map)
+        return dataclasses.replace(heuristic, backend=f"embedded (fallback from openai: {reason})")
+
+    def prior_weights(self, command: str, classes: tuple[str, ...]) -> dict[str, float]:
+        """The belief map's knowledge prior, from the embedded model (one score per cell class, every phase:
+        a remote round trip per class would cost more than the search it guides)."""
+        return self._embedded().prior_weights(command, classes)
+
+    def _embedded(self):
         if self._fallback is None:
             self._fallback = self._fallback_factory()
-        heuristic = self._fallback.plan(command, scene, semantic_map)
-        return dataclasses.replace(heuristic, backend=f"embedded (fallback from openai: {reason})")
+        return self._fallback

@@ -1,8 +1,10 @@
-"""The semantic map M_t: what has been seen where, and which areas have been explored.
+"""The semantic map M_t as the LLM planner reads it: what was seen, and the places worth searching.
 
-Immutable: `update` returns the next map, so each phase's map can be logged and compared. It lets the
-planner avoid re-exploring an area and steer toward where a target, or an object the knowledge file
-relates to it, was seen before (the paper's "glider next to the warship" example).
+Immutable: `update` returns the next map, so each phase's map can be logged and compared. The numbers
+live in the georeferenced belief map (oceanplan/map): coverage, landscape and depth belief, target
+probability. This is its language side: the sightings in the order they were made (the paper's "a
+glider is near the warship on the right"), and this phase's candidate places, each a named patch of
+seabed described in words ("an unexplored narrow canyon about 300 m north-east, 2 ha").
 """
 
 from __future__ import annotations
@@ -10,8 +12,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from oceanplan.errors import InputError
-from oceanplan.types import AREA_PHRASE, AREAS, SceneDescription
+from oceanplan.map.places import Place
+from oceanplan.types import AREA_PHRASE, SceneDescription
 
 
 @dataclass(frozen=True)
@@ -35,25 +37,25 @@ class Sighting:
 
 @dataclass(frozen=True)
 class SemanticMap:
-    """Sightings in the order they were made, and the areas explored so far."""
+    """Sightings in the order they were made, this phase's places (best first) and those explored."""
 
     sightings: tuple[Sighting, ...] = ()
     explored: frozenset[str] = frozenset()
+    """Names of this phase's places whose ground the cameras have covered."""
     phase: int = 0
+    places: tuple[Place, ...] = ()
+    """Candidate places (PDDL area objects of this phase), best first by the search strategy."""
 
-    def update(self, scene: SceneDescription, explored: Iterable[str] = ()) -> SemanticMap:
-        """The map after one more phase: the scene's sightings appended, `explored` areas added."""
+    def update(self, scene: SceneDescription, places: Iterable[Place] = (),
+               explored: Iterable[str] = ()) -> SemanticMap:
+        """The map after one more phase: the scene's sightings appended, this phase's places and those explored."""
         phase = self.phase + 1
         new = [Sighting(phase, "object", o.label, o.area, o.confidence,
                         scene.heading_deg if o.heading_deg is None else o.heading_deg, o.position)
                for o in scene.objects]
         new += [Sighting(phase, "landscape", d.kind, d.area, d.confidence, scene.heading_deg)
                 for d in scene.landscapes if d.distance_m == 0.0]  # remembered ones are sightings already
-        areas = frozenset(explored)
-        unknown = sorted(areas - set(AREAS))
-        if unknown:
-            raise InputError(f"unknown area {unknown[0]!r}; expected one of: {', '.join(AREAS)}", where="semantic map")
-        return SemanticMap(self.sightings + tuple(new), self.explored | areas, phase)
+        return SemanticMap(self.sightings + tuple(new), frozenset(explored), phase, tuple(places))
 
     def objects(self, name: str | None = None) -> tuple[Sighting, ...]:
         """Object sightings, newest first (optionally of one class)."""
@@ -67,8 +69,8 @@ class SemanticMap:
                 latest[s.area] = s
         return latest
 
-    def unexplored(self) -> tuple[str, ...]:
-        return tuple(a for a in AREAS if a not in self.explored)
+    def unexplored(self) -> tuple[Place, ...]:
+        return tuple(p for p in self.places if p.name not in self.explored)
 
     def relations(self) -> tuple[str, ...]:
         """'A glider is near the warship on the right': objects seen together in one area and phase."""
@@ -84,5 +86,8 @@ class SemanticMap:
         lines = [f"semantic map after phase {self.phase}:"]
         lines += [f"  {s}" for s in self.sightings] or ["  nothing seen yet"]
         lines += [f"  {r}" for r in self.relations()]
-        lines.append(f"  explored: {', '.join(a for a in AREAS if a in self.explored) or 'none'}")
+        lines += ["places to search (PDDL areas), best first:"]
+        lines += [f"  {p.name}: {p.text}" + (" (explored)" if p.name in self.explored else "") for p in self.places]
+        if not self.places:
+            lines.append("  none")
         return "\n".join(lines)

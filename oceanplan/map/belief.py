@@ -32,7 +32,7 @@ LANDSCAPE_FLOOR = 0.02
 """No frame's class probability counts below this: one odd frame cannot veto a kind for good."""
 LANDSCAPE_PSEUDO = 0.02
 """Pseudo-weight of the uniform landscape in the spread: beyond ~2 spreads from any observation, no opinion."""
-RIDGE_M = 10.0
+RIDGE_M = 40.0
 """The depth plane's slope is shrunk unless the soundings spread well beyond this (a straight track
 fixes no slope across it)."""
 
@@ -57,7 +57,8 @@ class BeliefMap:
 
     def __init__(self, size_m: float, cell_m: float = 5.0, kinds: tuple[str, ...] = LANDSCAPE_KINDS,
                  pd: float = 0.8, *, recovered_after_s: float = 120.0, landscape_spread_m: float = 60.0,
-                 trend_radius_m: float = 400.0, level_m: float = 3.0, trend_scale_m: float = 1.5,
+                 trend_radius_m: float = 400.0, trend_reach_m: float = 150.0, level_m: float = 3.0,
+                 trend_scale_m: float = 1.5,
                  prior_floor: float = 0.05) -> None:
         if not (size_m > 0 and cell_m > 0 and cell_m <= size_m):
             raise InputError(f"a map of {size_m!r} m with {cell_m!r} m cells", where="belief map")
@@ -69,6 +70,7 @@ class BeliefMap:
         self.kinds = tuple(kinds)
         self.recovered_after_s = recovered_after_s
         self.landscape_spread_m, self.trend_radius_m = landscape_spread_m, trend_radius_m
+        self.trend_reach_m = trend_reach_m
         self.level_m, self.trend_scale_m, self.prior_floor = level_m, trend_scale_m, prior_floor
         self.n = n = math.ceil(size_m / cell_m - 1e-9)
         self.centres = (np.arange(n) + 0.5) * cell_m
@@ -271,7 +273,8 @@ class BeliefMap:
         reference that moves slowly, so a place does not turn "deeper" because the vehicle climbed), from a
         weighted least-squares plane through the soundings within `trend_radius_m` of the vehicle; logistic
         in the predicted depth difference (`level_m` either side counts as level, `trend_scale_m` wide),
-        fading to no opinion beyond the radius, where a plane is an extrapolation."""
+        fading to no opinion beyond `trend_reach_m` of the vehicle: a plane extrapolated far would put the
+        deepest place always at the edge of its reach, a goal that recedes as the vehicle moves."""
         key = (self.x, self.y, self._n_sound)
         if self._depth is not None and self._depth[0] == key:
             return self._depth[1]
@@ -291,7 +294,8 @@ class BeliefMap:
             below = np.float32(np.median(s[:, 2]) - z0)  # how much deeper than the median the seabed is here
             deeper = below - (np.float32(gx) * cx + np.float32(gy) * cy)  # seabed_z falls as it deepens
             sc, lv = np.float32(self.trend_scale_m), np.float32(self.level_m)
-            fade = np.exp(-np.maximum(np.sqrt(cx * cx + cy * cy) - np.float32(big_r), 0) / np.float32(big_r))
+            reach = np.float32(self.trend_reach_m)
+            fade = np.exp(-np.maximum(np.sqrt(cx * cx + cy * cy) - reach, 0) / reach)
             p_deep, p_shallow = _sigmoid((deeper - lv) / sc), _sigmoid((-deeper - lv) / sc)
             rest = (1 - fade) / 3
             out = np.stack([fade * p_deep + rest, fade * p_shallow + rest, fade * (1 - p_deep - p_shallow) + rest],

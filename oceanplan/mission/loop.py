@@ -1,9 +1,10 @@
 """The one place that wires the loop: command → heuristic → plan → executors → sensors → flag → planner.
 
-Each phase: the latest sense sweep is folded into a scene, the semantic map is updated, the LLM
-planner gives a heuristic (s_init/s_goal), the task planner a validated plan, and the motion
-planner executes it action by action while the holistic replanner reads the IMU, laser and DVL
-after every dead-reckoning step:
+Each phase: the latest sense sweep is folded into the georeferenced belief map (oceanplan/map) and
+into a scene of what is in view, the search strategy offers the map's places (PDDL area objects of
+this phase), the LLM planner gives a heuristic (s_init/s_goal), the task planner a validated plan,
+and the motion planner executes it action by action while the holistic replanner reads the IMU,
+laser and DVL after every dead-reckoning step (which also feed the map's track and depth):
 
 - flag 3 → the running executor applies a corrective control and carries on;
 - flag 2 → the executor is stopped, the state is rewritten with `replanned` and re-solved (rescue),
@@ -28,22 +29,28 @@ import torch
 
 from oceanplan.config import Config
 from oceanplan.errors import NoPlanError
+from oceanplan.llm.knowledge import load_knowledge
 from oceanplan.llm.planner import make_planner
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.map.belief import BeliefMap
+from oceanplan.map.observe import MIN_REACH_M, observe_views
 from oceanplan.mission.events import EventLog
 from oceanplan.mission.outputs import FrameRecorder
-from oceanplan.mission.scene import ExploredMemory, LandscapeMemory, fold
+from oceanplan.mission.scene import fold
 from oceanplan.motion import EXECUTORS, Executor, Status, make_context
 from oceanplan.perception.backends import make_perception
 from oceanplan.replan.conditions import check_effects, check_preconditions
 from oceanplan.replan.feedback import feedback
 from oceanplan.replan.flags import Flag, Trigger
 from oceanplan.replan.replanner import Replanner
+from oceanplan.search import SearchSetup, SearchState, make_strategy
 from oceanplan.task import pddl_io
+from oceanplan.task.places import with_places
 from oceanplan.task.problem import rescue_task
 from oceanplan.task.session import PlanningSession
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep
 from sim import Control, OceanWorld
+from sim.envs import SPEED
 
 LASTING = frozenset({"captured", "reported", "replanned", "rescued"})
 """Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings
@@ -97,13 +104,22 @@ class Mission:
             self.llm = make_planner(config.llm, self.problem, log=lambda text: self.log("llm", text=text))
         with clock("motion"):
             self.context = make_context(self.world, self.perception.detect, self.out_dir, config.motion)
+        with clock("belief map"):
+            knowledge = load_knowledge(config.llm.knowledge or None)
+            named = knowledge.named_in(command)
+            self.command_target = named[0] if named else ""
+            """The target class the command names word for word: what the oracle heads for, the report times."""
+            self.belief = BeliefMap(self.world.scenario.size_m, config.search.cell_m,
+                                    tuple(kind for kind, _ in knowledge.landscapes), config.search.pd)
+            self.strategy = make_strategy(self._search_setup())
         self.startup_stages = clock.seconds
         self.context = dataclasses.replace(self.context, monitor=self._monitor,
                                            describer=self.perception.describe)
         self.replanner = Replanner(config.replan)
-        self.memory = ExploredMemory(config.motion.navigate_distance_m, config.mission.explored_radius_m)
-        self.landscapes = LandscapeMemory(self.memory, config.mission.recall_range_m)
         self.map = SemanticMap()
+        self.track: list[tuple[float, float, float]] = []
+        """Dead-reckoned (t, x, y) after every step: the map's frame, compared with the truth in the report."""
+        self._prior_weights: dict[str, float] | None = None
         self.state: set[Literal] = set()
         self.flags: dict[str, int] = {str(f): 0 for f in Flag}
         self.phases: list[dict] = []
@@ -115,6 +131,8 @@ class Mission:
         self.target = ""
         self.first_heuristic_at = 0.0
         """perf_counter() when the LLM planner first answered (the report's `first_heuristic_s`)."""
+        self._phase_problem = self.problem
+        """The domain with this phase's places as its areas: what plans are checked against."""
 
     # ---- logging ---------------------------------------------------------------------------------
     def log(self, kind: str, **data) -> dict:
@@ -128,10 +146,45 @@ class Mission:
                  direction=trigger.direction, handled_by=handler)
 
     def _monitor(self, control: Control) -> None:
-        """Called by the motion context after every dead-reckoning step: feed the replanner."""
+        """Called by the motion context after every dead-reckoning step: feed the replanner and the map."""
         w = self.world
-        self.replanner.observe(feedback(w.time, w.imu(), w.dvl(), w.laser(), control.speed))
+        dvl = w.dvl()
+        self.replanner.observe(feedback(w.time, w.imu(), dvl, w.laser(), control.speed))
+        x, y, z = self.context.estimator.position
+        if self.track:
+            _, x0, y0 = self.track[-1]
+            self.belief.move(x0, y0, x, y, w.time)
+        self.track.append((w.time, x, y))
+        self.belief.sound(x, y, z - dvl.altitude_m)
         self.frames.offer(lambda: w.camera(96, 96, rng=self._video_rng).rgb)
+
+    # ---- the belief map and the search -------------------------------------------------------------
+    def _search_setup(self) -> SearchSetup:
+        cfg, start = self.config, self.world.scenario.start
+        target = None
+        if cfg.search.strategy == "oracle":  # the lower bound only: the one strategy that reads the truth
+            wanted = [o for o in self.world.ground_truth().objects if o.name == self.command_target]
+            wanted = wanted or [o for o in self.world.ground_truth().objects if o.kind == self.command_target]
+            target = (wanted[0].x, wanted[0].y) if wanted else None
+        swath = 2 * min(self.world.scenario.visibility_m, MIN_REACH_M)
+        return SearchSetup(cfg.search, (start.x, start.y), start.heading, cfg.mission.max_sim_time_s, swath,
+                           cfg.motion.navigate_distance_m, SPEED, cfg.llm.seed, target)
+
+    def _observe(self, views) -> None:
+        """A sense sweep into the belief map (footprints, landscapes, sightings)."""
+        x, y, _ = self.context.estimator.position
+        observe_views(self.belief, views, x, y, self.world.dvl().altitude_m, self.world.scenario.visibility_m,
+                      self.config.vlm.fov_deg, self.world.time)
+
+    def _places(self, x: float, y: float, heading: float):
+        """This phase's places (best first) and the problem holding them as its area objects."""
+        if self._prior_weights is None:
+            score = getattr(self.llm, "prior_weights", None)
+            knows = self.config.search.prior == "knowledge" and score is not None
+            self._prior_weights = score(self.command, self.belief.classes) if knows else {}
+        self.belief.set_prior(self._prior_weights)
+        places = self.strategy.places(SearchState(self.belief, x, y, heading, self.world.time))
+        return places, with_places(self.problem, [p.name for p in places])
 
     # ---- the loop --------------------------------------------------------------------------------
     def run(self) -> Outcome:
@@ -157,35 +210,37 @@ class Mission:
         """A sense sweep outside any plan (mission start, or a phase whose plan sensed nothing)."""
         executor = EXECUTORS["sense"](("ecomapper",))
         self._run_action(executor, PlanStep("sense", ("ecomapper",)))
-        return executor.result.views if executor.result else ()
+        views = executor.result.views if executor.result else ()
+        self._observe(views)
+        return views
 
     def _phase(self, phase: int, views) -> Outcome:
         x, y, _ = self.context.estimator.position
         heading = self.context.heading()
-        self.memory.add(x, y)
         described = [(math.remainder(v.heading - heading, 2 * math.pi), v.scene) for v in views]
         scene = fold(described, math.degrees(heading), self.config.vlm.fov_deg)
-        scene = dataclasses.replace(scene, landscapes=scene.landscapes + self.landscapes.recall(x, y, heading))
-        explored = self.memory.explored(x, y, heading)
-        # Facts about targets persist; what is relative to the vehicle (areas, having navigated or
-        # sensed here, being close to something) starts afresh each phase, from the scene and the
-        # explored memory.
+        places, problem = self._places(x, y, heading)
+        explored = {p.name for p in places if self.belief.explored(p.x, p.y, self.config.search.cell_m * 4)}
+        # Facts about targets persist; what is about the vehicle's surroundings (places explored, having
+        # navigated or sensed here, being close to something) starts afresh each phase, from the scene
+        # and the belief map.
         self.state = {lit for lit in self.state if lit.predicate in LASTING} | {
             Literal("detected", (o.label,)) for o in scene.objects} | {
             Literal("approached", (o.label,)) for o in scene.objects if o.position == "close"} | {
             Literal("explored", (a,)) for a in explored}
-        self.map = dataclasses.replace(self.map, explored=frozenset()).update(scene, explored)
+        self.map = self.map.update(scene, places, explored)
         heuristic = self.llm.plan(self.command, scene, self.map)
         self.first_heuristic_at = self.first_heuristic_at or time.perf_counter()
-        self.landscapes.add(scene, x, y, heading, phase)
-        # heading back towards a remembered landscape may cross explored ground: the heuristic decides
-        if heuristic.area:
+        if heuristic.area:  # the chosen place may lie beyond ground the map calls explored: it decides
             self.state.discard(Literal("explored", (heuristic.area,)))
         self.target = heuristic.target
+        self.context = dataclasses.replace(self.context, places={p.name: (p.x, p.y) for p in places})
+        self._phase_problem = problem
         self.log("phase", phase=phase, heuristic=heuristic.text, target=heuristic.target,
                  s_init=heuristic.s_init, s_goal=heuristic.s_goal, explanation=heuristic.explanation,
                  scene=[o.text for o in scene.objects] + [d.text for d in scene.landscapes],
-                 explored=sorted(explored), semantic_map=str(self.map))
+                 places=[p.text for p in places], chosen=heuristic.area, belief=self.belief.state(),
+                 semantic_map=str(self.map))
         self._last_views = ()
         if heuristic.proposal is not None:  # the no-task-planner ablation: the model's own sequence
             self.proposals += 1
@@ -195,7 +250,7 @@ class Mission:
             plan = Plan(heuristic.proposal.steps, self.llm.name, heuristic.proposal.valid)
         else:
             try:
-                plan = self.session.solve(heuristic.task)
+                plan = self.session.solve(heuristic.task, base=problem)
             except NoPlanError as exc:
                 trigger = Trigger(Flag.LLM, "no_plan", str(exc), self.world.time)
                 self._flag(trigger, "llm planner")
@@ -212,14 +267,15 @@ class Mission:
         checked = plan.engine == self.session.planner  # a model's own sequence runs unchecked (ablation)
         while steps:
             step = steps.pop(0)
-            violated = check_preconditions(self.problem, step, frozenset(self.state)) if checked else None
+            violated = check_preconditions(self._phase_problem, step, frozenset(self.state)) if checked else None
             if violated is not None:
                 self._flag(violated, "task planner")
                 replans += 1
                 if replans > MAX_TASK_REPLANS:
                     return Outcome(Trigger(Flag.LLM, "replans_exhausted", violated.detail))
                 try:
-                    steps = list(self.session.solve(PlanningTask(tuple(self.state), task.s_goal)).steps)
+                    steps = list(self.session.solve(PlanningTask(tuple(self.state), task.s_goal),
+                                                    base=self._phase_problem).steps)
                 except NoPlanError as exc:
                     return Outcome(Trigger(Flag.LLM, "no_plan", str(exc)))
                 self.log("plan", plan=[str(s) for s in steps], planner=self.session.planner, cause=violated.cause)
@@ -246,12 +302,13 @@ class Mission:
             return status
         if step.action == "sense" and executor.result is not None:
             self._last_views = executor.result.views
+            self._observe(self._last_views)
             self.state.discard(Literal("detected", (step.args[-1],)))
             self.state |= {Literal("detected", (o.label,)) for o in executor.result.observations}
             self.state.add(Literal("env_sensed"))
         elif status is Status.SUCCESS:
             self._apply_effects(step)
-        missing = check_effects(self.problem, step, frozenset(self.state)) if checked else None
+        missing = check_effects(self._phase_problem, step, frozenset(self.state)) if checked else None
         if status is Status.FAILURE or missing is not None:
             trigger = missing or Trigger(Flag.LLM, "action_failed", f"{step} ended in FAILURE", self.world.time)
             self._flag(trigger, "llm planner")
@@ -259,7 +316,7 @@ class Mission:
         return None
 
     def _apply_effects(self, step: PlanStep) -> None:
-        action = self.problem.action(step.action)
+        action = self._phase_problem.action(step.action)
         binding = dict(zip((p.name for p in action.parameters), step.args))
         for effect in action.effects:
             fluent = effect.fluent
@@ -295,7 +352,7 @@ class Mission:
 
     def _rescue(self, trigger: Trigger) -> Outcome:
         """Flag 2: rewrite the state with `replanned`, re-solve, execute what the task planner gives."""
-        plan = self.session.solve(rescue_task(self.state))
+        plan = self.session.solve(rescue_task(self.state), base=self._phase_problem)
         self.log("plan", plan=[str(s) for s in plan.steps], planner=plan.engine, cause=trigger.cause)
         for step in plan.steps:
             executor = EXECUTORS[step.action](step.args, cause=trigger.detail)

@@ -13,6 +13,7 @@ import numpy as np
 
 from oceanplan.llm.grounding import RELATION
 from oceanplan.llm.knowledge import load_knowledge
+from oceanplan.map.picture import Truth, save_picture
 from oceanplan.mission.outputs import versions, write_report
 from sim.pictures import map_image, save_png, save_video
 
@@ -106,10 +107,30 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float,
         "targets": targets,
         "object_kinds": kinds,
         "gps_fixes": [{"time_s": round(f.time_s, 1), "drift_m": round(f.drift_m, 2)} for f in estimator.fixes],
+        "search": search_figures(mission, truth),
         "versions": versions(),
         "config_hash": mission.config.digest(),
         "out_dir": str(mission.out_dir),
     }
+
+
+def search_figures(mission, truth: dict) -> dict:
+    """Evaluation of the search: re-covered track, the oracle's straight-line time to the target (the lower
+    bound) and how far the map's dead-reckoned frame drifted from the truth."""
+    start = mission.world.scenario.start
+    wanted = [o for o in truth.values() if o.name == mission.command_target]
+    wanted = wanted or [o for o in truth.values() if o.kind == mission.command_target]
+    oracle_s = None if not wanted else round(math.hypot(wanted[0].x - start.x, wanted[0].y - start.y) / CRUISE_MPS, 1)
+    drift = np.zeros(0)
+    traj = mission.world.trajectory
+    if mission.track and len(traj):
+        t, x, y = np.asarray(mission.track).T
+        drift = np.hypot(x - np.interp(t, traj[:, 0], traj[:, 1]), y - np.interp(t, traj[:, 0], traj[:, 2]))
+    belief = mission.belief.state()
+    return {"strategy": mission.config.search.strategy, "prior": mission.config.search.prior,
+            "recovered_fraction": round(mission.belief.recovered_fraction, 4), "oracle_s": oracle_s,
+            "map_drift_max_m": round(float(drift.max()), 2) if drift.size else None,
+            "map_drift_end_m": round(float(drift[-1]), 2) if drift.size else None, "belief": belief}
 
 
 def write_media(mission, report: dict) -> None:
@@ -121,5 +142,9 @@ def write_media(mission, report: dict) -> None:
         x1, y1 = traj[:, 1].max(), traj[:, 2].max()
         pad = max(40.0, 0.15 * max(x1 - x0, y1 - y0))
         save_png(out / "trajectory.png", map_image(mission.world, 800, (x0 - pad, y0 - pad, x1 + pad, y1 + pad)))
+    truth = Truth(tuple((float(x), float(y)) for x, y in traj[::20, 1:3]),
+                  tuple((o.kind, o.x, o.y) for o in mission.world.ground_truth().objects))
+    save_picture(mission.belief, out / "map.png", places=mission.map.places,
+                 chosen=mission.map.places[0].name if mission.map.places else None, truth=truth)
     if mission.frames.frames:
         save_video(out / "camera.gif", mission.frames.frames, fps=8.0, scale=2)

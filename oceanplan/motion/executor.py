@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, ClassVar
@@ -57,6 +57,8 @@ class ExecutionContext:
     describer: Describer | None = None
     """Describes a sense view in one call (a remote VLM is asked once per view); None: the detector's objects
     of both frames, no landscapes."""
+    places: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    """This phase's named places (PDDL areas) and their dead-reckoned positions: where navigate heads."""
 
     def drive(self, control: Control, duration_s: float) -> bool:
         """Hold ``control`` for ``duration_s``, updating dead reckoning every ``dr_step_s``; True on a collision."""

@@ -1,8 +1,10 @@
 """navigate(auv, area): the DQN camera policy (or the scripted laser fallback) toward an area.
 
-The area is relative to the heading when the action starts: front 0, left +90, right -90, back 180
-degrees. The vehicle first turns to that direction, then applies the policy's control inputs
-exactly as in training (``sim.envs``: turns of 30 degrees, "up" at 35 degrees, 2 s at 1.5 m/s).
+The area is a named place of the belief map (``region_12_7``: the context holds its dead-reckoned
+position) or, for hand-written problems, a direction relative to the heading when the action
+starts: front 0, left +90, right -90, back 180 degrees. The vehicle first turns to that direction,
+then applies the policy's control inputs exactly as in training (``sim.envs``: turns of 30 degrees,
+"up" at 35 degrees, 2 s at 1.5 m/s).
 The policy was trained on courses whose goal lies straight ahead of the start, and it sees only
 images: in an open mission world nothing in the picture says which way the area is, so the
 executor keeps its turns within 60 degrees of the area's direction and brings it back on course
@@ -15,8 +17,9 @@ the DVL altitude allows (measured on Mission 1: without it the vehicle surfaced 
 Below the cruise depth - after approach dived to what it photographed - it climbs back, so the next
 leg does not skim the seabed into what stands on it.
 The area counts as **reached** when dead reckoning has carried the vehicle ``navigate_distance_m``
-along that direction (36 m, the length of a training course); FAILURE when the policy's step
-budget is spent first.
+along that direction (36 m, the length of a training course), or to a nearer place; FAILURE when the
+policy's step budget is spent first. A far place takes several legs, each ending in a sense sweep:
+the way there is searched too.
 """
 
 from __future__ import annotations
@@ -46,6 +49,8 @@ MAX_DIVE_RAD = math.radians(20.0)
 """... at most this steep ..."""
 MIN_DIVE_ALTITUDE_M = 3.0
 """... and down only while the seabed is farther below than this."""
+MIN_LEG_M = 12.0
+"""A place closer than this is still a leg this long away: a sweep from a few metres on sees new ground."""
 
 
 @dataclass(frozen=True)
@@ -68,11 +73,18 @@ class NavigateExecutor(Executor):
 
     def _begin(self) -> None:
         self.area = self.args[-1] if self.args else "front"
-        if self.area not in AREA_OFFSETS:
-            raise InputError(f"unknown area {self.area!r}; expected one of: {', '.join(AREA_OFFSETS)}",
-                             where="navigate")
-        self.direction = wrap(self.ctx.heading() + AREA_OFFSETS[self.area])
         self.origin = self.ctx.estimator.position
+        self.leg_m = self.ctx.config.navigate_distance_m
+        if self.area in self.ctx.places:
+            px, py = self.ctx.places[self.area]
+            dx, dy = px - self.origin[0], py - self.origin[1]
+            self.direction = math.atan2(dy, dx)
+            self.leg_m = max(MIN_LEG_M, min(self.leg_m, math.hypot(dx, dy)))
+        elif self.area in AREA_OFFSETS:
+            self.direction = wrap(self.ctx.heading() + AREA_OFFSETS[self.area])
+        else:
+            known = [*self.ctx.places, *AREA_OFFSETS]
+            raise InputError(f"unknown area {self.area!r}; expected one of: {', '.join(known)}", where="navigate")
         self.heading_cmd = self.direction
         self.scripted = ScriptedNavigator() if self.ctx.navigate_policy is None else None
         self.facing = False
@@ -144,6 +156,6 @@ class NavigateExecutor(Executor):
         self.policy_steps += 1
         self.result = NavigateResult(self.area, self.direction, self.made_good(), self.policy_steps,
                                      self.ctx.world.collisions - self.collisions0)
-        if self.result.distance_m >= cfg.navigate_distance_m:
+        if self.result.distance_m >= self.leg_m:
             return Status.SUCCESS
         return Status.FAILURE if self.policy_steps >= cfg.navigate_max_steps else Status.RUNNING

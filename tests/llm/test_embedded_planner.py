@@ -1,12 +1,15 @@
-"""The embedded planner on the paper's missions, paraphrases, unknown targets and the semantic map."""
+"""The embedded planner on the paper's missions, paraphrases, unknown targets, the map's places and the prior."""
 
 from __future__ import annotations
 
 import pytest
 
+from oceanplan.errors import InputError
 from oceanplan.llm.grounding import UngroundableCommand
 from oceanplan.llm.semantic_map import SemanticMap
-from oceanplan.types import LandscapeDescriptor as Land
+from oceanplan.map.belief import DEPTH_TRENDS, LANDSCAPE_KINDS
+from oceanplan.map.places import Place
+from oceanplan.task.places import with_places
 from oceanplan.types import Observation as Obs
 from oceanplan.types import PlanStep
 from oceanplan.types import SceneDescription as Scene
@@ -62,97 +65,74 @@ def test_unknown_targets_are_reported(embedded, command, fragment):
     assert err.value.exit_code == 2
 
 
-def test_bright_plain_steers_the_coral_search_and_plans_navigate_first(embedded, session):
-    scene = Scene((), (Land("bright plain", "left"), Land("dark rocky hill", "right")))
-    h = embedded.plan("look for coral", scene, EMPTY)
-    assert h.text.startswith("Explore the bright plain on the left: coral reefs grow on bright shallow plains")
-    assert h.area == "left" and h.scores[0][0] == "the bright plain on the left"
-    assert h.s_goal == "(explored left) (detected coral_reef)"
-    plan = steps(session.solve(h.task))
-    assert plan[0] == "navigate(ecomapper, left)" and plan[-1] == "sense(ecomapper, coral_reef)"
+def _place(name: str, text: str, score: float, kind: str = "frontier") -> Place:
+    return Place(name, 100.0, 100.0, kind, 2500.0, 0.1, 80.0, 45.0, text, score)
 
 
-def test_canyon_is_preferred_for_the_warship(embedded):
-    scene = Scene((), (Land("bright plain", "left"), Land("narrow canyon", "right")))
-    h = embedded.plan("Search the aborted warship", scene, EMPTY)
-    assert h.area == "right" and "canyons" in h.explanation
+PLACES = (_place("region_4_2", "an unexplored narrow canyon on deepening seabed about 80 m north-east, 2 ha", 3.0),
+          _place("region_1_1", "an unexplored bright plain about 60 m west, 1 ha", 1.0))
 
 
-def test_mission2_phase1_searches_elsewhere_for_the_other_glider(embedded):
-    scene = Scene((Obs("warship", "right-far"), Obs("glider", "right-far")))
-    m1 = EMPTY.update(scene)
-    h = embedded.plan("Search the glider near coral reef", scene, m1)
-    assert h.text == "Search the left area for the other glider near the coral reef"
-    assert h.area == "left" and h.s_goal == "(explored left) (detected glider)"
-    assert "A glider is near the warship on the right (phase 1)" in m1.relations()
+@pytest.mark.parametrize(("command", "best", "worst"), [
+    ("Search the aborted warship", "narrow canyon", "bright plain"),
+    ("look for coral", "bright plain", "narrow canyon"),
+    ("Search the glider near coral reef", "bright plain", "narrow canyon"),
+])
+def test_the_knowledge_prior_weighs_the_landscapes_the_hints_point_to(embedded, command, best, worst):
+    classes = (*LANDSCAPE_KINDS, *DEPTH_TRENDS)
+    w = embedded.prior_weights(command, classes)
+    assert set(w) == set(classes) and max(w.values()) == pytest.approx(1.0)
+    assert w[best] > 2 * w[worst]
 
 
-def test_mission2_phase2_uses_the_xml_hint(embedded, session):
-    m = EMPTY.update(Scene((Obs("warship", "right-far"), Obs("glider", "right-far"))), explored=["left"])
-    scene = Scene((), (Land("bright plain", "front"), Land("dark rocky hill", "back")))
-    h = embedded.plan("Search the glider near coral reef", scene, m.update(scene))
-    assert h.area == "front"
-    assert "ample sunlight" in h.text and "(explored left)" in h.s_init
-    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, front)"
+def test_the_wreck_prior_favours_deepening_seabed(embedded):
+    w = embedded.prior_weights("Search the aborted warship", DEPTH_TRENDS)
+    assert w["deeper seabed"] > w["shallower seabed"]
 
 
-def test_seen_related_object_steers_toward_its_area(embedded):
-    h = embedded.plan("find the underwater glider", Scene((Obs("warship", "left-far"),)), EMPTY)
-    assert h.area == "left" and "near wrecks" in h.text
+def test_the_best_place_is_searched_through_navigate_then_sense(embedded, session, auv_problem):
+    m = EMPTY.update(Scene(), PLACES)
+    h = embedded.plan("Search the aborted warship", Scene(), m)
+    assert h.area == "region_4_2"
+    assert h.text.startswith("Search an unexplored narrow canyon on deepening seabed about 80 m north-east")
+    assert "canyons" in h.text  # the hint the place's description matches
+    assert h.s_goal == "(explored region_4_2) (detected warship)"
+    problem = with_places(auv_problem, [p.name for p in PLACES])
+    assert steps(session.solve(h.task, base=problem)) == ["navigate(ecomapper, region_4_2)",
+                                                          "sense(ecomapper, warship)"]
+    assert sum(p for _, p in h.scores) == pytest.approx(1.0)
+    assert h.scores[0][0].startswith("region_4_2")
 
 
-def test_semantic_map_remembers_where_the_target_was_seen(embedded, session):
-    m = EMPTY.update(Scene((Obs("warship", "right-far"), Obs("glider", "right-far"))), explored=["right"])
-    h = embedded.plan("Survey the glider", Scene(), m)
-    assert h.area == "right" and h.text.startswith("Return to the right area")
-    assert "(explored right)" not in h.s_init  # the planner may navigate back there
-    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, right)"
+def test_explored_places_are_not_chosen_again(embedded):
+    m = EMPTY.update(Scene(), PLACES, explored=["region_4_2"])
+    h = embedded.plan("Search the aborted warship", Scene(), m)
+    assert h.area == "region_1_1" and "(explored region_4_2)" in h.s_init
 
 
-def test_explored_areas_are_not_chosen_again(embedded):
-    scene = Scene((), (Land("bright plain", "left"),))
-    h = embedded.plan("look for coral", scene, EMPTY.update(Scene(), explored=["left", "front"]))
-    assert h.area in ("right", "back") and "(explored left) (explored front)" in h.s_init
+def test_a_target_class_seen_away_from_the_reference_is_the_other_one(embedded):
+    m = EMPTY.update(Scene((Obs("warship", "right-far"), Obs("glider", "right-far"))), PLACES)
+    seen = Scene((Obs("warship", "right-far"), Obs("glider", "right-far")))
+    h = embedded.plan("Search the glider near coral reef", seen, m)
+    assert "for the other glider near the coral reef" in h.text
+    assert "A glider is near the warship on the right (phase 1)" in str(m)
 
 
-def test_probabilities_are_a_distribution(embedded):
-    h = embedded.plan("look for coral", Scene((), (Land("bright plain", "left"),)), EMPTY)
-    probs = [p for _, p in h.scores]
-    assert abs(sum(probs) - 1.0) < 1e-6 and probs == sorted(probs, reverse=True)
+def test_a_place_behind_an_object_close_by_is_passed_over(embedded):
+    """Beside the reef it has just approached, the glider is looked for elsewhere than through the reef: a
+    navigate into it would hit it. The reef is close in the view looking north (ENU 90 deg); the best place
+    lies north-east (compass 45 deg), the next one west."""
+    west = Place("region_0_1", 0.0, 100.0, "frontier", 2500.0, 0.1, 60.0, 270.0, "an unexplored bright plain", 1.0)
+    m = EMPTY.update(Scene(), (PLACES[0], west))
+    at_reef = Scene((Obs("coral_reef", "close", heading_deg=90.0),), heading_deg=90.0)
+    assert embedded.plan("Search the glider near coral reef", at_reef, m).area == "region_0_1"
+    elsewhere = Scene((Obs("coral_reef", "close", heading_deg=-90.0),), heading_deg=90.0)  # seen close to the south
+    assert embedded.plan("Search the glider near coral reef", elsewhere, m).area == "region_4_2"
 
 
-def test_model_is_loaded_once_and_unknown_objects_are_tolerated(embedded, auv_problem, knowledge):
-    from oceanplan.llm.embedded import EmbeddedPlanner
-
-    again = EmbeddedPlanner(auv_problem, knowledge)
-    assert again.encoder.process_id == embedded.encoder.process_id and again.load_s == embedded.load_s > 0
-    h = again.plan("look for coral", Scene((Obs("rock", "left-far"),), (Land("bright plain", "right"),)), EMPTY)
-    assert h.area == "right" and "the rock on the left" in dict(h.scores)
-
-
-def test_a_remembered_canyon_behind_beats_the_plain_around(embedded, session):
-    m = EMPTY.update(Scene(), explored=["back"])
-    around = tuple(Land("bright plain", a) for a in ("left", "front", "right"))
-    canyon = Land("narrow canyon", "back", distance_m=80.0, seen_phase=3)
-    h = embedded.plan("Search the aborted warship", Scene((), (*around, canyon)), m)
-    assert h.area == "back" and h.text.startswith("Head for the narrow canyon behind, 80 m away, seen in phase 3")
-    assert "(explored back)" not in h.s_init  # going back across explored ground is allowed
-    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, back)"
-
-
-def test_a_far_remembered_canyon_costs_more_than_a_near_one(embedded):
-    far, near = Land("narrow canyon", "left", distance_m=250.0), Land("narrow canyon", "right", distance_m=60.0)
-    h = embedded.plan("Search the aborted warship", Scene((), (far, near)), EMPTY)
-    assert h.area == "right"
-    assert dict(h.scores)["the narrow canyon on the left, 250 m away"] < dict(h.scores)[
-        "the narrow canyon on the right, 60 m away"]
-
-
-def test_a_heuristic_says_when_nothing_around_matches_the_knowledge(embedded):
-    around = tuple(Land("bright plain", a) for a in ("left", "front", "right", "back"))
-    h = embedded.plan("Search the aborted warship", Scene((), around), EMPTY)
-    assert h.text == "Search the left area for the warship: nothing around is where a warship is likely to be"
-    assert h.explanation.startswith("no knowledge hint favours")
+def test_no_place_to_search_is_a_clear_error(embedded):
+    with pytest.raises(InputError, match="no place to search"):
+        embedded.plan("Search the aborted warship", Scene(), EMPTY)
 
 
 def test_a_reference_in_view_is_approached_first(embedded, session):
@@ -168,34 +148,3 @@ def test_beside_a_close_reference_any_target_in_view_is_near_it(embedded):
     assert h.text == "Directly survey the glider"
 
 
-def test_an_earlier_sighting_is_placed_by_its_compass_heading(embedded):
-    m = EMPTY.update(Scene((Obs("warship", "center-far", heading_deg=90.0),), heading_deg=90.0))
-    h = embedded.plan("Survey the warship", Scene(heading_deg=0.0), m)  # turned right since: north is left
-    assert h.area == "left" and h.text.startswith("Return to the left area")
-
-
-def test_a_sighting_not_confirmed_after_one_look_back_is_dropped(embedded):
-    m = EMPTY.update(Scene((Obs("warship", "right-far"),)))  # phase 1: seen (perhaps falsely)
-    assert embedded.plan("Survey the warship", Scene(), m.update(Scene())).text.startswith("Return to")  # phase 2
-    h = embedded.plan("Survey the warship", Scene(), m.update(Scene()).update(Scene()))  # phase 3: not again
-    assert not h.text.startswith("Return to")
-
-
-def test_a_close_reference_is_searched_alongside_not_driven_into(embedded, session):
-    """Beside the reef it just approached, the glider is looked for on either side of it: a navigate
-    into the reef ahead would hit it (Mission 2 seed 302 did). The far sighting that led there is the
-    same reef, now close."""
-    m = EMPTY.update(Scene((Obs("coral_reef", "center-far", heading_deg=0.0),), heading_deg=0.0))
-    h = embedded.plan("Search the glider near coral reef", Scene((Obs("coral_reef", "close"),), heading_deg=0.0), m)
-    scored = dict(h.scores)
-    assert "the coral reef in front" not in scored
-    assert {"the coral reef close in front, passing it on the left",
-            "the coral reef close in front, passing it on the right"} <= set(scored)
-    assert h.text.startswith("Search near the coral reef close in front, passing it on the left")
-    assert steps(session.solve(h.task))[0] == "navigate(ecomapper, left)"
-    # seen close in the left view too (seed 302's sweep): neither the left nor the front is a way past it
-    left_view = EMPTY.update(Scene((Obs("coral_reef", "close", heading_deg=90.0),), heading_deg=0.0))
-    h = embedded.plan("Search the glider near coral reef", Scene((Obs("coral_reef", "close"),), heading_deg=0.0),
-                      left_view)
-    assert h.area in ("right", "back")
-    assert not any(c.startswith("the coral reef") and c.endswith(("on the left", "in front")) for c in dict(h.scores))

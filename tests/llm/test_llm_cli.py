@@ -18,7 +18,8 @@ def test_mission1_phase5_text_and_json(capsys):
                  "--explored", "front", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["target"] == "coral_reef" and data["s_goal"] == "(explored left) (detected coral_reef)"
-    assert data["s_init"].endswith("(explored front)") and data["heuristic"].startswith("Explore the bright plain")
+    assert data["s_init"].endswith("(explored front)")
+    assert data["heuristic"].startswith("Search the bright plain on the left")
 
 
 @pytest.mark.parametrize(("argv", "fragment"), [

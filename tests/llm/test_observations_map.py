@@ -7,6 +7,7 @@ import pytest
 from oceanplan.errors import InputError
 from oceanplan.llm.observations import parse_landscape, parse_seen
 from oceanplan.llm.semantic_map import SemanticMap
+from oceanplan.map.places import Place
 from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 
@@ -35,24 +36,24 @@ def test_map_update_records_sightings_relations_and_explored_areas():
     m1 = SemanticMap().update(phase1)
     assert m1.phase == 1 and len(m1.sightings) == 3
     assert m1.relations() == ("A glider is near the warship on the right (phase 1)",)
-    assert m1.unexplored() == ("left", "right", "front", "back")
-    m2 = m1.update(SceneDescription((), (LandscapeDescriptor("bright plain", "right"),)), explored=["right"])
-    assert m2.phase == 2 and m2.explored == {"right"}
+    assert m1.unexplored() == () and m1.places == ()
+    places = (Place("region_1_2", 75.0, 125.0, "frontier", 2500.0, 0.2, 60.0, 45.0, "an unexplored narrow canyon"),
+              Place("region_2_2", 125.0, 125.0, "frontier", 2500.0, 0.1, 80.0, 90.0, "a partly explored plain"))
+    m2 = m1.update(SceneDescription((), (LandscapeDescriptor("bright plain", "right"),)), places,
+                   explored=["region_2_2"])
+    assert m2.phase == 2 and m2.explored == {"region_2_2"} and m2.unexplored() == places[:1]
     assert m2.landscapes()["right"].name == "bright plain"  # the newest landscape per area wins
     assert m2.objects("glider")[0].phase == 1 and m1.explored == frozenset()  # m1 is unchanged
     text = str(m2)
     assert "phase 1: object warship right-far (confidence 0.80, heading 90 deg)" in text
-    assert "A glider is near the warship on the right" in text and "explored: right" in text
+    assert "A glider is near the warship on the right" in text
+    assert "region_1_2: an unexplored narrow canyon" in text
+    assert "region_2_2: a partly explored plain (explored)" in text
 
 
 def test_object_heading_overrides_the_scenes_even_when_zero():
     scene = SceneDescription((Observation("glider", "close", heading_deg=0.0),), heading_deg=90.0)
     assert SemanticMap().update(scene).sightings[0].heading_deg == 0.0
-
-
-def test_map_rejects_unknown_area():
-    with pytest.raises(InputError, match="unknown area 'north'"):
-        SemanticMap().update(SceneDescription(), explored=["north"])
 
 
 def test_labels_are_stored_as_domain_objects():

@@ -85,9 +85,10 @@ def test_depth_trend_marks_downslope_deeper():
     deep, shallow, level = (DEPTH_TRENDS.index(t) for t in ("deeper seabed", "shallower seabed", "level seabed"))
     # against the median sounding (x = 500): a reference that does not move with the vehicle
     assert d[cell(bm, 500.0, 500.0)].argmax() == level
-    assert d[cell(bm, 800.0, 500.0)][deep] > d[cell(bm, 600.0, 500.0)][deep] > 0.5  # downslope, and further
+    assert d[cell(bm, 700.0, 500.0)][deep] > d[cell(bm, 600.0, 500.0)][deep] > 0.5  # downslope, and further
+    assert np.allclose(d[cell(bm, 600.0, 950.0)], 1 / 3, atol=0.1)  # far beyond the trend's reach: no opinion
     assert d[cell(bm, 400.0, 500.0)].argmax() == shallow
-    across, under = d[cell(bm, 600.0, 800.0)], d[cell(bm, 600.0, 500.0)]
+    across, under = d[cell(bm, 600.0, 620.0)], d[cell(bm, 600.0, 500.0)]
     assert np.allclose(across, under, atol=0.05)  # across the track: the track fixes no slope there
     assert np.allclose(d.sum(axis=2), 1.0, atol=1e-5)
     assert len(bm.soundings) == 67

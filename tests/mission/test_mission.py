@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from oceanplan.config import Config, MissionConfig, MotionConfig
+from oceanplan.config import Config, MissionConfig, MotionConfig, SearchConfig
 from oceanplan.mission.__main__ import main, run_mission
 from oceanplan.mission.events import read_events
 from oceanplan.task.engines import ENGINES
@@ -37,8 +37,18 @@ def test_tiny_mission_end_to_end(tmp_path):
     for name in ("events.jsonl", "report.json", "trajectory.png", "camera.gif", "report_warship.json"):
         assert (tmp_path / name).is_file(), name
     assert len(list((tmp_path / "photos").glob("warship_*.png"))) == 3
-    kinds = [e["kind"] for e in read_events(tmp_path / "events.jsonl")]
+    events = read_events(tmp_path / "events.jsonl")
+    kinds = [e["kind"] for e in events]
     assert kinds[0] == "mission" and kinds[-1] == "end" and "flag" in kinds
+    # the search goes through named places of the belief map, logged with the map's state
+    search = report["search"]
+    assert search["strategy"] == "belief" and 0 <= search["recovered_fraction"] <= 1 and search["oracle_s"] > 0
+    assert search["map_drift_max_m"] >= search["map_drift_end_m"] >= 0
+    assert (tmp_path / "map.png").is_file()
+    phases = [e for e in events if e["kind"] == "phase"]
+    assert all(e["places"] and "covered_ha" in e["belief"] for e in phases)
+    navigated = [a for p in report["phases"] for a in p["plan"] if a.startswith("navigate")]
+    assert navigated and all(a.startswith("navigate(ecomapper, region_") for a in navigated)
 
 
 def test_same_seed_and_config_give_the_same_report(tmp_path):
@@ -72,7 +82,11 @@ def test_speed_drop_ends_in_rescue_through_a_re_solve(tmp_path):
 SWAPS = {
     "planner aries": {"planner": dataclasses.replace(Config().planner, engine="aries", htn=True)},
     "planner fast-downward": {"planner": dataclasses.replace(Config().planner, engine="fast-downward")},
-    "llm no-llm": {"llm": dataclasses.replace(Config().llm, backend="no-llm")},
+    "llm no-llm": {"llm": dataclasses.replace(Config().llm, backend="no-llm"),
+                   "search": SearchConfig(strategy="random")},
+    "search lawnmower": {"search": SearchConfig(strategy="lawnmower")},
+    "search uniform prior": {"search": SearchConfig(prior="uniform")},
+    "search oracle": {"search": SearchConfig(strategy="oracle")},
     "vlm oracle": {"vlm": dataclasses.replace(Config().vlm, backend="oracle")},
     "vlm rules verifier": {"vlm": dataclasses.replace(Config().vlm, verifier="rules")},
     "scripted navigate": {"motion": MotionConfig(policy="scripted")},

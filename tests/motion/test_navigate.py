@@ -51,6 +51,19 @@ def test_navigate_fails_when_the_budget_is_spent(tiny, tmp_path):
     assert ex.result.policy_steps == 3 and ex.result.distance_m < ctx.config.navigate_distance_m
 
 
+def test_navigate_heads_for_a_named_place_a_leg_at_a_time(context, tiny):
+    x0, y0 = tiny.ground_truth().pose[:2]
+    ctx = dataclasses.replace(context, places={"region_0_3": (x0 - 30.0, y0 + 200.0)})  # far, north-north-west
+    ex, status = navigate(ctx, "region_0_3")
+    assert status is Status.SUCCESS
+    assert abs(math.remainder(ex.result.direction - math.atan2(200.0, -30.0), 2 * math.pi)) < 0.05
+    x1, y1 = tiny.ground_truth().pose[:2]
+    assert 0.9 * ctx.config.navigate_distance_m < y1 - y0 < 1.3 * ctx.config.navigate_distance_m  # one leg, not 200 m
+    near = dataclasses.replace(context, places={"region_9_9": (x1 + 5.0, y1)})
+    ex, status = navigate(near, "region_9_9")
+    assert status is Status.SUCCESS and ex.result.distance_m < ctx.config.navigate_distance_m  # a short leg
+
+
 def test_unknown_area_is_an_input_error(context):
     with pytest.raises(InputError, match="front"):
         EXECUTORS["navigate"](("auv", "up")).start(context)
