@@ -1,13 +1,18 @@
-"""`python -m oceanplan.experiments {mission1,mission2,mission3,ablation}`: the paper's experiments.
+"""`python -m oceanplan.experiments {mission1,mission2,mission3,ablation,search}`: the paper's experiments.
 
     python -m oceanplan.experiments mission1 --seeds 100-119
     python -m oceanplan.experiments mission2 --seeds 100-119
     python -m oceanplan.experiments mission3 --seeds 100-119
     python -m oceanplan.experiments ablation --mission 1 --runs 10 [--seeds A-B] [--json]
+    python -m oceanplan.experiments search --family wreck[,glider-reef,against-knowledge] --seeds A-B
+        [--planner full|no-llm|uniform|lawnmower|expanding-square|oracle ...] [--json]
 
 Runs are independent processes (`--jobs`, default the CPU count; `--runner ray` for a cluster).
-Each run writes its own folder under `--out` (default runs/experiments/<name>); the summary table is
-printed and saved as summary.json (and ablation.png for the ablation).
+Each run writes its own folder under `--out` (default runs/experiments/<name>, search-<family> for
+the search benchmark); the summary table is printed and saved as summary.json (and ablation.png for
+the ablation). `search` runs each planner (all six unless `--planner`, repeatable or a comma list)
+on the procedural worlds `procedural:<family>` and scores them by PAR-1 (a failed run counts its whole
+budget), against the oracle and the lawnmower; it exits 1 when every run errored.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ import sys
 from pathlib import Path
 
 from oceanplan.errors import InputError, OceanPlanError
+from oceanplan.experiments import search
 from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
 from oceanplan.experiments.summary import ablation_chart, mission3_checks, summarize
 
@@ -26,7 +32,7 @@ COMMANDS = {1: ("Search the aborted warship", "mission1"), 2: ("Search the glide
 SITUATIONS = {"speed_drop": "mission3_speed_drop", "gust": "mission3_gust", "obstacle": "mission3_obstacle"}
 VARIANTS = {
     "full": (),
-    "no-llm": (("llm", "backend", "no-llm"),),
+    "no-llm": (("llm", "backend", "no-llm"), ("search", "strategy", "random")),
     "no-task-planner": (("llm", "backend", "no-task-planner"),),
 }
 MISSION3_BUDGET = (("mission", "max_sim_time_s", 120.0),)
@@ -42,17 +48,32 @@ def seed_range(text: str) -> list[int]:
         raise InputError(f"seeds {text!r}: expected A-B or a comma list of integers", where="--seeds") from None
 
 
+def _common() -> argparse.ArgumentParser:
+    """The options every experiment takes (after its name)."""
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--seeds", default="100-119", help="world seeds, A-B or a,b,c (held out from training)")
+    common.add_argument("--config", help="TOML configuration applied to every run")
+    common.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    common.add_argument("--runner", choices=list(RUNNERS), default="process")
+    common.add_argument("--out", type=Path)
+    common.add_argument("--json", action="store_true")
+    return common
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m oceanplan.experiments", description=__doc__.splitlines()[0])
-    parser.add_argument("experiment", choices=["mission1", "mission2", "mission3", "ablation"])
-    parser.add_argument("--mission", type=int, choices=[1, 2], default=1, help="ablation: which mission")
-    parser.add_argument("--runs", type=int, default=10, help="ablation: runs per variant (seeds from --seeds)")
-    parser.add_argument("--seeds", default="100-119", help="world seeds, A-B or a,b,c (held out from training)")
-    parser.add_argument("--config", help="TOML configuration applied to every run")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    parser.add_argument("--runner", choices=list(RUNNERS), default="process")
-    parser.add_argument("--out", type=Path)
-    parser.add_argument("--json", action="store_true")
+    sub = parser.add_subparsers(dest="experiment", required=True, metavar="experiment")
+    common = _common()
+    for name in ("mission1", "mission2", "mission3", "ablation"):
+        p = sub.add_parser(name, parents=[common], help=f"the paper's {name}")
+        p.add_argument("--mission", type=int, choices=[1, 2], default=1, help="ablation: which mission")
+        p.add_argument("--runs", type=int, default=10, help="ablation: runs per variant (seeds from --seeds)")
+    p = sub.add_parser("search", parents=[common], help="search strategies on procedural worlds, by PAR-1")
+    p.add_argument("--family", action="append",
+                   help=f"procedural world family, repeatable or a comma list ({', '.join(search.FAMILIES)}; "
+                        "default wreck)")
+    p.add_argument("--planner", action="append",
+                   help=f"repeatable or a comma list ({', '.join(search.PLANNERS)}; default all)")
     return parser
 
 
@@ -73,19 +94,41 @@ def specs_for(args) -> list[RunSpec]:
             for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
 
 
+def _progress(report: dict) -> None:
+    verdict = "ok" if report.get("success") else report.get("end")
+    print(f"  {report['label']:<16} seed {report['seed']:<5} {verdict:<20} "
+          f"sim {report.get('sim_time_s')} s", file=sys.stderr)
+
+
+def search_main(args) -> int:
+    """The search benchmark; exit 1 when every run errored, so a broken setup never reads as a result."""
+    try:
+        selection = search.selection(args.family, args.planner, seed_range(args.seeds))
+        out = args.out or search.default_out(selection.families)
+        reports = run_all(search.specs_for(selection, out, args.config), args.jobs, args.runner, _progress)
+    except OceanPlanError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    summary = search.summarize_search(reports)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
+    print(json.dumps(summary, indent=2) if args.json else summary["table"])
+    if summary["all_errored"]:
+        print(f"error: all {len(reports)} runs errored (see the errors above and {out / 'summary.json'})",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    if args.experiment == "search":
+        return search_main(args)
     name = args.experiment if args.experiment != "ablation" else f"ablation-mission{args.mission}"
     args.out = args.out or Path("runs") / "experiments" / name
     try:
         specs = specs_for(args)
-
-        def progress(report: dict) -> None:
-            verdict = "ok" if report.get("success") else report.get("end")
-            print(f"  {report['label']:<16} seed {report['seed']:<5} {verdict:<20} "
-                  f"sim {report.get('sim_time_s')} s", file=sys.stderr)
-
-        reports = run_all(specs, args.jobs, args.runner, progress)
+        reports = run_all(specs, args.jobs, args.runner, _progress)
     except OceanPlanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
