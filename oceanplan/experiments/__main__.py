@@ -51,7 +51,7 @@ def seed_range(text: str) -> list[int]:
 def _common() -> argparse.ArgumentParser:
     """The options every experiment takes (after its name)."""
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--seeds", default="100-119", help="world seeds, A-B or a,b,c (held out from training)")
+    common.add_argument("--seeds", default="100-119", help="world seeds, A-B or a,b,c (ranges: CONTRIBUTING.md)")
     common.add_argument("--config", help="TOML configuration applied to every run")
     common.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     common.add_argument("--runner", choices=list(RUNNERS), default="process")
