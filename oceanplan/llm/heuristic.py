@@ -30,6 +30,7 @@ class Proposal:
 class Heuristic:
     """A plan heuristic h, its target, and the task it is structured into.
 
+    `area` is where the heuristic searches (a named place of the map) or what it surveys lies;
     `scores` ranks the candidate descriptors (probabilities, best first); `explanation` says which
     evidence decided; `proposal` is set only by the no-task-planner ablation.
     """

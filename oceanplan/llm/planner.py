@@ -36,6 +36,11 @@ class LLMPlanner(Protocol):
 
     def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic: ...
 
+    def prior_weights(self, command: str, classes: tuple[str, ...]) -> dict[str, float]:
+        """The belief map's knowledge prior: a weight >= 0 per cell class (landscape kinds, depth trends) for
+        where the command's target lies; {} when the backend has no knowledge (a uniform prior)."""
+        ...
+
 
 @dataclass(frozen=True)
 class PlannerContext:

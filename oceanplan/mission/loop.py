@@ -178,10 +178,9 @@ class Mission:
 
     def _places(self, x: float, y: float, heading: float):
         """This phase's places (best first) and the problem holding them as its area objects."""
-        if self._prior_weights is None:
-            score = getattr(self.llm, "prior_weights", None)
-            knows = self.config.search.prior == "knowledge" and score is not None
-            self._prior_weights = score(self.command, self.belief.classes) if knows else {}
+        if self._prior_weights is None:  # the hints do not change during a mission: asked once
+            knows = self.config.search.prior == "knowledge"
+            self._prior_weights = self.llm.prior_weights(self.command, self.belief.classes) if knows else {}
         self.belief.set_prior(self._prior_weights)
         places = self.strategy.places(SearchState(self.belief, x, y, heading, self.world.time))
         return places, with_places(self.problem, [p.name for p in places])
