@@ -180,9 +180,10 @@ class MotionConfig:
 class MissionConfig:
     """The end-to-end mission (oceanplan/mission)."""
 
-    max_phases: int = 400
+    max_phases: int = 1000
     """LLM phases (heuristic → plan → execution) before the mission gives up: a guard against phases
-    that take no time; at about 30 s a phase, the simulated-time budget ends a mission first."""
+    that take no time. A pattern's legs between near waypoints take about 15 s, so 2 h can hold ~500
+    phases; the simulated-time budget must end a mission first."""
     max_sim_time_s: float = 7200.0
     """Simulated seconds before the mission gives up (its battery: two hours)."""
     video_frames: int = 400
