@@ -45,6 +45,9 @@ LASER_RANGE_M = 20.0
 RECYCLE_TILES = 45
 SURFACE_Z = -0.5
 """Above this z the GPS antenna is out of the water."""
+ORACLE_MEMBERS = ("ground_truth", "objects_in_view", "predict", "set_pose", "trajectory")
+"""The members that read or write the truth: evaluation, the oracle baselines, training and tests only.
+A mission test makes them raise while a mission with the default config runs."""
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from unified_planning.model import Problem
 
 from oceanplan.config import Config
 from oceanplan.errors import NoPlanError
@@ -39,7 +40,7 @@ from oceanplan.mission.outputs import FrameRecorder
 from oceanplan.mission.scene import fold
 from oceanplan.motion import EXECUTORS, Executor, Status, make_context
 from oceanplan.perception.backends import make_perception
-from oceanplan.replan.conditions import check_effects, check_preconditions
+from oceanplan.replan.conditions import apply_effects
 from oceanplan.replan.feedback import feedback
 from oceanplan.replan.flags import Flag, Trigger
 from oceanplan.replan.replanner import Replanner
@@ -55,8 +56,6 @@ from sim.envs import SPEED
 LASTING = frozenset({"captured", "reported", "replanned", "rescued"})
 """Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings
 (`approached` among them: it holds while the sweep sees the object close)."""
-MAX_TASK_REPLANS = 3
-"""Re-solves from the perceived state within one phase before the LLM planner is asked instead."""
 
 
 @dataclass(frozen=True)
@@ -96,7 +95,8 @@ class Mission:
         with clock("world"):
             self.world = OceanWorld(scenario, seed)
         with clock("task planner"):
-            self.problem = pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
+            domain = Path(config.planner.domain) if config.planner.domain else pddl_io.default_domain()
+            self.problem = pddl_io.read_problem(domain, pddl_io.default_problem())  # errors name the file and line
             self.session = PlanningSession(self.problem, config.planner.engine, config.planner.htn)
         with clock("perception"):
             self.perception = make_perception(config.vlm, self.world, log=lambda text: self.log("vlm", text=text))
@@ -115,7 +115,7 @@ class Mission:
         self.startup_stages = clock.seconds
         self.context = dataclasses.replace(self.context, monitor=self._monitor,
                                            describer=self.perception.describe)
-        self.replanner = Replanner(config.replan)
+        self.replanner = Replanner(config.replan, clock=lambda: self.world.time)
         self.map = SemanticMap()
         self.track: list[tuple[float, float, float]] = []
         """Dead-reckoned (t, x, y) after every step: the map's frame, compared with the truth in the report."""
@@ -140,10 +140,19 @@ class Mission:
         self.on_event(event)
         return event
 
-    def _flag(self, trigger: Trigger, handler: str) -> None:
+    def _flag(self, trigger: Trigger, how: str = "") -> None:
+        """Count and log a flag as handled by its owner; `how` says what a corrective control did."""
         self.flags[str(trigger.flag)] += 1
+        owner = trigger.flag.owner
         self.log("flag", flag=str(trigger.flag), cause=trigger.cause, detail=trigger.detail,
-                 direction=trigger.direction, handled_by=handler)
+                 direction=trigger.direction, handled_by=f"{owner}: {how}" if how else owner)
+
+    def _end(self, trigger: Trigger) -> Outcome:
+        """Log a flag that ends the phase and hand it to its owner: on 0 the mission ends, on 1 the
+        next phase's LLM planner re-assesses."""
+        self._flag(trigger)
+        done = trigger.flag is Flag.DONE
+        return Outcome(trigger, finished=done, success=done)
 
     def _monitor(self, control: Control) -> None:
         """Called by the motion context after every dead-reckoning step: feed the replanner and the map."""
@@ -251,9 +260,7 @@ class Mission:
             try:
                 plan = self.session.solve(heuristic.task, base=problem)
             except NoPlanError as exc:
-                trigger = Trigger(Flag.LLM, "no_plan", str(exc), self.world.time)
-                self._flag(trigger, "llm planner")
-                return Outcome(trigger)
+                return self._end(self.replanner.no_plan(exc))
         self.phases.append({"phase": phase, "heuristic": heuristic.text, "s_init": heuristic.s_init,
                             "s_goal": heuristic.s_goal, "plan": [str(s) for s in plan.steps],
                             "start_s": round(self.world.time, 1)})
@@ -263,37 +270,31 @@ class Mission:
         self.log("plan", plan=[str(s) for s in plan.steps], planner=plan.engine, methods=list(plan.methods))
         replans = 0
         steps = list(plan.steps)
-        checked = plan.engine == self.session.planner  # a model's own sequence runs unchecked (ablation)
+        # a model's own sequence runs unchecked (ablation)
+        checks = self._phase_problem if plan.engine == self.session.planner else None
         while steps:
             step = steps.pop(0)
-            violated = check_preconditions(self._phase_problem, step, frozenset(self.state)) if checked else None
-            if violated is not None:
-                self._flag(violated, "task planner")
+            violated = self.replanner.before(checks, step, self.state)
+            if violated is not None:  # flag 2: the task planner re-solves from the perceived state
+                self._flag(violated)
                 replans += 1
-                if replans > MAX_TASK_REPLANS:
-                    return Outcome(Trigger(Flag.LLM, "replans_exhausted", violated.detail))
+                # these flag-1 ends are not logged as flags: the flag 2 just logged says why the phase ends
+                escalated = self.replanner.replans_exhausted(violated, replans)
+                if escalated is not None:
+                    return Outcome(escalated)
                 try:
                     steps = list(self.session.solve(PlanningTask(tuple(self.state), task.s_goal),
                                                     base=self._phase_problem).steps)
                 except NoPlanError as exc:
-                    return Outcome(Trigger(Flag.LLM, "no_plan", str(exc)))
+                    return Outcome(self.replanner.no_plan(exc))
                 self.log("plan", plan=[str(s) for s in steps], planner=self.session.planner, cause=violated.cause)
                 continue
-            ended = self._dispatch(step, checked)
+            ended = self._dispatch(step, checks)
             if ended is not None:
                 return ended
-        if Literal("reported", (self.target,)) in self.state:
-            done = Trigger(Flag.DONE, "mission_done", f"(reported {self.target}) holds", self.world.time)
-            self._flag(done, "mission")
-            return Outcome(done, True, True)
-        reached = all((Literal(g.predicate, g.args) in self.state) == g.positive for g in task.s_goal)
-        why = "the heuristic's goal holds but" if reached else "the plan ended and"
-        exhausted = Trigger(Flag.LLM, "heuristic_exhausted", f"{why} the target is not reported yet",
-                            self.world.time)
-        self._flag(exhausted, "llm planner")
-        return Outcome(exhausted)
+        return self._end(self.replanner.plan_ended(task.s_goal, self.state, self.target))
 
-    def _dispatch(self, step: PlanStep, checked: bool = True) -> Outcome | None:
+    def _dispatch(self, step: PlanStep, checks: Problem | None) -> Outcome | None:
         """Run one action; an Outcome when it ends the phase (or the mission), None to go on."""
         executor = EXECUTORS[step.action](step.args)
         status = self._run_action(executor, step)
@@ -306,45 +307,31 @@ class Mission:
             self.state |= {Literal("detected", (o.label,)) for o in executor.result.observations}
             self.state.add(Literal("env_sensed"))
         elif status is Status.SUCCESS:
-            self._apply_effects(step)
-        missing = check_effects(self._phase_problem, step, frozenset(self.state)) if checked else None
-        if status is Status.FAILURE or missing is not None:
-            trigger = missing or Trigger(Flag.LLM, "action_failed", f"{step} ended in FAILURE", self.world.time)
-            self._flag(trigger, "llm planner")
-            return Outcome(trigger)
-        return None
-
-    def _apply_effects(self, step: PlanStep) -> None:
-        action = self._phase_problem.action(step.action)
-        binding = dict(zip((p.name for p in action.parameters), step.args))
-        for effect in action.effects:
-            fluent = effect.fluent
-            args = tuple(binding[a.parameter().name] for a in fluent.args)
-            lit = Literal(fluent.fluent().name, args)
-            if effect.value.bool_constant_value():
-                self.state.add(lit)
-            else:
-                self.state.discard(lit)
+            self.state = apply_effects(self._phase_problem, step, self.state)
+        missed = self.replanner.after(checks, step, self.state, failed=status is Status.FAILURE)
+        return None if missed is None else self._end(missed)
 
     def _run_action(self, executor: Executor, step: PlanStep) -> Status | Outcome:
-        """Start, step until done, stop; the replanner decides after every step."""
+        """Start, step until done, stop; after every step the replanner decides and the flag's owner acts."""
         self.log("action", action=str(step))
         self.replanner.reset()
         executor.start(self.context)
         status = Status.RUNNING
         while status is Status.RUNNING:
             status = executor.step()
-            trigger = self.replanner.decide(approaching=step.action == "approach")
-            if trigger.flag is Flag.MOTION:
+            trigger = self.replanner.during(step.action)
+            if trigger is None:
+                continue
+            if trigger.flag is Flag.MOTION:  # the motion planner corrects and the action goes on
                 before = self.context.heading()
                 control = executor.correct(trigger.cause)
                 turn = math.degrees(math.remainder(control.heading - before, 2 * math.pi))
                 side = "turn left" if turn > 1 else "turn right" if turn < -1 else "hold heading"
-                self._flag(trigger, f"motion planner: {side} ({turn:+.0f} deg)")
+                self._flag(trigger, f"{side} ({turn:+.0f} deg)")
                 self.replanner.reset()
-            elif trigger.flag is Flag.TASK and step.action != "rescue":
+            else:  # flag 2: the task planner takes over
                 executor.stop()
-                self._flag(trigger, "task planner")
+                self._flag(trigger)
                 return self._rescue(trigger)
         self.log("action_end", action=str(step), status=status.value)
         return status
@@ -356,7 +343,7 @@ class Mission:
         for step in plan.steps:
             executor = EXECUTORS[step.action](step.args, cause=trigger.detail)
             self._run_action(executor, step)
-            self._apply_effects(step)
+            self.state = apply_effects(self._phase_problem, step, self.state)
         return Outcome(trigger, finished=True, success=False)
 
     def close(self) -> None:

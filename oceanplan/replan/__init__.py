@@ -1,1 +1,4 @@
-"""The holistic replanner: sensor feedback → a replanning flag with a named cause, for the planner that owns it."""
+"""The holistic replanner: feedback, conditions and progress → a flag with a named cause, for its owner.
+
+`replanner.Replanner` is what the mission loop asks; flag N is decided in `flag<N>_<owner>.py`.
+"""

@@ -1,68 +1,66 @@
-"""Beyond the paper: check each action's PDDL preconditions before dispatch and its effects after.
+"""Beyond the paper: a plan step's PDDL preconditions and effects, ground against the perceived state.
 
-The perceived state (what perception and the executors report, as true atoms) is compared with the
-domain's action schema; a mismatch is a replanning trigger with a named cause, so a plan built on a
-belief the world contradicts is not executed blindly.
+The perceived state is the set of true atoms that perception and the executors report. One grounding
+serves the three uses, so what the replanner checks is exactly what the loop applies: the
+preconditions are checked before a step is dispatched (flag 2 when the world contradicts them), the
+effects after it ran (flag 1 when one did not come true), and the effects are what the state gains
+when the step succeeded.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Set
+from dataclasses import dataclass
 
 from unified_planning.model import FNode, Problem
 
-from oceanplan.replan.flags import Flag, Trigger
 from oceanplan.types import Literal, PlanStep
 
 
-def _ground(problem: Problem, step: PlanStep) -> dict[FNode, FNode]:
-    em = problem.environment.expression_manager
-    action = problem.action(step.action)
-    return {em.ParameterExp(p): em.ObjectExp(problem.object(a)) for p, a in zip(action.parameters, step.args)}
+@dataclass(frozen=True)
+class Grounded:
+    """A step's action with its parameters bound to the step's arguments, literals in the domain's order."""
+
+    preconditions: tuple[Literal, ...]
+    effects: tuple[Literal, ...]
 
 
-def _literals(problem: Problem, expr: FNode, positive: bool = True) -> Iterable[Literal]:
-    """The literals of a conjunction of (negated) atoms, ground."""
+def _literals(expr: FNode, positive: bool = True) -> Iterable[Literal]:
+    """The literals of a ground conjunction of (negated) atoms."""
     if expr.is_and():
         for arg in expr.args:
-            yield from _literals(problem, arg, positive)
+            yield from _literals(arg, positive)
     elif expr.is_not():
-        yield from _literals(problem, expr.arg(0), not positive)
+        yield from _literals(expr.arg(0), not positive)
     elif expr.is_fluent_exp():
         yield Literal(expr.fluent().name, tuple(a.object().name for a in expr.args), positive)
     elif not expr.is_true():
         raise ValueError(f"condition {expr} is not a conjunction of literals")
 
 
-def _violations(literals: Iterable[Literal], state: frozenset[Literal]) -> list[str]:
-    bad = []
-    for lit in literals:
-        holds = Literal(lit.predicate, lit.args) in state
-        if holds != lit.positive:
-            bad.append(str(lit))
-    return bad
-
-
-def check_preconditions(problem: Problem, step: PlanStep, state: frozenset[Literal]) -> Trigger | None:
-    """A trigger naming the preconditions of `step` that the perceived state contradicts."""
-    binding = _ground(problem, step)
-    subst = problem.environment.substituter
+def ground(problem: Problem, step: PlanStep) -> Grounded:
+    """The step's preconditions and effects with the action's parameters replaced by its arguments."""
+    em, subst = problem.environment.expression_manager, problem.environment.substituter
     action = problem.action(step.action)
-    literals = [lit for pre in action.preconditions for lit in _literals(problem, subst.substitute(pre, binding))]
-    bad = _violations(literals, state)
-    if not bad:
-        return None
-    return Trigger(Flag.TASK, "precondition_violated", f"{step}: {' '.join(bad)} does not hold")
+    binding = {em.ParameterExp(p): em.ObjectExp(problem.object(a)) for p, a in zip(action.parameters, step.args)}
+    pre = tuple(lit for c in action.preconditions for lit in _literals(subst.substitute(c, binding)))
+    eff = tuple(lit for e in action.effects
+                for lit in _literals(subst.substitute(e.fluent, binding), e.value.bool_constant_value()))
+    return Grounded(pre, eff)
 
 
-def check_effects(problem: Problem, step: PlanStep, state: frozenset[Literal]) -> Trigger | None:
-    """A trigger naming the effects of `step` that did not come true (e.g. sense did not detect)."""
-    binding = _ground(problem, step)
-    subst = problem.environment.substituter
-    action = problem.action(step.action)
-    literals = [lit for e in action.effects
-                for lit in _literals(problem, subst.substitute(e.fluent, binding), e.value.bool_constant_value())]
-    bad = _violations(literals, state)
-    if not bad:
-        return None
-    return Trigger(Flag.LLM, "effect_missing", f"{step}: expected {' '.join(bad)} after it")
+def unmet(literals: Iterable[Literal], state: Set[Literal]) -> list[Literal]:
+    """The literals the state contradicts: a positive atom it lacks, a negated one it holds."""
+    return [lit for lit in literals if (Literal(lit.predicate, lit.args) in state) != lit.positive]
+
+
+def apply_effects(problem: Problem, step: PlanStep, state: Set[Literal]) -> set[Literal]:
+    """The state after `step` succeeded: each effect in the domain's order, so a later one wins."""
+    after = set(state)
+    for lit in ground(problem, step).effects:
+        atom = Literal(lit.predicate, lit.args)
+        if lit.positive:
+            after.add(atom)
+        else:
+            after.discard(atom)
+    return after

@@ -17,6 +17,7 @@ class Flag(Enum):
 
     @property
     def owner(self) -> str:
+        """Who handles the flag: the mission loop dispatches on it and logs it as `handled_by`."""
         return {None: "-", 0: "mission", 1: "llm planner", 2: "task planner", 3: "motion planner"}[self.value]
 
     def __str__(self) -> str:

@@ -6,6 +6,7 @@ import math
 
 import pytest
 
+from oceanplan.config import ReplanConfig
 from oceanplan.replan.feedback import feedback_from
 from oceanplan.replan.flags import Flag
 from oceanplan.replan.replanner import Replanner
@@ -14,15 +15,15 @@ from sim import Control, OceanWorld
 
 def run(scenario: str, seconds: float = 30.0):
     world = OceanWorld(scenario)
-    replanner, raised = Replanner(), []
+    replanner, raised = Replanner(ReplanConfig(), clock=lambda: world.time), []
     try:
         for i in range(int(seconds / 0.5)):
             heading = math.pi / 2 + (0.8 if i >= 40 else 0.0)  # a turn at the start and one at 20 s
             control = Control(heading=heading, pitch=0.0, speed=1.5)
             world.step(control, 0.5)
             replanner.observe(feedback_from(world.sensors(), control.speed))
-            trigger = replanner.decide()
-            if trigger.flag is not Flag.NONE:
+            trigger = replanner.during("navigate")
+            if trigger is not None:
                 raised.append(trigger)
     finally:
         world.close()
@@ -52,13 +53,13 @@ def test_leftward_gust_is_reported_as_a_leftward_push():
 
 def test_running_into_an_object_is_an_impact_not_a_speed_drop():
     world = OceanWorld("tiny")  # the glider sits on the path 25 m east of the start
-    replanner, raised = Replanner(), []
+    replanner, raised = Replanner(ReplanConfig(), clock=lambda: world.time), []
     try:
         for _ in range(60):
             world.step(Control(heading=0.0, pitch=0.0, speed=1.5), 0.5)
             replanner.observe(feedback_from(world.sensors(), 1.5))
-            trigger = replanner.decide()
-            if trigger.flag is not Flag.NONE:
+            trigger = replanner.during("navigate")
+            if trigger is not None:
                 raised.append(trigger)
         assert world.collisions >= 1
     finally:

@@ -1,13 +1,16 @@
-"""Each flag fires on its trigger and only then, on synthetic sensor traces."""
+"""Each flag fires on its trigger and only then: synthetic sensor traces, plan endings, owners."""
 
 from __future__ import annotations
 
 import pytest
 
 from oceanplan.config import ReplanConfig
+from oceanplan.errors import NoPlanError
 from oceanplan.replan.feedback import Feedback
-from oceanplan.replan.flags import Flag
+from oceanplan.replan.flag1_llm import MAX_TASK_REPLANS
+from oceanplan.replan.flags import Flag, Trigger
 from oceanplan.replan.replanner import Replanner
+from oceanplan.types import Literal
 
 CFG = ReplanConfig()
 
@@ -21,62 +24,88 @@ def trace(n=60, dt=0.5, speed=1.5, lateral=0.0, laser=20.0, hit=False, **changes
     return samples
 
 
-def flags(samples, **decide):
-    replanner = Replanner(CFG)
+def flags(samples, action="navigate"):
+    """What the replanner raises after each sample while `action` runs (None: all is normal)."""
+    replanner = Replanner(CFG, clock=lambda: 0.0)
     out = []
     for sample in samples:
         replanner.observe(sample)
-        out.append(replanner.decide(**decide))
+        out.append(replanner.during(action))
     return out
 
 
+def raised(samples, action="navigate"):
+    return {t.flag for t in flags(samples, action) if t is not None}
+
+
 def test_normal_cruise_raises_nothing():
-    assert {t.flag for t in flags(trace())} == {Flag.NONE}
+    assert raised(trace()) == set()
 
 
 def test_sustained_speed_drop_is_flag_two_only_after_the_sustain_time():
     result = flags(trace(at20={"speed": 0.2}))
-    first = next(i for i, t in enumerate(result) if t.flag is Flag.TASK)
+    first = next(i for i, t in enumerate(result) if t is not None)
     assert first == 20 + int(CFG.speed_drop_sustain_s / 0.5)
-    assert result[first].cause == "speed_drop"
-    assert all(t.flag is Flag.NONE for t in result[:first])
+    assert (result[first].flag, result[first].cause) == (Flag.TASK, "speed_drop")
 
 
 def test_a_short_slowdown_is_not_a_speed_drop():
     samples = trace(at20={"speed": 0.2}, at23={"speed": 1.5})
-    assert Flag.TASK not in {t.flag for t in flags(samples)}
+    assert raised(samples) == set()
 
 
 @pytest.mark.parametrize(("push", "side"), [(2.5, "left"), (-2.5, "right")])
 def test_radical_lateral_acceleration_is_flag_three_with_its_direction(push, side):
     result = flags(trace(at10={"lateral": push}, at12={"lateral": 0.0}))
-    raised = [t for t in result if t.flag is Flag.MOTION]
-    assert [result.index(t) for t in raised] == [10, 11]
-    assert raised[0].cause == "lateral_acceleration" and raised[0].direction == side
+    assert [i for i, t in enumerate(result) if t is not None] == [10, 11]
+    assert (result[10].flag, result[10].cause, result[10].direction) == (Flag.MOTION, "lateral_acceleration", side)
 
 
 def test_moderate_lateral_acceleration_from_manoeuvres_is_normal():
-    assert {t.flag for t in flags(trace(lateral=0.6))} == {Flag.NONE}
+    assert raised(trace(lateral=0.6)) == set()
 
 
 def test_obstacle_in_the_laser_is_flag_three_but_not_while_approaching_the_target():
     samples = trace(at30={"laser": 4.0, "hit": True})
     assert flags(samples)[30].cause == "obstacle_ahead"
-    assert {t.flag for t in flags(samples, approaching=True)} == {Flag.NONE}
+    assert raised(samples, "approach") == set()
     far = trace(at30={"laser": 12.0, "hit": True})
-    assert {t.flag for t in flags(far)} == {Flag.NONE}
+    assert raised(far) == set()
 
 
-def test_progress_flags_and_priorities():
-    replanner = Replanner(CFG)
-    replanner.observe(Feedback(0.0, 1.5, 1.5, 0.0, 20.0, False))
-    assert replanner.decide(mission_done=True).flag is Flag.DONE
-    assert replanner.decide(heuristic_exhausted=True).flag is Flag.LLM
-    replanner.observe(Feedback(0.5, 1.5, 1.5, 3.0, 3.0, True))
-    assert replanner.decide(heuristic_exhausted=True).flag is Flag.MOTION
-    for i in range(2, 12):
-        replanner.observe(Feedback(i * 0.5, 0.1, 1.5, 3.0, 3.0, True))
-    assert replanner.decide(mission_done=True).flag is Flag.TASK
+def test_a_speed_drop_outranks_a_push_and_is_not_raised_again_during_rescue():
+    samples = [Feedback(i * 0.5, 0.1, 1.5, 3.0, 20.0, False) for i in range(12)]  # slow and pushed throughout
+    assert flags(samples)[-1].flag is Flag.TASK
+    assert flags(samples, "rescue")[-1] is None
+
+
+def test_the_plan_ending_is_flag_zero_once_the_target_is_reported_else_flag_one():
+    replanner = Replanner(CFG, clock=lambda: 42.0)
+    goal = (Literal("detected", ("warship",)),)
+    done = replanner.plan_ended(goal, {Literal("reported", ("warship",))}, "warship")
+    assert (done.flag, done.cause, done.time_s) == (Flag.DONE, "mission_done", 42.0)
+    assert done.detail == "(reported warship) holds"
+    reached = replanner.plan_ended(goal, set(goal), "warship")
+    assert (reached.flag, reached.cause) == (Flag.LLM, "heuristic_exhausted")
+    assert reached.detail == "the heuristic's goal holds but the target is not reported yet"
+    assert replanner.plan_ended(goal, set(), "warship").detail.startswith("the plan ended and")
+
+
+def test_no_plan_and_too_many_re_solves_go_to_the_llm_planner():
+    replanner = Replanner(CFG, clock=lambda: 0.0)
+    none = replanner.no_plan(NoPlanError("no plan reaches (reported warship)", proven=True))
+    assert (none.flag, none.cause, none.detail) == (Flag.LLM, "no_plan", "no plan reaches (reported warship)")
+    violated = Trigger(Flag.TASK, "precondition_violated", "approach(warship): (detected warship) does not hold")
+    assert all(replanner.replans_exhausted(violated, n) is None for n in range(1, MAX_TASK_REPLANS + 1))
+    escalated = replanner.replans_exhausted(violated, MAX_TASK_REPLANS + 1)
+    assert (escalated.flag, escalated.cause, escalated.detail) == (Flag.LLM, "replans_exhausted", violated.detail)
+
+
+def test_each_flag_names_the_planner_that_handles_it():
+    """The event log's `handled_by`: the loop dispatches on these owners."""
+    owners = {f: f.owner for f in (Flag.DONE, Flag.LLM, Flag.TASK, Flag.MOTION)}
+    assert owners == {Flag.DONE: "mission", Flag.LLM: "llm planner", Flag.TASK: "task planner",
+                      Flag.MOTION: "motion planner"}
 
 
 def test_a_stop_that_starts_with_an_impact_is_a_collision_not_a_rescue():
@@ -84,4 +113,4 @@ def test_a_stop_that_starts_with_an_impact_is_a_collision_not_a_rescue():
     samples[20] = Feedback(samples[20].time_s, 0.02, 1.5, 0.0, 20.0, False, longitudinal_accel=-3.0)
     result = flags(samples)
     assert result[20].flag is Flag.MOTION and result[20].cause == "impact"
-    assert Flag.TASK not in {t.flag for t in result}
+    assert Flag.TASK not in raised(samples)
