@@ -25,7 +25,7 @@ class TransportError(OceanPlanError):
 
 
 class RemoteModel(Protocol):
-    """The config keys a remote backend reads (LLMConfig and VLMConfig both have them)."""
+    """The config keys a remote backend reads: `RemoteConfig`, the [llm.remote] and [vlm.remote] tables."""
 
     base_url: str
     model: str

@@ -4,7 +4,12 @@
     engine = "pyperplan"     # a name from oceanplan.task.engines.ENGINES
     htn = false
 
-Later layers add their sections (llm, vlm, motion, sim, replan) as fields of `Config`.
+    [llm.remote]             # a table inside a section: a dataclass field of that section
+    base_url = "http://127.0.0.1:8000/v1"
+
+This module is the bottom layer: it imports no backend. A name that picks a backend (an engine, an LLM or
+perception backend, a search strategy) is checked by that backend's registry when asked, which the
+mission does at start-up (`oceanplan.mission.__main__`), so the registries can import their sections.
 """
 
 from __future__ import annotations
@@ -14,23 +19,18 @@ import hashlib
 import json
 import tomllib
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any, get_type_hints
 
 from oceanplan.errors import InputError
 
 
-def _engine_names() -> tuple[str, ...]:
-    from oceanplan.task.engines import ENGINES
-
-    return tuple(ENGINES)
-
-
 @dataclass(frozen=True)
 class PlannerConfig:
     """The task planner."""
 
-    engine: str = field(default="pyperplan", metadata={"choices": _engine_names})
+    engine: str = "pyperplan"
     """Engine name: pyperplan (default), pyperplan-opt, fast-downward, fast-downward-opt, aries."""
     htn: bool = False
     """Plan through the HTN methods (encoded to STRIPS, or solved natively by aries) instead of flat."""
@@ -38,32 +38,12 @@ class PlannerConfig:
     """PDDL domain file; empty means the shipped AUV domain."""
 
 
-def _llm_backend_names() -> tuple[str, ...]:
-    from oceanplan.llm.planner import BACKENDS
-
-    return tuple(BACKENDS)
-
-
 @dataclass(frozen=True)
-class LLMConfig:
-    """The LLM planner: command + scene + semantic map -> plan heuristic -> s_init/s_goal."""
+class RemoteConfig:
+    """An OpenAI-compatible chat server of an openai backend: `[llm.remote]` and `[vlm.remote]`."""
 
-    backend: str = field(default="embedded", metadata={"choices": _llm_backend_names})
-    """Backend name: embedded (offline sentence embeddings, default), openai, no-task-planner."""
-    knowledge: str = ""
-    """Marine-knowledge XML file; empty means the shipped oceanplan/data/marine_knowledge.xml."""
-    threads: int = 1
-    """CPU threads of torch in the embedded model's worker process (0: torch's default). One thread keeps a
-    phase under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
-    ground_threshold: float = 0.55
-    """Least cosine similarity between a command's words and a target's names to ground it."""
-    temperature: float = 0.1
-    """Softmax temperature of the no-task-planner ablation's sampled action sequences."""
-    prior_temperature: float = 0.05
-    """Temperature turning the similarity of a map cell's classes (landscape kinds, depth trends) to the
-    knowledge hints into prior weights exp((similarity - best) / temperature): lower trusts the hints more."""
     base_url: str = "http://127.0.0.1:8000/v1"
-    """OpenAI-compatible server (vLLM, Ollama, llama.cpp server) for the openai backend."""
+    """OpenAI-compatible server (vLLM, Ollama, llama.cpp server)."""
     model: str = "default"
     """Model name sent to that server."""
     api_key_env: str = "OPENAI_API_KEY"
@@ -76,30 +56,46 @@ class LLMConfig:
     """First backoff delay in seconds; doubled on each retry."""
     reprompts: int = 2
     """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
-    proposer: str = field(default="embedded", metadata={"choices": lambda: ("embedded", "openai")})
+
+
+@dataclass(frozen=True)
+class LLMConfig:
+    """The LLM planner: command + scene + semantic map -> plan heuristic -> s_init/s_goal."""
+
+    backend: str = "embedded"
+    """Backend name: embedded (offline sentence embeddings, default), openai, no-task-planner, no-llm."""
+    knowledge: str = ""
+    """Marine-knowledge XML file; empty means the shipped oceanplan/data/marine_knowledge.xml."""
+    threads: int = 1
+    """CPU threads of torch in the embedded model's worker process (0: torch's default). One thread keeps a
+    phase under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
+    ground_threshold: float = 0.55
+    """Least cosine similarity between a command's words and a target's names to ground it."""
+    temperature: float = 0.1
+    """Softmax temperature of the no-task-planner ablation's sampled action sequences."""
+    prior_temperature: float = 0.05
+    """Temperature turning the similarity of a map cell's classes (landscape kinds, depth trends) to the
+    knowledge hints into prior weights exp((similarity - best) / temperature): lower trusts the hints more."""
+    remote: RemoteConfig = field(default_factory=RemoteConfig)
+    """The chat server of the openai backend (and of the openai proposer)."""
+    proposer: str = field(default="embedded", metadata={"choices": ("embedded", "openai")})
     """Who orders the actions in the no-task-planner ablation: embedded (sampled) or openai (the chat model)."""
     seed: int = 0
     """Seed of the ablation backends' random choices (no-llm directions, no-task-planner sequences); the
     experiments set it to each run's world seed."""
 
 
-def _vlm_backend_names() -> tuple[str, ...]:
-    from oceanplan.perception.backends import BACKENDS
-
-    return tuple(BACKENDS)
-
-
 @dataclass(frozen=True)
 class VLMConfig:
     """Perception (the paper's VLM): camera frame -> objects with position categories + landscape descriptors."""
 
-    backend: str = field(default="embedded", metadata={"choices": _vlm_backend_names})
+    backend: str = "embedded"
     """Backend name: embedded (OpenCV on pixels, default), oracle (simulator ground truth, ablations), openai."""
     references: str = ""
     """Folder of reference images; empty means the shipped oceanplan/perception/references."""
     fov_deg: float = 80.0
     """Horizontal field of view of the camera (degrees): turns apparent sizes into the 'close' decision."""
-    verifier: str = field(default="learnt", metadata={"choices": lambda: ("rules", "learnt")})
+    verifier: str = field(default="learnt", metadata={"choices": ("rules", "learnt")})
     """How the embedded detector accepts a colour blob: learnt (the trained verifier in the references
     folder, verifier.pt, the default) or rules (the colour evidence reaching min_confidence, a warship's
     least size and fill: no weights, and the baseline in benchmarks/bench_perception.py)."""
@@ -107,20 +103,8 @@ class VLMConfig:
     """With verifier = rules, detections below this colour evidence are dropped."""
     min_area: float = 0.001
     """Least object area as a fraction of the frame (and at least 3 pixels); smaller specks are not reported."""
-    base_url: str = "http://127.0.0.1:8000/v1"
-    """OpenAI-compatible vision server (vLLM, Ollama, llama.cpp server) for the openai backend."""
-    model: str = "default"
-    """Vision model name sent to that server."""
-    api_key_env: str = "OPENAI_API_KEY"
-    """Environment variable holding the API key; the key itself is never written to config or logs."""
-    timeout_s: float = 30.0
-    """Seconds to wait for one chat completion."""
-    retries: int = 3
-    """Retries after a timeout, connection error or 5xx, with exponential backoff."""
-    backoff_s: float = 0.5
-    """First backoff delay in seconds; doubled on each retry."""
-    reprompts: int = 1
-    """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
+    remote: RemoteConfig = field(default_factory=partial(RemoteConfig, reprompts=1))
+    """The vision chat server of the openai backend (re-prompted once by default, not twice)."""
     image_size: int = 128
     """Edge (pixels) of the frame and reference images sent to the model."""
 
@@ -194,20 +178,14 @@ class MissionConfig:
     language model's worker, and to the other runs of an experiment."""
 
 
-def _search_strategy_names() -> tuple[str, ...]:
-    from oceanplan.search import STRATEGIES
-
-    return tuple(STRATEGIES)
-
-
 @dataclass(frozen=True)
 class SearchConfig:
     """Where to look when the target is not in view (oceanplan/search, over the belief map oceanplan/map)."""
 
-    strategy: str = field(default="belief", metadata={"choices": _search_strategy_names})
+    strategy: str = "belief"
     """belief (the map's places, most target probability per unit of travel time, default), lawnmower,
     expanding-square, oracle (straight to the true target: the lower bound) or random (the no-LLM ablation's)."""
-    prior: str = field(default="knowledge", metadata={"choices": lambda: ("knowledge", "uniform")})
+    prior: str = field(default="knowledge", metadata={"choices": ("knowledge", "uniform")})
     """knowledge: the language model scores each cell's landscape and depth belief against the knowledge hints;
     uniform: every cell alike (the same map with no knowledge)."""
     cell_m: float = 5.0
@@ -250,29 +228,34 @@ def _check_value(where: str, key: str, value: Any, kind: type, spec: dataclasses
         value = tuple(value)
     if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
         raise InputError(f"{key} must be a {kind.__name__}, got {value!r}", where=where)
-    choices = spec.metadata.get("choices")
-    if choices is not None:
-        allowed = choices()
-        if value not in allowed:
-            raise InputError(f"{key} = {value!r} is not one of: {', '.join(allowed)}", where=where)
+    allowed = spec.metadata.get("choices")
+    if allowed is not None and value not in allowed:
+        raise InputError(f"{key} = {value!r} is not one of: {', '.join(allowed)}", where=where)
     return value
 
 
-def _section(cls: type, data: Any, where: str) -> Any:
+def _section(defaults: Any, data: Any, path: str, name: str = "") -> Any:
+    """`defaults` (a section's dataclass) with the keys of `data` (its TOML table, `name`) checked and set;
+    a table inside it starts from the section's own defaults for that table."""
+    where = f"{path} [{name}]" if name else path
     if not isinstance(data, dict):
         raise InputError(f"expected a table of keys, got {data!r}", where=where)
+    cls = type(defaults)
     hints = get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
+    tables = [key for key in fields if dataclasses.is_dataclass(hints[key])]
+    home = {f.name: table for table in tables for f in dataclasses.fields(hints[table])}
     values = {}
     for key, value in data.items():
         if key not in fields:
+            if name and key in home:  # a file written before the key moved into a table must not be half read
+                raise InputError(f"key {key!r} has moved to the [{name}.{home[key]}] table", where=where)
             raise InputError(f"unknown key {key!r}; expected one of: {', '.join(fields)}", where=where)
-        kind = hints[key]
-        if dataclasses.is_dataclass(kind):
-            values[key] = _section(kind, value, f"{where} [{key}]")
+        if key in tables:
+            values[key] = _section(getattr(defaults, key), value, path, f"{name}.{key}" if name else key)
         else:
-            values[key] = _check_value(where, key, value, kind, fields[key])
-    return cls(**values)
+            values[key] = _check_value(where, key, value, hints[key], fields[key])
+    return dataclasses.replace(defaults, **values)
 
 
 def load_config(path: Path | str | None) -> Config:
@@ -286,4 +269,4 @@ def load_config(path: Path | str | None) -> Config:
         raise InputError("no such config file", where=str(path)) from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"not valid TOML: {exc}", where=str(path)) from None
-    return _section(Config, data, str(path))
+    return _section(Config(), data, str(path))

@@ -64,11 +64,12 @@ def _write_pddl(session, directory: Path) -> list[str]:
 
 def run(args: argparse.Namespace) -> dict:
     """Solve as the arguments say; returns the JSON-ready result."""
-    from oceanplan.task import pddl_io
+    from oceanplan.task import engines, pddl_io
     from oceanplan.task.session import PlanningSession
 
     config = load_config(args.config)
     planner = args.planner or config.planner.engine
+    engines.spec(planner, where="--planner" if args.planner else f"{args.config or 'config'} [planner]")
     htn = config.planner.htn if args.htn is None else args.htn
     domain = args.domain or (Path(config.planner.domain) if config.planner.domain else pddl_io.default_domain())
     base, problem_path, parse_s = _load(args, domain)

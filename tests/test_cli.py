@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from oceanplan.cli import COMMANDS, main
+from oceanplan.config import Config, PlannerConfig
+from oceanplan.task import pddl_io
 
 
 def test_subcommands():
@@ -20,3 +24,64 @@ def test_solve_through_the_console_script(capsys):
 def test_unknown_or_missing_subcommand_is_usage(capsys, argv):
     assert main(argv) == 2
     assert "usage: oceanplan" in capsys.readouterr().err
+
+
+def test_solve_names_the_config_file_of_an_unknown_engine(tmp_path, capsys):
+    config = tmp_path / "c.toml"
+    config.write_text('[planner]\nengine = "lama"\n')
+    assert main(["solve", "--config", str(config)]) == 2
+    assert f"error: {config} [planner]: unknown planner 'lama'; expected one of: pyperplan" in capsys.readouterr().err
+
+
+MISSION = ["mission", "Search the aborted warship", "--scenario", "tiny", "--quiet"]
+
+
+@pytest.mark.parametrize(("text", "fragment"), [
+    ('[llm]\nbackend = "gpt"\n',
+     "[llm]: unknown LLM backend 'gpt'; expected one of: embedded, openai, no-task-planner, no-llm"),
+    ('[llm]\nbackend = "no-llm"\n[vlm]\nbackend = "sonar"\n',
+     "[vlm]: unknown perception backend 'sonar'; expected one of: embedded, oracle, openai"),
+    ('[llm]\nbackend = "no-llm"\n[planner]\nengine = "lama"\n',
+     "[planner]: unknown planner 'lama'; expected one of: pyperplan, pyperplan-opt"),
+    ('[llm]\nbackend = "no-llm"\n[search]\nstrategy = "spiral"\n',
+     "[search]: unknown search strategy 'spiral'; expected one of: belief, lawnmower"),
+    ('[llm]\nbackend = "openai"\nbase_url = "http://127.0.0.1:8000/v1"\n',
+     "[llm]: key 'base_url' has moved to the [llm.remote] table"),
+])
+def test_a_mission_refuses_a_bad_config_before_it_starts(tmp_path, capsys, text, fragment):
+    """The registries check the configured names at start-up: exit 2 naming the file, and no outputs."""
+    config, out = tmp_path / "c.toml", tmp_path / "out"
+    config.write_text(text)
+    assert main([*MISSION, "--config", str(config), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"error: {config} {fragment}" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(("domain", "fragment"), [
+    (None, "no such file (expected a PDDL domain or problem file)"),
+    ("(define (domain auv)\n  (:predicates (navigated ?auv - auv)\n", "bad.pddl"),
+])
+def test_a_mission_reads_the_configured_domain_and_names_a_bad_one(tmp_path, capsys, domain, fragment):
+    path = tmp_path / "bad.pddl"
+    if domain is not None:
+        path.write_text(domain)
+    config = tmp_path / "c.toml"
+    config.write_text(f'[llm]\nbackend = "no-llm"\n[planner]\ndomain = "{path}"\n')
+    assert main([*MISSION, "--config", str(config), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert f"error: {path}" in err and fragment in err and "Traceback" not in err
+
+
+def test_a_mission_plans_over_the_configured_domain(tmp_path):
+    from oceanplan.mission.loop import Mission
+
+    path = tmp_path / "domain.pddl"
+    path.write_text(pddl_io.default_domain().read_text().replace("(:predicates\n", "(:predicates\n    (custom)\n", 1))
+    config = dataclasses.replace(Config(), planner=PlannerConfig(domain=str(path)),
+                                 llm=dataclasses.replace(Config().llm, backend="no-llm"))
+    mission = Mission(MISSION[1], "tiny", config, 3, tmp_path / "out")
+    try:
+        assert "custom" in {f.name for f in mission.problem.fluents}
+    finally:
+        mission.close()

@@ -43,13 +43,15 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     """Ground the command as the arguments say; returns the JSON-ready result."""
     from oceanplan.config import load_config
     from oceanplan.llm.observations import parse_landscape, parse_seen
-    from oceanplan.llm.planner import default_problem, make_planner
+    from oceanplan.llm.planner import default_problem, find_backend, make_planner
     from oceanplan.llm.semantic_map import SemanticMap
     from oceanplan.types import SceneDescription
 
     if not args.text.strip():
         raise InputError("the command is empty; expected e.g. 'Search the aborted warship'", where="COMMAND")
     config = load_config(args.config)
+    find_backend(args.backend or config.llm.backend,  # before any work, naming where the name came from
+                 where="--backend" if args.backend else f"{args.config or 'config'} [llm]")
     scene = SceneDescription(tuple(parse_seen(s) for s in args.seen),
                              tuple(parse_landscape(s) for s in args.landscape))
     log = None

@@ -36,7 +36,7 @@ class OpenAIPlanner:
         self.problem = problem
         self.knowledge = knowledge
         self.config = config
-        self.chat = ChatClient(config, log, sleep)
+        self.chat = ChatClient(config.remote, log, sleep)
         self._fallback_factory = fallback
         self._fallback = None
 
@@ -45,7 +45,7 @@ class OpenAIPlanner:
         messages = prompts.messages(problem, self.knowledge, command, scene, semantic_map)
         reason = ""
         try:
-            for attempt in range(self.config.reprompts + 1):
+            for attempt in range(self.config.remote.reprompts + 1):
                 content = self.chat.complete(messages)
                 try:
                     answer = parse_answer(content, problem)
@@ -56,7 +56,7 @@ class OpenAIPlanner:
                     continue
                 area = next((lit.args[0] for lit in answer.task.s_goal if lit.predicate == "explored"), None)
                 return Heuristic(answer.heuristic, answer.target, answer.task, area,
-                                 explanation=f"answer of model {self.config.model!r} at attempt {attempt + 1}",
+                                 explanation=f"answer of model {self.config.remote.model!r} at attempt {attempt + 1}",
                                  backend=self.name)
         except TransportError as exc:
             reason = str(exc)

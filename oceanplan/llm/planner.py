@@ -1,5 +1,6 @@
-"""The LLM planner's one protocol and its backend registry (names -> factories, imported lazily).
+"""The LLM planner's one protocol and its backend registry (name -> factory, imported lazily, and its needs).
 
+    find_backend(config.llm.backend).embeds      # checks the name; whether the model's worker must start
     planner = make_planner(config.llm, problem)
     semantic_map = semantic_map.update(scene, explored=areas_navigated_last_phase)   # M_t
     heuristic = planner.plan("Search the aborted warship", scene, semantic_map)
@@ -69,7 +70,8 @@ def _no_task_planner(ctx: PlannerContext) -> LLMPlanner:
     from oceanplan.llm.no_task_planner import ChatProposer, EmbeddedProposer, NoTaskPlanner
 
     if ctx.config.proposer == "openai":
-        return NoTaskPlanner(_openai(ctx), ctx.problem, ChatProposer(ChatClient(ctx.config, ctx.log), ctx.problem))
+        chat = ChatClient(ctx.config.remote, ctx.log)
+        return NoTaskPlanner(_openai(ctx), ctx.problem, ChatProposer(chat, ctx.problem))
     embedded = _embedded(ctx)
     proposer = EmbeddedProposer(embedded.encoder, ctx.problem, ctx.config.temperature, ctx.config.seed)
     return NoTaskPlanner(embedded, ctx.problem, proposer)
@@ -81,12 +83,30 @@ def _no_llm(ctx: PlannerContext) -> LLMPlanner:
     return RandomExplorer(ctx.problem, ctx.knowledge, ctx.config)
 
 
-BACKENDS: dict[str, Callable[[PlannerContext], LLMPlanner]] = {
-    "embedded": _embedded,
-    "openai": _openai,
-    "no-task-planner": _no_task_planner,
-    "no-llm": _no_llm,
+@dataclass(frozen=True)
+class Backend:
+    """One registry entry: how to build the backend, and whether it embeds text with the shipped model (openai
+    for its fallback and prior), whose worker process a mission starts before anything else."""
+
+    build: Callable[[PlannerContext], LLMPlanner]
+    embeds: bool
+
+
+BACKENDS: dict[str, Backend] = {
+    "embedded": Backend(_embedded, embeds=True),
+    "openai": Backend(_openai, embeds=True),
+    "no-task-planner": Backend(_no_task_planner, embeds=True),
+    "no-llm": Backend(_no_llm, embeds=False),
 }
+
+
+def find_backend(name: str, where: str = "llm") -> Backend:
+    """The entry registered under `name`; an unknown name is an InputError listing the known ones."""
+    try:
+        return BACKENDS[name]
+    except KeyError:
+        raise InputError(f"unknown LLM backend {name!r}; expected one of: {', '.join(BACKENDS)}",
+                         where=where) from None
 
 
 def default_problem() -> Problem:
@@ -100,10 +120,7 @@ def make_planner(config: LLMConfig | None = None, problem: Problem | None = None
                  log: Callable[[str], None] | None = None, backend: str | None = None) -> LLMPlanner:
     """Build the configured backend (or `backend`, overriding the config) over `problem`."""
     config = config or LLMConfig()
-    name = backend or config.backend
-    factory = BACKENDS.get(name)
-    if factory is None:
-        raise InputError(f"unknown LLM backend {name!r}; expected one of: {', '.join(BACKENDS)}", where="llm")
+    entry = find_backend(backend or config.backend)
     ctx = PlannerContext(problem or default_problem(), load_knowledge(config.knowledge or None), config,
                          log or LOG.info)
-    return factory(ctx)
+    return entry.build(ctx)

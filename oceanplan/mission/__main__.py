@@ -14,9 +14,10 @@ import sys
 import time
 from pathlib import Path
 
-from oceanplan.config import load_config
+from oceanplan.config import Config, load_config
 from oceanplan.errors import OceanPlanError
-from oceanplan.llm import EMBEDDING_BACKENDS, encoder
+from oceanplan.llm import encoder
+from oceanplan.llm.planner import find_backend
 from oceanplan.mission.console import Console
 from sim.scenario import ScenarioError
 
@@ -33,13 +34,29 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def check_names(config: Config, source: str = "config") -> None:
+    """Refuse a name that no registry knows (the LLM and perception backends, the engine, the search strategy)
+    before the mission builds a world or writes an output: the config's sections know no registry, so the
+    wiring asks them. Errors name `source` (the config file) and the section."""
+    from oceanplan.perception.backends import find_backend as find_perception
+    from oceanplan.search import find_strategy
+    from oceanplan.task.engines import spec
+
+    find_backend(config.llm.backend, where=f"{source} [llm]")
+    find_perception(config.vlm.backend, where=f"{source} [vlm]")
+    spec(config.planner.engine, where=f"{source} [planner]")
+    find_strategy(config.search.strategy, where=f"{source} [search]")
+
+
 def run_mission(command: str, scenario: str, config_path: Path | None = None, seed: int | None = None,
-                out: Path | None = None, console: Console | None = None, config=None) -> dict:
+                out: Path | None = None, console: Console | None = None, config: Config | None = None) -> dict:
     """Run one mission and write its outputs; returns the report."""
     started = time.perf_counter()
+    source = str(config_path) if config is None and config_path else "config"
     config = config or load_config(config_path)
-    if config.llm.backend in EMBEDDING_BACKENDS:  # the model loads on another core while the rest is set up
-        encoder.start(config.llm.threads)
+    if find_backend(config.llm.backend, where=f"{source} [llm]").embeds:
+        encoder.start(config.llm.threads)  # the model loads on another core while the rest is checked and set up
+    check_names(config, source)
     from oceanplan.mission.loop import Mission  # the heavy imports (torch, pybullet, unified-planning)
     from oceanplan.mission.report import build_report, write_media
 

@@ -1,6 +1,6 @@
 """Perception's one protocol and its backend registry (names -> factories, imported lazily).
 
-    perception = make_perception(config.vlm)                 # embedded: pixels only
+    perception = make_perception(config.vlm)                 # embedded: pixels only; find_backend checks a name
     scene = perception.describe(rgb, heading_deg=90.0, seabed=down, seabed_pitch_deg=-60.0)  # a sense view, once
     targets = perception.detect(frame, heading_offset, pitch_offset)  # approach controller, every step
 
@@ -79,10 +79,16 @@ BACKENDS: dict[str, Callable[[PerceptionContext], Perception]] = {
 }
 
 
+def find_backend(name: str, where: str = "vlm.backend") -> Callable[[PerceptionContext], Perception]:
+    """The factory registered under `name`; an unknown name is an InputError listing the known ones."""
+    try:
+        return BACKENDS[name]
+    except KeyError:
+        raise InputError(f"unknown perception backend {name!r}; expected one of: {', '.join(BACKENDS)}",
+                         where=where) from None
+
+
 def make_perception(config: VLMConfig, world: object | None = None,
                     log: Callable[[str], None] = LOG.info) -> Perception:
-    """The configured backend; an unknown name is an InputError listing the known ones."""
-    if config.backend not in BACKENDS:
-        raise InputError(f"unknown perception backend {config.backend!r}; expected one of: {', '.join(BACKENDS)}",
-                         where="vlm.backend")
-    return BACKENDS[config.backend](PerceptionContext(config, world, log))
+    """The configured backend (its name checked by `find_backend`)."""
+    return find_backend(config.backend)(PerceptionContext(config, world, log))

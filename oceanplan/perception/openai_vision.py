@@ -34,7 +34,7 @@ class OpenAIVision:
         self.refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
         self._fallback_factory = fallback
         self._fallback = None
-        self.chat = ChatClient(config, log, sleep, role="vlm", show=vision_prompt.redact)
+        self.chat = ChatClient(config.remote, log, sleep, role="vlm", show=vision_prompt.redact)
         self.log = self.chat.log
         self.last_source = ""
 
@@ -45,7 +45,7 @@ class OpenAIVision:
         messages = vision_prompt.messages(self.refs, rgb, self.config.image_size, seabed)
         reason = ""
         try:
-            for attempt in range(self.config.reprompts + 1):
+            for attempt in range(self.config.remote.reprompts + 1):
                 content = self.chat.complete(messages)
                 try:
                     scene = vision_prompt.parse_answer(content, heading_deg)
@@ -54,7 +54,7 @@ class OpenAIVision:
                     self.log(f"vlm rejected answer {attempt + 1}: {exc}")
                     messages = [*messages, {"role": "assistant", "content": content}, vision_prompt.correction(exc)]
                     continue
-                self.last_source = f"openai model {self.config.model!r}, attempt {attempt + 1}"
+                self.last_source = f"openai model {self.config.remote.model!r}, attempt {attempt + 1}"
                 return scene
         except TransportError as exc:
             reason = str(exc)

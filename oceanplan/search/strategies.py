@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from oceanplan.config import SearchConfig
+from oceanplan.errors import InputError
 from oceanplan.map.belief import BeliefMap
 from oceanplan.map.places import Place, candidates, place_at
 
@@ -196,8 +197,14 @@ STRATEGIES: dict[str, Callable[[SearchSetup], SearchStrategy]] = {
 }
 
 
+def find_strategy(name: str, where: str = "search.strategy") -> Callable[[SearchSetup], SearchStrategy]:
+    """The factory registered under `name`; an unknown name is an InputError listing the known ones."""
+    try:
+        return STRATEGIES[name]
+    except KeyError:
+        raise InputError(f"unknown search strategy {name!r}; expected one of: {', '.join(STRATEGIES)}",
+                         where=where) from None
+
+
 def make_strategy(setup: SearchSetup) -> SearchStrategy:
-    factory = STRATEGIES.get(setup.config.strategy)
-    if factory is None:
-        raise ValueError(f"unknown search strategy {setup.config.strategy!r}; expected one of: {', '.join(STRATEGIES)}")
-    return factory(setup)
+    return find_strategy(setup.config.strategy)(setup)

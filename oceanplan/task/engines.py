@@ -54,15 +54,15 @@ ENGINES: dict[str, EngineSpec] = {
 }
 
 
-def spec(name: str) -> EngineSpec:
+def spec(name: str, where: str = "planner") -> EngineSpec:
     """The spec registered under `name`; an unknown or uninstalled engine is an InputError."""
     try:
         found = ENGINES[name]
     except KeyError:
-        raise InputError(f"unknown planner {name!r}; expected one of: {', '.join(ENGINES)}", where="planner") from None
+        raise InputError(f"unknown planner {name!r}; expected one of: {', '.join(ENGINES)}", where=where) from None
     if not found.available():
         install = f"pip install 'oceanplan[{found.extra}]'" if found.extra else f"pip install {found.module}"
-        raise EngineUnavailable(f"planner {name!r} needs the {found.module} package: {install}", where="planner")
+        raise EngineUnavailable(f"planner {name!r} needs the {found.module} package: {install}", where=where)
     return found
 
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from oceanplan.errors import OceanPlanError
-from oceanplan.llm import EMBEDDING_BACKENDS, encoder, encoder_worker
+from oceanplan.llm import encoder, encoder_worker
 from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.planner import BACKENDS
 
@@ -122,5 +122,5 @@ def test_a_forked_process_starts_its_own_worker(monkeypatch, enc):
         encoder._WORKERS[1] = original
 
 
-def test_embedding_backends_are_registered_backends():
-    assert set(BACKENDS) >= EMBEDDING_BACKENDS and "no-llm" not in EMBEDDING_BACKENDS
+def test_the_registry_says_which_backends_need_the_model_worker():
+    assert [name for name, entry in BACKENDS.items() if entry.embeds] == ["embedded", "openai", "no-task-planner"]

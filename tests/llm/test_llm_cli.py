@@ -41,7 +41,7 @@ def test_bad_config_exits_2(tmp_path, capsys):
     path = tmp_path / "c.toml"
     path.write_text('[llm]\nbackend = "gpt"\n')
     assert main(["ground", "survey the wreck", "--config", str(path)]) == 2
-    assert "backend = 'gpt' is not one of: embedded, openai, no-task-planner" in capsys.readouterr().err
+    assert f"{path} [llm]: unknown LLM backend 'gpt'; expected one of: embedded, openai" in capsys.readouterr().err
 
 
 def test_no_task_planner_backend_prints_its_proposal(capsys):
@@ -53,7 +53,7 @@ def test_no_task_planner_backend_prints_its_proposal(capsys):
 def test_openai_backend_without_a_server_falls_back_and_logs(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("OCEANPLAN_CLI_KEY", "sk-cli-SECRET")
     config = tmp_path / "c.toml"
-    config.write_text('[llm]\nbackend = "openai"\nbase_url = "http://127.0.0.1:9/v1"\n'
+    config.write_text('[llm]\nbackend = "openai"\n[llm.remote]\nbase_url = "http://127.0.0.1:9/v1"\n'
                       'api_key_env = "OCEANPLAN_CLI_KEY"\nretries = 0\ntimeout_s = 2\n')
     log = tmp_path / "llm.log"
     assert main(["ground", "survey the wreck", "--seen", "warship center-far", "--config", str(config),

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from oceanplan.config import LLMConfig
+from oceanplan.config import LLMConfig, RemoteConfig
 from oceanplan.llm.openai_backend import OpenAIPlanner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import Observation, SceneDescription
@@ -33,9 +33,10 @@ def make(server, auv_problem, knowledge, embedded):
     def build(*script, **overrides):
         server.script = list(script)
         logs, sleeps = [], []
-        config = LLMConfig(backend="openai", base_url=f"http://127.0.0.1:{server.server_port}/v1", model="replay",
-                           api_key_env="OCEANPLAN_TEST_KEY", timeout_s=overrides.pop("timeout_s", 2.0),
-                           retries=2, backoff_s=0.25, reprompts=1, **overrides)
+        remote = RemoteConfig(base_url=f"http://127.0.0.1:{server.server_port}/v1", model="replay",
+                              api_key_env="OCEANPLAN_TEST_KEY", timeout_s=overrides.pop("timeout_s", 2.0),
+                              retries=2, backoff_s=0.25, reprompts=1)
+        config = LLMConfig(backend="openai", remote=remote, **overrides)
         planner = OpenAIPlanner(auv_problem, knowledge, config, log=logs.append, fallback=lambda: embedded,
                                 sleep=sleeps.append)
         return planner, logs, sleeps

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -26,10 +27,9 @@ def make(vision_server, monkeypatch, embedded):
     def build(*script, **overrides):
         vision_server.script = list(script)
         logs, sleeps = [], []
-        settings = {"backend": "openai", "base_url": f"http://127.0.0.1:{vision_server.server_port}/v1",
-                    "model": "vision-test", "api_key_env": "OCEANPLAN_VISION_KEY", "timeout_s": 2.0,
-                    "backoff_s": 0.01, **overrides}
-        config = VLMConfig(**settings)
+        settings = {"base_url": f"http://127.0.0.1:{vision_server.server_port}/v1", "model": "vision-test",
+                    "api_key_env": "OCEANPLAN_VISION_KEY", "timeout_s": 2.0, "backoff_s": 0.01, **overrides}
+        config = VLMConfig(backend="openai", remote=dataclasses.replace(VLMConfig().remote, **settings))
         backend = make_perception(config, log=logs.append)
         backend.chat._sleep = sleeps.append
         backend._fallback_factory = lambda: embedded
@@ -132,8 +132,8 @@ def test_a_reply_that_is_not_a_chat_completion_falls_back(make):
 
 def test_no_server_at_all_falls_back(monkeypatch, embedded):
     monkeypatch.setenv("NO_PROXY", "127.0.0.1")
-    backend = make_perception(VLMConfig(backend="openai", base_url="http://127.0.0.1:9/v1", retries=0,
-                                        timeout_s=1.0), log=lambda _: None)
+    remote = dataclasses.replace(VLMConfig().remote, base_url="http://127.0.0.1:9/v1", retries=0, timeout_s=1.0)
+    backend = make_perception(VLMConfig(backend="openai", remote=remote), log=lambda _: None)
     backend._fallback_factory = lambda: embedded
     assert backend.describe(FRAME) == embedded.describe(FRAME)
     assert "APIConnectionError" in backend.last_source

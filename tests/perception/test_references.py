@@ -73,6 +73,6 @@ def test_vlm_config_section(tmp_path):
     path = tmp_path / "c.toml"
     path.write_text('[vlm]\nbackend = "oracle"\nmin_confidence = 0.7\n')
     assert load_config(path).vlm == VLMConfig(backend="oracle", min_confidence=0.7)
-    path.write_text('[vlm]\nbackend = "sonar"\n')
-    with pytest.raises(InputError, match="embedded, oracle, openai"):
+    path.write_text('[vlm]\nverifier = "sonar"\n')
+    with pytest.raises(InputError, match="verifier = 'sonar' is not one of: rules, learnt"):
         load_config(path)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from oceanplan.config import SearchConfig
+from oceanplan.errors import InputError
 from oceanplan.map.belief import BeliefMap
 from oceanplan.search import STRATEGIES, SearchSetup, SearchState, make_strategy
 
@@ -29,7 +30,7 @@ def _fly(strategy, belief: BeliefMap, n: int = 400) -> list[tuple[float, float]]
 
 def test_every_strategy_is_registered_and_an_unknown_one_is_refused():
     assert set(STRATEGIES) == {"belief", "lawnmower", "expanding-square", "random", "oracle"}
-    with pytest.raises(ValueError, match="lawnmower"):
+    with pytest.raises(InputError, match="unknown search strategy 'spiral'; expected one of: belief, lawnmower"):
         make_strategy(_setup("spiral"))
 
 
