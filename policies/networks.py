@@ -2,37 +2,36 @@
 
 Sized for training on two CPU cores: half the Nature-DQN width (16/32/32 channels) with a 256-unit
 fully connected layer trains at ~10 ms per batch-64 update, a fifth of the full-width cost.
-:class:`NavigateCNN` is the stable-baselines3 features extractor used in training;
-:class:`QNetwork` is the same network standing alone (identical parameter names to SB3's
-``policy.q_net``), so shipped weights load without SB3's pickles.
+Plain torch, so a mission runs without the training library: the stable-baselines3 features
+extractor that training needs (``policies.train_navigate.NavigateCNN``) takes its layers from
+:class:`NavigateFeatures`, so SB3's ``policy.q_net`` and :class:`QNetwork` have the same parameter
+names and a saved ``state_dict`` loads into either.
 """
 
 from __future__ import annotations
 
-import gymnasium as gym
 import torch
-from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
 DEFAULT_CHANNELS = (16, 32, 32)
 DEFAULT_FEATURES = 256
 
 
-class NavigateCNN(BaseFeaturesExtractor):
+class NavigateFeatures(nn.Module):
     """Conv 8x8/4, 4x4/2, 3x3/1 (ReLU) -> flatten -> FC ``features_dim`` (ReLU), on CHW images in [0, 1]."""
 
-    def __init__(self, observation_space: gym.spaces.Box, channels: tuple[int, int, int] = DEFAULT_CHANNELS,
+    def __init__(self, image_shape: tuple[int, int, int], channels: tuple[int, int, int] = DEFAULT_CHANNELS,
                  features_dim: int = DEFAULT_FEATURES):
-        super().__init__(observation_space, features_dim)
+        super().__init__()
         c0, c1, c2 = channels
         self.cnn = nn.Sequential(
-            nn.Conv2d(observation_space.shape[0], c0, 8, stride=4), nn.ReLU(),
+            nn.Conv2d(image_shape[0], c0, 8, stride=4), nn.ReLU(),
             nn.Conv2d(c0, c1, 4, stride=2), nn.ReLU(),
             nn.Conv2d(c1, c2, 3, stride=1), nn.ReLU(),
             nn.Flatten(),
         )
         with torch.no_grad():
-            flat = self.cnn(torch.zeros(1, *observation_space.shape)).shape[1]
+            flat = self.cnn(torch.zeros(1, *image_shape)).shape[1]
         self.linear = nn.Sequential(nn.Linear(flat, features_dim), nn.ReLU())
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
@@ -46,8 +45,7 @@ class QNetwork(nn.Module):
                  features_dim: int = DEFAULT_FEATURES, n_actions: int = 4):
         super().__init__()
         w, h = image_size
-        space = gym.spaces.Box(0, 255, (3, h, w), dtype="uint8")
-        self.features_extractor = NavigateCNN(space, tuple(channels), features_dim)
+        self.features_extractor = NavigateFeatures((3, h, w), tuple(channels), features_dim)
         self.q_net = nn.Sequential(nn.Linear(features_dim, n_actions))
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:

@@ -6,11 +6,12 @@
     python -m policies.train_navigate --ship             # also copy the selected policy into policies/
     python -m policies.train_navigate --ship-from runs/NAME   # ship a finished run's selection
 
-Reads top to bottom: config, env factory, exploration, demonstrations, logging callback (CSV of
-per-episode reward and Huber loss, validation and checkpoint selection), the run, the plot, the
-shipped JSON. Checkpoints are selected on validation seeds (:data:`VALIDATION_SEEDS`), disjoint
-from the training courses (``reset()`` draws seeds >= 1,000,000) and from the held-out test seeds
-5000-5049, which are evaluated once, after selection.
+Reads top to bottom: config, env factory, exploration, the model (SB3's features extractor over our
+CNN: only this script imports stable-baselines3, a mission never does), demonstrations, logging
+callback (CSV of per-episode reward and Huber loss, validation and checkpoint selection), the run,
+the plot, the shipped JSON. Checkpoints are selected on validation seeds (:data:`VALIDATION_SEEDS`),
+disjoint from the training courses (``reset()`` draws seeds >= 1,000,000) and from the held-out test
+seeds 5000-5049, which are evaluated once, after selection.
 """
 
 from __future__ import annotations
@@ -29,13 +30,14 @@ import stable_baselines3
 import torch
 from stable_baselines3 import DQN
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import DummyVecEnv
 from tqdm import tqdm
 
 import sim  # noqa: F401  (registers OceanNavigate-v0)
 from policies.evaluate import dqn_actor, run_episodes
 from policies.navigate import SHIPPED, NavigatePolicy, network_params, save_policy
-from policies.networks import NavigateCNN, QNetwork
+from policies.networks import DEFAULT_CHANNELS, DEFAULT_FEATURES, NavigateFeatures, QNetwork
 from sim.oracle import OracleNavigator
 
 VALIDATION_SEEDS = range(20_000, 20_080)
@@ -132,6 +134,21 @@ class BiasedDiscrete(gym.spaces.Discrete):
 
     def sample(self, mask=None, probability=None):
         return np.int64(self.np_random.choice(self.n, p=self.probs))
+
+
+class NavigateCNN(BaseFeaturesExtractor):
+    """:class:`~policies.networks.NavigateFeatures` as SB3's features extractor. It holds the same
+    ``cnn`` and ``linear`` layers under the same names, so ``model.q_net.state_dict()`` is a
+    :class:`~policies.networks.QNetwork`'s and the run-time policy never imports SB3."""
+
+    def __init__(self, observation_space: gym.spaces.Box, channels: tuple[int, int, int] = DEFAULT_CHANNELS,
+                 features_dim: int = DEFAULT_FEATURES):
+        super().__init__(observation_space, features_dim)
+        plain = NavigateFeatures(observation_space.shape, tuple(channels), features_dim)
+        self.cnn, self.linear = plain.cnn, plain.linear
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        return NavigateFeatures.forward(self, observations)
 
 
 class LossRecordingDQN(DQN):

@@ -28,6 +28,7 @@ progress (0 at the start, 1 at the goal plane), success, steps.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import ClassVar
 
 import gymnasium as gym
@@ -43,6 +44,25 @@ UP_PITCH_RAD = math.radians(35.0)
 ACTION_S = 2.0
 SPEED = 1.5
 ACTIONS = ("turn_left", "turn_right", "forward", "up")
+
+
+def action_control(action: int, heading_cmd: float, level_pitch: Callable[[], float] | None = None
+                   ) -> tuple[Control, float]:
+    """The control an action applies from the heading command ``heading_cmd``, and the new command: the
+    one mapping that training and a mission's navigate executor share, so the policy meets in a mission
+    the controls it learnt on. Actions other than "up" hold ``level_pitch()`` (None: level, as in
+    training); it is called only for them, since a depth hold reads noisy sensors."""
+    if action == 0:
+        heading_cmd += TURN_RAD
+    elif action == 1:
+        heading_cmd -= TURN_RAD
+    if action == 3:
+        pitch = UP_PITCH_RAD
+    elif level_pitch is not None:
+        pitch = level_pitch()
+    else:
+        pitch = 0.0
+    return Control(heading_cmd, pitch, SPEED), heading_cmd
 
 
 def course_scenario(course: Course, image_size: tuple[int, int], visibility_m: float = 30.0) -> Scenario:
@@ -93,11 +113,7 @@ class OceanNavigateEnv(gym.Env):
     # the transition shared by step() and the oracle's lookahead
     def control_for(self, action: int, heading_cmd: float) -> tuple[Control, float]:
         """The control an action applies from the current heading command, and the new command."""
-        if action == 0:
-            heading_cmd += TURN_RAD
-        elif action == 1:
-            heading_cmd -= TURN_RAD
-        return Control(heading_cmd, UP_PITCH_RAD if action == 3 else 0.0, SPEED), heading_cmd
+        return action_control(action, heading_cmd)
 
     def push_back(self, before: VehicleState, after: VehicleState) -> VehicleState:
         """The state after a collision in push_back mode: where the action began, stopped."""

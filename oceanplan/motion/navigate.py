@@ -3,8 +3,9 @@
 The area is a named place of the belief map (``region_12_7``: the context holds its dead-reckoned
 position) or, for hand-written problems, a direction relative to the heading when the action
 starts: front 0, left +90, right -90, back 180 degrees. The vehicle first turns to that direction,
-then applies the policy's control inputs exactly as in training (``sim.envs``: turns of 30 degrees,
-"up" at 35 degrees, 2 s at 1.5 m/s).
+then applies the policy's control inputs through training's own mapping (``sim.envs.action_control``:
+turns of 30 degrees, "up" at 35 degrees, 2 s at 1.5 m/s), with the depth hold below as the pitch of
+the other actions.
 The policy was trained on courses whose goal lies straight ahead of the start, and it sees only
 images: in an open mission world nothing in the picture says which way the area is, so the
 executor keeps its turns within 60 degrees of the area's direction and brings it back on course
@@ -29,9 +30,9 @@ from dataclasses import dataclass
 
 from oceanplan.errors import InputError
 from oceanplan.motion.executor import Executor, Status
-from policies.scripted import FORWARD, TURN_LEFT, TURN_RIGHT, UP, ScriptedNavigator
+from policies.scripted import FORWARD, TURN_LEFT, TURN_RIGHT, ScriptedNavigator
 from sim import Control
-from sim.envs import ACTION_S, SPEED, TURN_RAD, UP_PITCH_RAD
+from sim.envs import ACTION_S, TURN_RAD, action_control
 
 AREA_OFFSETS = {"front": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "back": math.pi}
 FACING_RAD = math.radians(20.0)
@@ -148,11 +149,8 @@ class NavigateExecutor(Executor):
             if not self.facing:
                 self.ctx.drive(Control(self.direction, 0.0, TURN_SPEED), ACTION_S)
                 return Status.FAILURE if self.steps > MAX_TURN_STEPS else Status.RUNNING
-        action = self._action()
-        if action in (TURN_LEFT, TURN_RIGHT):
-            self.heading_cmd += TURN_RAD if action == TURN_LEFT else -TURN_RAD
-        self.ctx.drive(Control(self.heading_cmd, UP_PITCH_RAD if action == UP else self._depth_hold(), SPEED),
-                       ACTION_S)
+        control, self.heading_cmd = action_control(self._action(), self.heading_cmd, self._depth_hold)
+        self.ctx.drive(control, ACTION_S)
         self.policy_steps += 1
         self.result = NavigateResult(self.area, self.direction, self.made_good(), self.policy_steps,
                                      self.ctx.world.collisions - self.collisions0)

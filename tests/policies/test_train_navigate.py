@@ -7,10 +7,14 @@ import dataclasses
 import json
 import math
 
+import pytest
 import torch
 
 from policies import load_navigate_policy
 from policies.networks import QNetwork
+
+pytest.importorskip("stable_baselines3")
+
 from policies.train_navigate import TEST_SEEDS, VALIDATION_SEEDS, build_model, config_from_args, make_env, train
 
 

@@ -4,7 +4,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import sim  # noqa: F401  (registers the ids)
-from sim.envs import OceanNavigateEnv
+from sim import Control
+from sim.envs import SPEED, TURN_RAD, UP_PITCH_RAD, OceanNavigateEnv, action_control
 from sim.oracle import OracleNavigator, blind_policy
 
 INFO_KEYS = {"position", "heading", "region", "layout", "course_seed", "collided", "collisions", "progress",
@@ -90,3 +91,23 @@ def test_reset_without_seed_draws_training_courses_away_from_small_seeds():
     env.reset(seed=0)
     seeds = {env.reset()[1]["course_seed"] for _ in range(5)}
     assert len(seeds) == 5 and min(seeds) >= 1_000_000
+
+
+def test_action_control_maps_actions_and_reads_the_level_pitch_only_for_actions_that_hold_it():
+    """The env and the mission's navigate share this mapping; the mission's depth hold reads noisy
+    sensors, so "up" must not call it."""
+    calls = []
+
+    def depth_hold():
+        calls.append(1)
+        return -0.2
+
+    assert action_control(0, 1.0) == (Control(1.0 + TURN_RAD, 0.0, SPEED), 1.0 + TURN_RAD)
+    assert action_control(1, 1.0, depth_hold) == (Control(1.0 - TURN_RAD, -0.2, SPEED), 1.0 - TURN_RAD)
+    assert action_control(2, 1.0, depth_hold) == (Control(1.0, -0.2, SPEED), 1.0)
+    assert len(calls) == 2
+    assert action_control(3, 1.0, depth_hold) == (Control(1.0, UP_PITCH_RAD, SPEED), 1.0)
+    assert len(calls) == 2
+    env = OceanNavigateEnv()
+    assert [env.control_for(a, 0.3) for a in range(4)] == [action_control(a, 0.3) for a in range(4)]
+    env.close()
