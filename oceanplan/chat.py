@@ -14,6 +14,7 @@ from collections.abc import Callable
 from typing import Protocol
 
 import openai
+from openai.types.chat import ChatCompletionMessageParam
 
 from oceanplan.errors import OceanPlanError
 
@@ -25,21 +26,28 @@ class TransportError(OceanPlanError):
 
 
 class RemoteModel(Protocol):
-    """The config keys a remote backend reads: `RemoteConfig`, the [llm.remote] and [vlm.remote] tables."""
+    """The config keys a remote backend reads: `RemoteConfig`, the [llm.remote] and [vlm.remote] tables.
+    Read-only properties, so that the config's frozen dataclasses match."""
 
-    base_url: str
-    model: str
-    api_key_env: str
-    timeout_s: float
-    retries: int
-    backoff_s: float
+    @property
+    def base_url(self) -> str: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def api_key_env(self) -> str: ...
+    @property
+    def timeout_s(self) -> float: ...
+    @property
+    def retries(self) -> int: ...
+    @property
+    def backoff_s(self) -> float: ...
 
 
 class ChatClient:
     """Chat completions with retries and backoff. `role` prefixes the log lines ("llm", "vlm") and
     `show` renders the messages for the log (the VLM leaves its images out)."""
 
-    def __init__(self, config: RemoteModel, log: Callable[[str], None], sleep: Callable[[float], None] = time.sleep,
+    def __init__(self, config: RemoteModel, log: Callable[[str], object], sleep: Callable[[float], None] = time.sleep,
                  role: str = "llm", show: Callable[[list], str] = json.dumps) -> None:
         self.config = config
         self.role = role
@@ -53,7 +61,7 @@ class ChatClient:
     def log(self, text: str) -> None:
         self._log(text.replace(self._key, "***") if self._key else text)
 
-    def complete(self, messages: list[dict]) -> str:
+    def complete(self, messages: list[ChatCompletionMessageParam]) -> str:
         """One chat completion's text, retrying transport failures with exponential backoff."""
         role = self.role
         self.log(f"{role} prompt to {self.config.base_url} model {self.config.model!r}: {self._show(messages)}")

@@ -24,7 +24,7 @@ import numpy as np
 import sim  # noqa: F401  (registers OceanNavigate-v0)
 from policies.navigate import NavigatePolicy, load_navigate_policy
 from policies.scripted import ScriptedNavigator
-from sim.oracle import OracleNavigator, blind_policy
+from sim.oracle import OracleNavigator, blind_policy, navigate_env
 
 Actor = Callable[[np.ndarray], int]
 ActorFactory = Callable[[gym.Env], Actor]
@@ -62,7 +62,7 @@ def run_episodes(env: gym.Env, factory: ActorFactory, seeds: Iterable[int]) -> M
 
 
 def dqn_actor(policy: NavigatePolicy) -> ActorFactory:
-    return lambda env: policy.predict
+    return lambda env: lambda obs: int(policy.predict(obs))  # one image: one action
 
 
 def random_actor(seed: int = 0) -> ActorFactory:
@@ -78,7 +78,7 @@ def open_loop_actor(climbs: int) -> ActorFactory:
 
 
 def scripted_actor(env: gym.Env) -> Actor:
-    nav, world = ScriptedNavigator(), env.unwrapped.world
+    nav, world = ScriptedNavigator(), navigate_env(env).world
 
     def act(obs):
         laser = world.laser()

@@ -45,7 +45,7 @@ class QNetwork(nn.Module):
                  features_dim: int = DEFAULT_FEATURES, n_actions: int = 4):
         super().__init__()
         w, h = image_size
-        self.features_extractor = NavigateFeatures((3, h, w), tuple(channels), features_dim)
+        self.features_extractor = NavigateFeatures((3, h, w), channels, features_dim)
         self.q_net = nn.Sequential(nn.Linear(features_dim, n_actions))
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:

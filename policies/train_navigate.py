@@ -23,6 +23,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -109,7 +110,7 @@ class TrainConfig:
     """Which preset produced this config (recorded)."""
 
 
-PRESETS = {
+PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     "paper": {"reward": "paper", "learning_rate": 0.005, "target_update": 500, "n_steps": 1,
               "explore_probs": (0.25, 0.25, 0.25, 0.25), "eps_fraction": 0.1},
@@ -144,11 +145,12 @@ class NavigateCNN(BaseFeaturesExtractor):
     def __init__(self, observation_space: gym.spaces.Box, channels: tuple[int, int, int] = DEFAULT_CHANNELS,
                  features_dim: int = DEFAULT_FEATURES):
         super().__init__(observation_space, features_dim)
-        plain = NavigateFeatures(observation_space.shape, tuple(channels), features_dim)
+        c, h, w = observation_space.shape
+        plain = NavigateFeatures((c, h, w), channels, features_dim)
         self.cnn, self.linear = plain.cnn, plain.linear
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
-        return NavigateFeatures.forward(self, observations)
+        return self.linear(self.cnn(observations))  # NavigateFeatures.forward, on the same layers
 
 
 class LossRecordingDQN(DQN):
@@ -181,14 +183,17 @@ def add_demonstrations(model: DQN, episodes: int) -> int:
     """Play oracle episodes through the model's own (image-transposing) VecEnv into its replay
     memory; returns the transitions added. The oracle plans from ground truth; only the images,
     actions and rewards are stored."""
-    venv = model.get_env()
-    oracle = OracleNavigator(venv.envs[0])
-    added, obs, done = 0, venv.reset(), 0
+    venv, memory = model.get_env(), model.replay_buffer
+    if venv is None or memory is None or not isinstance(venv.unwrapped, DummyVecEnv):
+        raise TypeError("demonstrations need a model from build_model: a DummyVecEnv and a replay memory")
+    oracle = OracleNavigator(venv.unwrapped.envs[0])
+    added, obs, done = 0, np.asarray(venv.reset()), 0  # image observations: arrays, not dicts or tuples
     while done < episodes:
         action = np.array([oracle.act()])
-        new_obs, rewards, dones, infos = venv.step(action)
+        step_obs, rewards, dones, infos = venv.step(action)
+        new_obs = np.asarray(step_obs)
         next_obs = infos[0]["terminal_observation"][None] if dones[0] else new_obs
-        model.replay_buffer.add(obs, next_obs, action, rewards, dones, infos)
+        memory.add(obs, next_obs, action, rewards, dones, infos)
         obs, added, done = new_obs, added + 1, done + int(dones[0])
     return added
 
@@ -202,6 +207,8 @@ def current_policy(model: DQN, cfg: TrainConfig) -> NavigatePolicy:
 class TrainingLog(BaseCallback):
     """Per-episode CSV (reward, mean Huber loss of the episode's updates, success, steps), validation
     every ``eval_every`` steps with the best checkpoint kept, and the stop at the episode/time budget."""
+
+    model: LossRecordingDQN  # BaseCallback types it as any algorithm; this one trains build_model's
 
     def __init__(self, cfg: TrainConfig, run_dir: Path, t0: float):
         super().__init__()

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -78,7 +78,8 @@ def course_scenario(course: Course, image_size: tuple[int, int], visibility_m: f
 class OceanNavigateEnv(gym.Env):
     """See the module docstring for the task, actions, rewards and info."""
 
-    metadata: ClassVar[dict] = {"render_modes": ["rgb_array"], "render_fps": 4}
+    # declared as gym.Env declares it; a class attribute still, since gym.make reads it before building one
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 4}  # noqa: RUF012
 
     def __init__(self, image_size: int | tuple[int, int] = 64, reward: str = "paper",
                  on_collision: str = "push_back", max_steps: int = 30, render_mode: str | None = None):
@@ -88,10 +89,10 @@ class OceanNavigateEnv(gym.Env):
             raise ValueError(f"on_collision must be 'push_back' or 'terminate', got {on_collision!r}")
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.image_size = (image_size, image_size) if isinstance(image_size, int) else tuple(image_size)
+        w, h = (image_size, image_size) if isinstance(image_size, int) else image_size
+        self.image_size = (w, h)
         self.reward_mode, self.on_collision, self.max_steps = reward, on_collision, int(max_steps)
         self.render_mode = render_mode
-        w, h = self.image_size
         self.observation_space = gym.spaces.Box(0, 255, (h, w, 3), np.uint8)
         self.action_space = gym.spaces.Discrete(4)
         self.course = make_course(0)

@@ -12,7 +12,10 @@ from __future__ import annotations
 import heapq
 import itertools
 
+import gymnasium as gym
+
 from sim.envs import OceanNavigateEnv
+from sim.vehicle import VehicleState
 
 MAX_PROGRESS_PER_STEP_M = 3.1
 
@@ -22,10 +25,18 @@ def _key(state, heading_cmd: float) -> tuple:
             round(state.pitch * 8), round(state.speed * 4))
 
 
-def plan(env: OceanNavigateEnv, max_steps: int | None = None, weight: float = 1.5,
+def navigate_env(env: gym.Env) -> OceanNavigateEnv:
+    """The OceanNavigateEnv inside ``env`` (``gym.make`` wraps it): the oracle reads its true state."""
+    base = env.unwrapped
+    if not isinstance(base, OceanNavigateEnv):
+        raise TypeError(f"expected an OceanNavigateEnv, got {type(base).__name__}")
+    return base
+
+
+def plan(env: gym.Env, max_steps: int | None = None, weight: float = 1.5,
          max_expansions: int = 20000) -> list[int] | None:
     """Actions from the env's current state to the goal plane (None if none found in budget)."""
-    env = env.unwrapped
+    env = navigate_env(env)
     limit = env.max_steps - env.steps if max_steps is None else max_steps
     goal = env.course.goal_x
     start = (env.world.state, env.heading_command)
@@ -34,7 +45,8 @@ def plan(env: OceanNavigateEnv, max_steps: int | None = None, weight: float = 1.
     def h(state):
         return max(0.0, goal - state.x) / MAX_PROGRESS_PER_STEP_M
 
-    frontier = [(weight * h(start[0]), next(tie), 0, start, [])]
+    frontier: list[tuple[float, int, int, tuple[VehicleState, float], list[int]]] = [
+        (weight * h(start[0]), next(tie), 0, start, [])]
     seen = {_key(*start)}
     for _ in range(max_expansions):
         if not frontier:
@@ -59,8 +71,8 @@ def plan(env: OceanNavigateEnv, max_steps: int | None = None, weight: float = 1.
 class OracleNavigator:
     """Plans on the first call after each reset, then replays; ``act(obs)`` ignores the image."""
 
-    def __init__(self, env):
-        self.env = env.unwrapped
+    def __init__(self, env: gym.Env):
+        self.env = navigate_env(env)
         self._plan: list[int] = []
 
     def act(self, obs=None) -> int:

@@ -134,7 +134,7 @@ def save_video(path: str | Path, frames: list[np.ndarray], fps: float = 4.0, sca
         iio.imwrite(path, np.stack(big), duration=1000.0 / fps, loop=0)
     elif path.suffix == ".mp4":
         h, w = big[0].shape[:2]
-        out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+        out = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"mp4v"), fps, (w, h))
         for f in big:
             out.write(np.ascontiguousarray(f[..., ::-1]))
         out.release()

@@ -1,6 +1,6 @@
 """Procedural worlds that obey — or, in one family, defy — the marine knowledge the planner is given.
 
-``generate(family, seed)`` draws a whole :class:`~sim.scenario.Scenario` (seabed, objects, start, current)
+``generate(family, seed)`` draws a whole :class:`~sim.spec.Scenario` (seabed, objects, start, current)
 from ``numpy.random.default_rng([family index, seed])``, so a world is a pure function of
 (family, seed). The seabed is a :class:`~sim.terrain.SlopeTerrain`: as on a real continental slope it
 deepens toward canyon axes over hundreds of metres, and a reef's plain rises above its surroundings, so
@@ -29,8 +29,8 @@ import numpy as np
 
 from sim.currents import CurrentSpec
 from sim.objects import ObjectSpec
-from sim.scenario import Scenario, ScenarioError, Start, check
 from sim.sensors import COMPASS_BIAS_DEG, NoiseSpec
+from sim.spec import Scenario, ScenarioError, Start, check
 from sim.terrain import REGION_KINDS, Canyon, RegionDisc, Rise, SlopeTerrain, axis_distance
 
 SEED_RANGES: dict[str, tuple[int, int | None]] = {
@@ -74,7 +74,8 @@ def _meander(rng: np.random.Generator, size: float, length: float, margin: float
 
 def _canyons(rng: np.random.Generator, size: float, lo: int, hi: int, apart_m: float = 250.0) -> list[Canyon]:
     """``lo``..``hi`` canyons 300-1200 m long and 40-80 m wide, at least ``apart_m`` from each other."""
-    want, canyons = int(rng.integers(lo, hi + 1)), []
+    want = int(rng.integers(lo, hi + 1))
+    canyons: list[Canyon] = []
     for _ in range(300):
         if len(canyons) == want:
             break
@@ -132,6 +133,11 @@ def _reef_with_glider(rng: np.random.Generator, x: float, y: float, glider: str)
                        speed_mps=float(rng.uniform(0.2, 0.35))))
 
 
+def _off_axes(canyons: list[Canyon], x: float, y: float, distance_m: float) -> bool:
+    """Whether (x, y) lies at least ``distance_m`` from every canyon axis."""
+    return bool(axis_distance(canyons, x, y) >= distance_m)
+
+
 def _seabed(terrain: SlopeTerrain, x: float, y: float) -> float:
     return float(terrain.height(x, y))
 
@@ -171,7 +177,7 @@ def _slope(rng: np.random.Generator, size: float, lo: int, hi: int) -> tuple[lis
 def _plain_centre(rng: np.random.Generator, size: float, canyons: list[Canyon], base: SlopeTerrain,
                   margin_m: float, axis_m: float) -> tuple[float, float]:
     """The middle of an open plain at least `axis_m` from every canyon axis."""
-    return _spot(rng, size, margin_m, lambda x, y: axis_distance(canyons, x, y) >= axis_m
+    return _spot(rng, size, margin_m, lambda x, y: _off_axes(canyons, x, y, axis_m)
                  and _open_plain(base, x, y, 150.0))
 
 
@@ -179,7 +185,7 @@ def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
     canyons, tseed, base = _slope(rng, size, 2, 5)
     wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
     start = _around(rng, wx, wy, 200.0, 1500.0, size, 200.0)
-    reef = _spot(rng, size, 250.0, lambda x, y: axis_distance(canyons, x, y) >= 350.0
+    reef = _spot(rng, size, 250.0, lambda x, y: _off_axes(canyons, x, y, 350.0)
                  and math.dist((x, y), (wx, wy)) >= 300.0 and math.dist((x, y), start) >= 100.0
                  and _open_plain(base, x, y, 100.0))
     terrain = SlopeTerrain(tseed, size, tuple(canyons), (RegionDisc("plain", *reef, 120.0),))
@@ -194,8 +200,12 @@ def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
     plains = [RegionDisc("plain", *centre, float(rng.uniform(200.0, 300.0)))]
     for _ in range(int(rng.integers(1, 4))):  # other plains, without reefs
         r = float(rng.uniform(150.0, 250.0))
-        spot = _spot(rng, size, 200.0, lambda x, y, r=r: math.dist((x, y), centre) >= 800.0
-                     and axis_distance(canyons, x, y) >= r + 100.0 and _open_plain(base, x, y, 0.6 * r))
+
+        def apart(x: float, y: float, r: float = r) -> bool:
+            return (math.dist((x, y), centre) >= 800.0 and _off_axes(canyons, x, y, r + 100.0)
+                    and _open_plain(base, x, y, 0.6 * r))
+
+        spot = _spot(rng, size, 200.0, apart)
         plains.append(RegionDisc("plain", *spot, r))
     terrain = SlopeTerrain(tseed, size, tuple(canyons), tuple(plains), (Rise(*centre, 450.0, REEF_RISE_M),))
     # the reef sits on the raised plain, low enough that its coral stays below cruise depth
@@ -228,7 +238,7 @@ def _against_knowledge(rng: np.random.Generator, seed: int, size: float) -> Scen
     centre = _plain_centre(rng, size, canyons, base, 400.0, 600.0)
     wx, wy = _around(rng, *centre, 0.0, 60.0, size, 300.0)
     start = _around(rng, wx, wy, 150.0, 600.0, size, 200.0)
-    reef = _spot(rng, size, 250.0, lambda x, y: axis_distance(canyons, x, y) >= 350.0
+    reef = _spot(rng, size, 250.0, lambda x, y: _off_axes(canyons, x, y, 350.0)
                  and math.dist((x, y), (wx, wy)) >= 400.0 and math.dist((x, y), start) >= 100.0
                  and _open_plain(base, x, y, 100.0))
     plains = (RegionDisc("plain", *centre, float(rng.uniform(200.0, 300.0))), RegionDisc("plain", *reef, 120.0))
@@ -249,7 +259,7 @@ FAMILIES: dict[str, Callable[[np.random.Generator, int, float], Scenario]] = {
 
 
 def generate(family: str, seed: int, size_m: float = 3000.0) -> Scenario:
-    """The world of ``family`` for ``seed`` (see the module docstring), checked by :func:`sim.scenario.check`.
+    """The world of ``family`` for ``seed`` (see the module docstring), checked by :func:`sim.spec.check`.
     A draw that breaks a rule is redrawn from the same stream, so the result stays a function of
     (family, seed)."""
     if family not in FAMILIES:

@@ -8,6 +8,9 @@ so an installed wheel has them); :func:`names` lists them, :func:`load` takes a 
 from a file. Every key is checked: an unknown key, a wrong type or an out-of-range value raises
 :class:`ScenarioError` naming the file, the key and what was expected; :func:`check` then tests that the
 world is usable (start and targets reachable at cruise depth).
+
+:class:`Scenario`, :class:`Start`, :func:`check` and :func:`start_heading` live in :mod:`sim.spec` and are
+re-exported here.
 """
 
 from __future__ import annotations
@@ -15,70 +18,34 @@ from __future__ import annotations
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
+from typing import Any, TypedDict
 
 import numpy as np
 
+from sim import procedural
 from sim.currents import CurrentSpec
-from sim.faults import FAULT_TYPES, Fault, Trigger
-from sim.objects import LIFT_M, OBJECT_KINDS, RADIUS_M, ObjectSpec
+from sim.faults import FAULT_TYPES, Fault, MovingObstacle, Trigger
+from sim.objects import OBJECT_KINDS, ObjectSpec
 from sim.sensors import NoiseSpec
-from sim.terrain import REGION_KINDS, RegionDisc, Terrain, WorldTerrain
+from sim.spec import Scenario, ScenarioError, Start, check, start_heading
+from sim.terrain import REGION_KINDS, RegionDisc
 from sim.vehicle import VehicleParams
 
-
-class ScenarioError(ValueError):
-    """An invalid scenario: the message names the source, the key and what was expected."""
-
-
-@dataclass(frozen=True)
-class Start:
-    """Initial vehicle pose: position (m), depth below the surface (m) and heading (rad, ENU).
-    ``random_heading`` (``heading_deg = "random"`` in a file): the world draws the heading from its seed
-    (:func:`start_heading`), so a mission cannot lean on one fixed first view; ``heading`` then holds
-    the draw for the scenario's own seed."""
-
-    x: float
-    y: float
-    depth_m: float
-    heading: float = 0.0
-    random_heading: bool = False
-
-
-def start_heading(start: Start, seed: int) -> float:
-    """The start heading (rad) a world with ``seed`` uses: drawn uniformly from the seed when random."""
-    if not start.random_heading:
-        return start.heading
-    return float(np.random.default_rng([int(seed), 101]).uniform(-math.pi, math.pi))
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """A complete world description. ``terrain`` (optional) replaces the procedural seabed with a
-    ready terrain object (the navigate courses build one in code)."""
-
-    name: str
-    seed: int
-    size_m: float
-    start: Start
-    description: str = ""
-    regions: tuple[RegionDisc, ...] = ()
-    objects: tuple[ObjectSpec, ...] = ()
-    faults: tuple[Fault, ...] = ()
-    current: CurrentSpec = field(default_factory=CurrentSpec)
-    vehicle: VehicleParams = field(default_factory=VehicleParams)
-    noise: NoiseSpec = field(default_factory=NoiseSpec)
-    visibility_m: float = 25.0
-    camera_size: tuple[int, int] = (64, 64)
-    camera_fov_deg: float = 80.0
-    tile_m: float = 48.0
-    tile_samples: int = 25
-    terrain: Terrain | None = field(default=None, compare=False)
-
+__all__ = ["PROCEDURAL", "Scenario", "ScenarioError", "Start", "check", "is_generated", "load", "names", "parse",
+           "random_scenario", "reseed", "resolve", "start_heading"]
 
 _NUM = (int, float)
+
+
+class _Rule(TypedDict):
+    """A check and what it expects, shared by several keys: ``get(key, types, **rule)``."""
+
+    check: Callable[[Any], bool]
+    expected: str
 
 
 class _Section:
@@ -88,7 +55,8 @@ class _Section:
     def __init__(self, source: str, path: str, data):
         if not isinstance(data, dict):
             raise ScenarioError(f"{source}: '{path}' must be a table, got {type(data).__name__}")
-        self.source, self.path, self.data, self.used = source, path, data, set()
+        self.source, self.path, self.data = source, path, data
+        self.used: set[str] = set()
 
     def _key(self, key: str) -> str:
         return f"{self.path}.{key}" if self.path else key
@@ -117,7 +85,8 @@ class _Section:
     def point(self, key: str, default=...) -> tuple[float, float]:
         value = self.get(key, list, default, lambda v: len(v) == 2 and all(isinstance(a, _NUM) for a in v),
                          "a list of two numbers [x, y]")
-        return tuple(float(a) for a in value)
+        x, y = value
+        return float(x), float(y)
 
     def done(self) -> None:
         extra = sorted(set(self.data) - self.used)
@@ -143,13 +112,13 @@ def _trigger(sec: _Section) -> Trigger:
 def _fault(sec: _Section) -> Fault:
     kind = sec.get("type", str, ..., lambda v: v in FAULT_TYPES, f"one of {sorted(FAULT_TYPES)}")
     trigger = _trigger(sec.section("trigger"))
-    side = dict(types=str, check=lambda v: v in ("left", "right"), expected='"left" or "right"')
+    side = _Rule(check=lambda v: v in ("left", "right"), expected='"left" or "right"')
     if kind == "thruster_degradation":
         f = FAULT_TYPES[kind](factor=sec.get("factor", _NUM, 0.2, lambda v: 0 <= v < 1, "a factor in [0, 1)"),
                               trigger=trigger)
     elif kind == "lateral_gust":
         f = FAULT_TYPES[kind](speed_mps=sec.get("speed_mps", _NUM, 3.0, _positive, "a speed > 0 m/s"),
-                              side=sec.get("side", default="left", **side),
+                              side=sec.get("side", str, "left", **side),
                               ramp_s=sec.get("ramp_s", _NUM, 1.0, _positive, "a time > 0 s"),
                               duration_s=sec.get("duration_s", _NUM, 4.0, _positive, "a time > 0 s"),
                               trigger=trigger)
@@ -157,7 +126,7 @@ def _fault(sec: _Section) -> Fault:
         f = FAULT_TYPES[kind](name=sec.get("object", str, "glider"),
                               distance_m=sec.get("distance_m", _NUM, 8.0, _positive, "a distance > 0 m"),
                               lateral_m=sec.get("lateral_m", _NUM, 3.0, lambda v: v >= 0, "a distance >= 0 m"),
-                              side=sec.get("side", default="left", **side),
+                              side=sec.get("side", str, "left", **side),
                               speed_mps=sec.get("speed_mps", _NUM, 0.6, _positive, "a speed > 0 m/s"),
                               trigger=trigger)
     sec.done()
@@ -176,7 +145,7 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
     world.done()
     seed = top.get("seed", int, 0)
     st = top.section("start")
-    inside = dict(check=lambda v: 0 <= v <= size, expected=f"a coordinate inside the {size:g} m world [0, {size:g}]")
+    inside = _Rule(check=lambda v: 0 <= v <= size, expected=f"a coordinate inside the {size:g} m world [0, {size:g}]")
     heading = st.get("heading_deg", (int, float, str), 0.0, lambda v: not isinstance(v, str) or v == "random",
                      'a heading in degrees or "random"')
     start = Start(st.get("x", _NUM, size / 2, **inside), st.get("y", _NUM, size / 2, **inside),
@@ -209,7 +178,7 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
     faults = tuple(_fault(_Section(source, f"faults[{k}]", f))
                    for k, f in enumerate(top.get("faults", list, [], expected="a list of fault tables")))
     for k, f in enumerate(faults):
-        if isinstance(f, FAULT_TYPES["moving_obstacle"]) and f.name not in names_seen:
+        if isinstance(f, MovingObstacle) and f.name not in names_seen:
             raise ScenarioError(f"{source}: key 'faults[{k}].object': expected the name of an object "
                                 f"(one of {names_seen}), got {f.name!r}")
     cur = top.section("current")
@@ -253,9 +222,7 @@ PROCEDURAL = "procedural:"
 
 def names() -> list[str]:
     """Names :func:`load` accepts (the shipped files, ``random`` and ``procedural:<family>``)."""
-    from sim.procedural import FAMILIES
-
-    return sorted([*_shipped(), "random", *(PROCEDURAL + f for f in FAMILIES)])
+    return sorted([*_shipped(), "random", *(PROCEDURAL + f for f in procedural.FAMILIES)])
 
 
 def is_generated(name: object) -> bool:
@@ -275,13 +242,11 @@ def load(name_or_path: str | Path, seed: int | None = None) -> Scenario:
     if str(name_or_path) == "random":
         return random_scenario(0 if seed is None else seed)
     if str(name_or_path).startswith(PROCEDURAL):
-        from sim.procedural import FAMILIES, generate
-
         family = str(name_or_path)[len(PROCEDURAL):]
-        if family not in FAMILIES:
+        if family not in procedural.FAMILIES:
             raise ScenarioError(f"{name_or_path}: unknown procedural family {family!r} "
-                                f"(allowed: {', '.join(PROCEDURAL + f for f in FAMILIES)})")
-        return generate(family, 0 if seed is None else seed)
+                                f"(allowed: {', '.join(PROCEDURAL + f for f in procedural.FAMILIES)})")
+        return procedural.generate(family, 0 if seed is None else seed)
     shipped = _shipped()
     if str(name_or_path) in shipped:
         entry = shipped[str(name_or_path)]
@@ -308,52 +273,12 @@ def resolve(scenario: Scenario | str | Path, seed: int | None = None) -> Scenari
     return load(scenario, seed if str(scenario).startswith(PROCEDURAL) else None)
 
 
-def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scenario:
-    """Test that a world is usable and return it, else raise :class:`ScenarioError` listing every problem:
-    the start and all objects (and their paths) inside the square, unique names, the start at least
-    ``clearance_m`` above the seabed and outside every object's bounding sphere, and every object
-    reachable — the straight line at cruise (start) depth from the start to the point above it stays
-    ``clearance_m`` above the seabed (sampled every ``step_m``; objects on the way are not obstacles here:
-    the vehicle can avoid them)."""
-    terrain = scen.terrain if scen.terrain is not None else WorldTerrain(scen.seed, scen.size_m, scen.regions)
-    problems: list[str] = []
-    st, size, cruise_z = scen.start, scen.size_m, -scen.start.depth_m
-
-    def outside(x: float, y: float) -> bool:
-        return not (0.0 <= x <= size and 0.0 <= y <= size)
-
-    if outside(st.x, st.y):
-        problems.append(f"the start ({st.x:g}, {st.y:g}) is outside the {size:g} m world")
-    names_seen = [o.name for o in scen.objects]
-    if len(set(names_seen)) != len(names_seen):
-        problems.append(f"object names are not unique: {names_seen}")
-    ground = float(terrain.height(st.x, st.y))
-    if cruise_z - ground < clearance_m:
-        problems.append(f"the start at depth {st.depth_m:g} m is within {clearance_m:g} m of the seabed "
-                        f"(seabed depth {-ground:.1f} m)")
-    for o in scen.objects:
-        if outside(o.x, o.y) or any(outside(*q) for q in o.path):
-            problems.append(f"object {o.name!r} (or its path) leaves the {size:g} m world")
-        z = o.z if o.z is not None else float(terrain.height(o.x, o.y)) + LIFT_M[o.kind]
-        if math.dist((st.x, st.y, cruise_z), (o.x, o.y, z)) < RADIUS_M[o.kind]:
-            problems.append(f"the start is inside object {o.name!r}")
-        n = max(2, math.ceil(math.hypot(o.x - st.x, o.y - st.y) / step_m) + 1)
-        t = np.linspace(0.0, 1.0, n)
-        line = terrain.height(st.x + t * (o.x - st.x), st.y + t * (o.y - st.y))
-        if (high := float(np.max(line))) > cruise_z - clearance_m:
-            problems.append(f"object {o.name!r} is not reachable at cruise depth {st.depth_m:g} m: the seabed "
-                            f"rises to {-high:.1f} m depth on the straight line from the start")
-    if problems:
-        raise ScenarioError(f"{scen.name}: " + "; ".join(problems))
-    return scen
-
-
 def random_scenario(seed: int, size_m: float = 2000.0) -> Scenario:
     """A seeded random world: three region discs, one of each object, a mild current, no faults."""
     rng = np.random.default_rng(seed)
     c = size_m / 2
 
-    def spot(r):
+    def spot(r: float) -> tuple[float, float]:
         a, d = rng.uniform(0, 2 * math.pi), rng.uniform(0.3, 1.0) * r
         return c + d * math.cos(a), c + d * math.sin(a)
 

@@ -8,7 +8,9 @@ at the surface — GPS. None of them carries ground-truth position underwater. B
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 
@@ -134,7 +136,15 @@ def depth_reading(z: float, rng: np.random.Generator, noise: NoiseSpec) -> Depth
     return DepthReading(d, ATMOSPHERE_KPA + WATER_DENSITY * GRAVITY * d / 1000.0)
 
 
-def noisy(values, std: float, rng: np.random.Generator) -> tuple[float, ...]:
+@overload
+def noisy(values: tuple[float, float], std: float, rng: np.random.Generator) -> tuple[float, float]: ...
+@overload
+def noisy(values: tuple[float, float, float], std: float, rng: np.random.Generator) -> tuple[float, float, float]: ...
+@overload
+def noisy(values: Sequence[float], std: float, rng: np.random.Generator) -> tuple[float, ...]: ...
+def noisy(values: Sequence[float], std: float, rng: np.random.Generator) -> tuple[float, ...]:
+    """``values`` plus Gaussian noise of ``std`` each, as a tuple of the same length (the overloads keep
+    a 2- or 3-vector's type)."""
     if std == 0.0:
         return tuple(float(v) for v in values)
     return tuple(float(v) for v in np.asarray(values, float) + rng.normal(0.0, std, len(values)))

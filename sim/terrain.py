@@ -33,8 +33,8 @@ _M32 = np.uint64(0xFFFFFFFF)
 def _hash01(ix: np.ndarray, iy: np.ndarray, seed: int) -> np.ndarray:
     """A uniform [0, 1) value per integer lattice point: an integer hash, so it is the same everywhere,
     in any evaluation order and on any machine."""
-    h = (ix.astype(np.int64) * 374761393 + iy.astype(np.int64) * 668265263 + seed * 1442695041)
-    h = h.astype(np.uint64) & _M32
+    mixed = ix.astype(np.int64) * 374761393 + iy.astype(np.int64) * 668265263 + seed * 1442695041
+    h = mixed.astype(np.uint64) & _M32
     h = ((h ^ (h >> np.uint64(13))) * np.uint64(1274126177)) & _M32
     h = h ^ (h >> np.uint64(16))
     return h.astype(np.float64) / 4294967296.0

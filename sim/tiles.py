@@ -32,6 +32,14 @@ SEABED_RGB = {"plain": (0.92, 0.86, 0.66), "hill": (0.46, 0.43, 0.40), "canyon":
 """Albedo of each landscape: pale sand, dark rock, reddish-brown rock."""
 
 
+def _read_texture(path: Path) -> np.ndarray:
+    """A texture file as BGR pixels: an unreadable one fails here, not as a shape mismatch in np.stack."""
+    image = cv2.imread(str(path))
+    if image is None:
+        raise FileNotFoundError(f"cannot read the seabed texture {path}")
+    return image
+
+
 def seabed_texture_files(size: int = 128) -> dict[str, Path]:
     """Speckled seabed textures, one PNG per landscape, written once to a cache folder in the system
     temp dir (pybullet loads textures from files only). Deterministic: fixed noise seeds."""
@@ -183,7 +191,7 @@ class TileStreamer:
             return self._textures[kind]
         if key not in self._textures:
             if self._sheets is None:
-                self._sheets = np.stack([cv2.imread(str(self._texture_files[k])) for k in REGION_KINDS])
+                self._sheets = np.stack([_read_texture(self._texture_files[k]) for k in REGION_KINDS])
             sheets = self._sheets
             n = kinds.shape[0]
             rgb = sheets[kinds, np.arange(n)[:, None], np.arange(n)[None, :]]

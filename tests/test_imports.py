@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 import grimp
-from importlinter.api import read_configuration
 
 ROOT = Path(__file__).resolve().parents[1]
 CONTRACTS = ROOT / ".importlinter"
@@ -26,10 +25,6 @@ def test_no_module_is_part_of_a_cycle():
     """acyclic_siblings compares the children of one package, so it cannot see a package's __init__ in a
     cycle with its own modules, nor a cycle between the root packages: the module graph itself can."""
     graph = grimp.build_graph(*PACKAGES, cache_dir=None)
-    for contract in read_configuration(str(CONTRACTS))["contracts_options"]:
-        for ignored in contract.get("ignore_imports", ()):
-            importer, imported = (name.strip() for name in ignored.split("->"))
-            graph.remove_import(importer=importer, imported=imported)
     cycles = [" -> ".join((a, *graph.find_shortest_chain(importer=b, imported=a)))
               for a in sorted(graph.modules) for b in sorted(graph.find_modules_directly_imported_by(a))
               if graph.chain_exists(importer=b, imported=a)]

@@ -6,6 +6,7 @@ import statistics
 from collections import defaultdict
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 from oceanplan.mission.events import read_events
 
@@ -24,7 +25,7 @@ def summarize(reports: list[dict]) -> dict:
     groups: dict[str, list[dict]] = defaultdict(list)
     for report in reports:
         groups[report["label"]].append(report)
-    rows = {}
+    rows: dict[str, dict[str, Any]] = {}  # variant -> its figures, as the JSON summary has them
     for label, runs in groups.items():
         done = [r for r in runs if r.get("success")]
         flags: dict[str, int] = defaultdict(int)

@@ -127,6 +127,7 @@ class EmbeddedPlanner:
                          ((seen.text, 1.0),), self.name)
 
     def _approach(self, g: Grounding, seen) -> Heuristic:
+        assert g.reference is not None  # approached only when the reference is in view
         label, ref = self.labels[g.target], self.labels[g.reference]
         s_init, s_goal = approach_text(g.reference, g.target)
         return Heuristic(f"Approach the {ref} {AREA_PHRASE[seen.area]} to look for the {label} near it", g.target,

@@ -42,6 +42,8 @@ class _Worker:
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "oceanplan.llm.encoder_worker", "--threads", str(threads)],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr, env=env)
+        assert self.proc.stdin is not None and self.proc.stdout is not None  # both PIPE above
+        self._input, self._output = self.proc.stdin, self.proc.stdout
         self.cache: dict[str, np.ndarray] = {}  # shared by the encoders on this worker
         self.pending: deque[list[str]] = deque()
         self.requested: set[str] = set()
@@ -56,7 +58,7 @@ class _Worker:
         is still sending (pipelined requests cannot deadlock)."""
         while True:
             try:
-                self._frames.put(pickle.load(self.proc.stdout))
+                self._frames.put(pickle.load(self._output))
             except Exception:  # the end of its output, or a broken frame: the worker is gone either way
                 self._frames.put(_GONE)
                 return
@@ -88,8 +90,8 @@ class _Worker:
 
     def send(self, texts: list[str]) -> None:
         try:
-            pickle.dump(texts, self.proc.stdin)
-            self.proc.stdin.flush()
+            pickle.dump(texts, self._input)
+            self._input.flush()
         except (BrokenPipeError, ValueError):
             self.ready()  # the worker's own error, if it sent one
             self._fail("the embedded language model's process closed its input")
@@ -107,7 +109,7 @@ class _Worker:
     def close(self) -> None:
         if self.proc.poll() is None:
             if self.dim:
-                self.proc.stdin.close()  # the worker exits at the end of its input
+                self._input.close()  # the worker exits at the end of its input
             else:
                 self.proc.kill()  # still loading a model nothing will ask for
             try:

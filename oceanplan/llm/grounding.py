@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import NoReturn
 
 import numpy as np
 
@@ -124,7 +125,7 @@ class Grounder:
         self._cache[command] = grounding
         return grounding
 
-    def _fail(self, command: str, miss: _Match | None) -> None:
+    def _fail(self, command: str, miss: _Match | None) -> NoReturn:
         known = ", ".join(self.labels[t] for t in self.targets)
         if miss is None:
             raise UngroundableCommand(f"the command {command!r} has no words to ground; known targets: {known}",

@@ -7,6 +7,7 @@ so the task planner never sees a predicate, object or arity the domain lacks.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from unified_planning.model import Problem
 
@@ -54,10 +55,11 @@ class Heuristic:
         return " ".join(map(str, self.task.s_goal))
 
     def as_dict(self) -> dict:
-        data = {"heuristic": self.text, "target": self.target, "s_init": self.s_init, "s_goal": self.s_goal,
-                "area": self.area, "reference": self.reference, "explanation": self.explanation,
-                "scores": [{"descriptor": d, "probability": round(p, 4)} for d, p in self.scores],
-                "backend": self.backend}
+        data: dict[str, Any] = {
+            "heuristic": self.text, "target": self.target, "s_init": self.s_init, "s_goal": self.s_goal,
+            "area": self.area, "reference": self.reference, "explanation": self.explanation,
+            "scores": [{"descriptor": d, "probability": round(p, 4)} for d, p in self.scores],
+            "backend": self.backend}
         if self.proposal is not None:
             data["proposal"] = {"plan": str(self.proposal), "valid": self.proposal.valid,
                                 "reason": self.proposal.reason}

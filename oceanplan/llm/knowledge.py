@@ -62,7 +62,7 @@ class Knowledge:
                   if w in text]
             if at:
                 first[t.name] = min(at)
-        return tuple(sorted(first, key=first.get))
+        return tuple(sorted(first, key=first.__getitem__))
 
 
 def default_knowledge_path() -> Path:

@@ -96,7 +96,7 @@ class EmbeddedProposer:
             if kind == "target":
                 args.append(heuristic.target)
             elif kind == "area":
-                areas = [o.name for o in self.problem.objects(param.type)]
+                areas: list[str] = [o.name for o in self.problem.objects(param.type)]
                 args.append(heuristic.area if heuristic.area in areas else areas[int(self.rng.integers(len(areas)))])
             else:
                 args.append(next(o.name for o in self.problem.all_objects if o.type.name == kind))

@@ -31,7 +31,7 @@ class OpenAIPlanner:
 
     name = "openai"
 
-    def __init__(self, problem: Problem, knowledge: Knowledge, config: LLMConfig, log: Callable[[str], None],
+    def __init__(self, problem: Problem, knowledge: Knowledge, config: LLMConfig, log: Callable[[str], object],
                  fallback: Callable[[], object], sleep: Callable[[float], None] = time.sleep) -> None:
         self.problem = problem
         self.knowledge = knowledge

@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from unified_planning.model import Problem
 
@@ -22,6 +22,9 @@ from oceanplan.llm.heuristic import Heuristic
 from oceanplan.llm.knowledge import Knowledge, load_knowledge
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import SceneDescription
+
+if TYPE_CHECKING:  # a backend's module is imported only when the backend is built
+    from oceanplan.llm.embedded import EmbeddedPlanner
 
 LOG = logging.getLogger("oceanplan.llm")
 
@@ -50,10 +53,10 @@ class PlannerContext:
     problem: Problem
     knowledge: Knowledge
     config: LLMConfig
-    log: Callable[[str], None]
+    log: Callable[[str], object]
 
 
-def _embedded(ctx: PlannerContext) -> LLMPlanner:
+def _embedded(ctx: PlannerContext) -> EmbeddedPlanner:
     from oceanplan.llm.embedded import EmbeddedPlanner
 
     return EmbeddedPlanner(ctx.problem, ctx.knowledge, ctx.config)
@@ -117,7 +120,7 @@ def default_problem() -> Problem:
 
 
 def make_planner(config: LLMConfig | None = None, problem: Problem | None = None,
-                 log: Callable[[str], None] | None = None, backend: str | None = None) -> LLMPlanner:
+                 log: Callable[[str], object] | None = None, backend: str | None = None) -> LLMPlanner:
     """Build the configured backend (or `backend`, overriding the config) over `problem`."""
     config = config or LLMConfig()
     entry = find_backend(backend or config.backend)

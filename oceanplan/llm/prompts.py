@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 
+from openai.types.chat import ChatCompletionMessageParam, ChatCompletionUserMessageParam
 from unified_planning.model import Problem
 
 from oceanplan.llm.heuristic import explore_text, survey_text
@@ -75,14 +76,14 @@ def user_prompt(command: str, scene: SceneDescription, semantic_map: SemanticMap
 
 
 def messages(problem: Problem, knowledge: Knowledge, command: str, scene: SceneDescription,
-             semantic_map: SemanticMap) -> list[dict[str, str]]:
-    out = [{"role": "system", "content": system_prompt(problem, knowledge)}]
+             semantic_map: SemanticMap) -> list[ChatCompletionMessageParam]:
+    out: list[ChatCompletionMessageParam] = [{"role": "system", "content": system_prompt(problem, knowledge)}]
     for query, response in EXAMPLES:
         out += [{"role": "user", "content": query}, {"role": "assistant", "content": response}]
     out.append({"role": "user", "content": user_prompt(command, scene, semantic_map)})
     return out
 
 
-def correction(error: Exception) -> dict[str, str]:
+def correction(error: Exception) -> ChatCompletionUserMessageParam:
     return {"role": "user", "content": f"That answer was rejected: {error}. Reply again with only the JSON object, "
                                        "using only the predicates and objects listed."}

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from typing import Any
 
 import numpy as np
 
@@ -61,7 +62,7 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float,
     traj = world.trajectory
     truth = {o.name: o for o in world.ground_truth().objects}
     kinds = {o.name: o.kind for o in world.ground_truth().objects}
-    targets = {}
+    targets: dict[str, dict[str, Any]] = {}
     for name, (x, y, z) in estimator.targets.items():
         nearest = min((o for o in truth.values() if o.kind == name), default=None,
                       key=lambda o: math.hypot(o.x - x, o.y - y))

@@ -9,7 +9,7 @@ covered, is the belief map's (oceanplan/map).
 from __future__ import annotations
 
 import math
-from collections import Counter
+from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import replace
 
@@ -38,7 +38,7 @@ def fold(views: Sequence[tuple[float, SceneDescription]], heading_deg: float,
     it report most (each third votes with its confidence at its own direction: the view's offset plus
     a third of the field of view for the outer thirds), so no single third decides an area."""
     best: dict[tuple[str, str], Observation] = {}
-    votes: dict[str, Counter] = {}
+    votes: dict[str, defaultdict[str, float]] = {}  # area -> landscape kind -> summed confidence
     third = math.radians(fov_deg) / 3.0
     for offset, scene in views:
         for obs in scene.objects:
@@ -47,6 +47,6 @@ def fold(views: Sequence[tuple[float, SceneDescription]], heading_deg: float,
                 best[(seen.label, seen.area)] = seen
         for d in scene.landscapes:
             direction = offset + THIRD_OFFSETS.get(d.area, 0.0) * third
-            votes.setdefault(area_of(direction), Counter())[d.kind] += d.confidence
-    landscapes = tuple(LandscapeDescriptor(counter.most_common(1)[0][0], area) for area, counter in votes.items())
+            votes.setdefault(area_of(direction), defaultdict(float))[d.kind] += d.confidence
+    landscapes = tuple(LandscapeDescriptor(max(kinds, key=kinds.__getitem__), area) for area, kinds in votes.items())
     return SceneDescription(tuple(best.values()), landscapes, heading_deg)

@@ -105,6 +105,7 @@ class NavigateExecutor(Executor):
         policy goes forward with nothing on the laser within CLEAR_M."""
         policy, laser = self.ctx.navigate_policy, self.ctx.world.laser()
         if policy is None:
+            assert self.scripted is not None  # made in __init__ for a context without a policy
             return self.scripted.act(laser.range_m, laser.hit)
         offset = round(wrap(self.heading_cmd - self.direction) / TURN_RAD)
         w, h = policy.image_size

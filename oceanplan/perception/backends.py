@@ -12,13 +12,16 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
 from oceanplan.types import Observation, SceneDescription
+
+if TYPE_CHECKING:  # a backend's module is imported only when the backend is built
+    from oceanplan.perception.embedded import EmbeddedPerception
 
 LOG = logging.getLogger("oceanplan.perception")
 
@@ -48,10 +51,10 @@ class PerceptionContext:
 
     config: VLMConfig
     world: object | None = None
-    log: Callable[[str], None] = LOG.info
+    log: Callable[[str], object] = LOG.info
 
 
-def _embedded(ctx: PerceptionContext) -> Perception:
+def _embedded(ctx: PerceptionContext) -> EmbeddedPerception:
     from oceanplan.perception.embedded import EmbeddedPerception
 
     return EmbeddedPerception(ctx.config)
@@ -89,6 +92,6 @@ def find_backend(name: str, where: str = "vlm.backend") -> Callable[[PerceptionC
 
 
 def make_perception(config: VLMConfig, world: object | None = None,
-                    log: Callable[[str], None] = LOG.info) -> Perception:
+                    log: Callable[[str], object] = LOG.info) -> Perception:
     """The configured backend (its name checked by `find_backend`)."""
     return find_backend(config.backend)(PerceptionContext(config, world, log))

@@ -87,11 +87,11 @@ class Detector:
         self.verifier = verifier
         self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
                                           np.float32))[:, None, None]
+        self.close_model: CloseModel | None = None  # calibration runs the detector before it has one
         if fitted is not None:
             self.model, self.close_model = fitted
             return
         self.model = ColourModel.from_references(refs)
-        self.close_model: CloseModel | None = None  # calibration runs the detector before it has one
         self.close_model = CloseModel.fit(self._calibration(refs))
 
     def _calibration(self, refs: References) -> dict[str, list]:

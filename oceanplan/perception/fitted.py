@@ -70,6 +70,7 @@ def digest(folder: Path, config: VLMConfig) -> str:
 
 def fit(refs: References, config: VLMConfig, verifier: Check | None) -> Fitted:
     detector = Detector(refs, config, verifier)
+    assert detector.close_model is not None  # fitted by the constructor (None only while it calibrates)
     seabed = SeabedModel.from_references(refs, detector.model.basis, detector.background)
     return Fitted(detector.model, detector.close_model, LandscapeModel.from_references(refs, detector.model.basis),
                   dataclasses.replace(seabed, background=None))

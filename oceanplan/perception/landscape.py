@@ -158,11 +158,12 @@ class SeabedModel:
         """Gradient descent on the softmax loss over the seabed references' thirds, each reference in `copies`
         seeded noisy copies (the camera's noise, halved: a 64-pixel frame area-resized to SEABED_EDGE)."""
         kinds = tuple(dict.fromkeys(kind for kind, _ in refs.seabed))
-        x, y = [], []
+        rows: list[np.ndarray] = []
+        y: list[int] = []
         for kind, noisy in _noisy_copies(refs.seabed, copies, CAMERA_NOISE / 2.0, np.random.default_rng(3)):
-            x.extend(seabed_cues(noisy, basis, None if background is None else background(noisy)))
+            rows.extend(seabed_cues(noisy, basis, None if background is None else background(noisy)))
             y += [kinds.index(kind)] * 3
-        x, truth = np.array(x), np.eye(len(kinds))[y]
+        x, truth = np.array(rows), np.eye(len(kinds))[y]
         mean, scale = x.mean(axis=0), x.std(axis=0) + 1e-6
         z = np.hstack([(x - mean) / scale, np.ones((len(x), 1))])
         w = np.zeros((z.shape[1], len(kinds)))

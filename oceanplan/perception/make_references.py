@@ -18,6 +18,7 @@ import argparse
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -173,8 +174,8 @@ def _spot(world: OceanWorld, rng: np.random.Generator, cruise: bool) -> tuple[fl
 def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASSES) -> dict:
     """Write `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` into `out`; returns the record."""
     out.mkdir(parents=True, exist_ok=True)
-    record = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES),
-              "seabed_pitch_deg": SEABED_PITCH_DEG, "objects": []}
+    record: dict[str, Any] = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES),
+                              "seabed_pitch_deg": SEABED_PITCH_DEG, "objects": []}
     for kind in classes:
         sheet, seen = object_sheet(kind)
         cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA), _PNG)

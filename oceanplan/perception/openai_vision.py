@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +22,9 @@ from oceanplan.perception import vision_prompt
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.types import Observation, SceneDescription
 
+if TYPE_CHECKING:  # imported only when the endpoint fails and the fallback is built
+    from oceanplan.perception.embedded import EmbeddedPerception
+
 
 class OpenAIVision:
     """Reference-image question answering on a chat-completions endpoint; `fallback` builds the embedded
@@ -28,12 +32,12 @@ class OpenAIVision:
 
     name = "openai"
 
-    def __init__(self, config: VLMConfig, log: Callable[[str], None], fallback: Callable[[], object],
+    def __init__(self, config: VLMConfig, log: Callable[[str], object], fallback: Callable[[], EmbeddedPerception],
                  sleep: Callable[[float], None] = time.sleep) -> None:
         self.config = config
         self.refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
         self._fallback_factory = fallback
-        self._fallback = None
+        self._fallback: EmbeddedPerception | None = None
         self.chat = ChatClient(config.remote, log, sleep, role="vlm", show=vision_prompt.redact)
         self.log = self.chat.log
         self.last_source = ""

@@ -23,6 +23,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -174,7 +175,7 @@ def main(argv: list[str] | None = None) -> int:
     for f in dataclasses.fields(TrainConfig):
         ap.add_argument("--" + f.name.replace("_", "-"), type=type(f.default), default=None)
     args = ap.parse_args(argv)
-    values = {**(PRESETS["smoke"] if args.smoke else {})}
+    values: dict[str, Any] = {**(PRESETS["smoke"] if args.smoke else {})}
     values.update({f.name: getattr(args, f.name) for f in dataclasses.fields(TrainConfig)
                    if getattr(args, f.name) is not None})
     cfg = TrainConfig(**values)

@@ -53,7 +53,7 @@ class Candidate:
                          w / 128.0, *self.cues], np.float32)
 
 
-def network(hidden: int) -> nn.Module:
+def network(hidden: int) -> nn.Sequential:
     return nn.Sequential(nn.Linear(len(FEATURES), hidden), nn.ReLU(), nn.Linear(hidden, hidden), nn.ReLU(),
                          nn.Linear(hidden, 1))
 
@@ -61,7 +61,7 @@ def network(hidden: int) -> nn.Module:
 class Verifier:
     """Feature scaling + the network + the acceptance threshold chosen on validation worlds."""
 
-    def __init__(self, net: nn.Module, mean: np.ndarray, scale: np.ndarray, threshold: float) -> None:
+    def __init__(self, net: nn.Sequential, mean: np.ndarray, scale: np.ndarray, threshold: float) -> None:
         self.net, self.threshold = net.eval(), float(threshold)
         self.mean, self.scale = mean.astype(np.float32), scale.astype(np.float32)
 

@@ -18,6 +18,7 @@ import re
 
 import cv2
 import numpy as np
+from openai.types.chat import ChatCompletionContentPartParam, ChatCompletionMessageParam, ChatCompletionUserMessageParam
 
 from oceanplan.errors import InputError
 from oceanplan.perception.geometry import category
@@ -53,12 +54,14 @@ SEABED_NOTE = ("The second image is the same view looking down at the seabed: de
                "left, front and right thirds, and report an object only it shows as bottom-far (it lies below).")
 
 
-def _user(rgb: np.ndarray, size: int, text: str = QUESTION, seabed: np.ndarray | None = None) -> dict:
+def _user(rgb: np.ndarray, size: int, text: str = QUESTION, seabed: np.ndarray | None = None
+          ) -> ChatCompletionUserMessageParam:
     """A question on one frame, or on a frame and its seabed frame (then the landscapes come from that)."""
     frames = [rgb] if seabed is None else [rgb, seabed]
     text = text if seabed is None else f"{text} {SEABED_NOTE}"
-    return {"role": "user", "content": [{"type": "text", "text": text}] + [
-        {"type": "image_url", "image_url": {"url": data_url(f, size)}} for f in frames]}
+    content: list[ChatCompletionContentPartParam] = [{"type": "text", "text": text}]
+    content += [{"type": "image_url", "image_url": {"url": data_url(f, size)}} for f in frames]
+    return {"role": "user", "content": content}
 
 
 def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceView]:
@@ -70,10 +73,11 @@ def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceVi
     return chosen
 
 
-def messages(refs: References, rgb: np.ndarray, size: int, seabed: np.ndarray | None = None) -> list[dict]:
+def messages(refs: References, rgb: np.ndarray, size: int, seabed: np.ndarray | None = None
+             ) -> list[ChatCompletionMessageParam]:
     """System prompt, one question-answer pair per reference example, then the question on `rgb` (and on its
     `seabed` frame, when given, for the landscapes)."""
-    out: list[dict] = [{"role": "system", "content": SYSTEM}]
+    out: list[ChatCompletionMessageParam] = [{"role": "system", "content": SYSTEM}]
     for view in reference_examples(refs):
         answer = {"objects": [{"label": view.kind.replace("_", " "),
                                "position": category(view.kind, view.bbox, refs.frame, view.distance_m),
@@ -85,7 +89,7 @@ def messages(refs: References, rgb: np.ndarray, size: int, seabed: np.ndarray | 
     return out
 
 
-def correction(error: InputError) -> dict:
+def correction(error: InputError) -> ChatCompletionUserMessageParam:
     return {"role": "user", "content": f"That answer was rejected: {error}. Answer again with the JSON only."}
 
 

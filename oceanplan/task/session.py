@@ -151,6 +151,7 @@ class PlanningSession:
             self._facts = {f for f, v in self._original.explicit_initial_values.items() if v.is_true()}
             self._goal, self._prepared = goal, None
             return self._original
+        assert task is not None  # a None task returned above, with or without an original
         wanted = {atom(self._original, lit) for lit in task.s_init if lit.positive}
         for fact, value in [(f, False) for f in self._facts - wanted] + [(f, True) for f in wanted - self._facts]:
             self._original.set_initial_value(fact, value)
