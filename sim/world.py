@@ -4,7 +4,7 @@ A world is built from a :class:`~sim.scenario.Scenario` (or a shipped scenario n
 Time advances only in :meth:`OceanWorld.step` (and the surface/dive manoeuvres), in fixed sub-steps
 of ``dt`` seconds, so a run is a pure function of scenario, seed and the calls made.
 
-What planners may use: :meth:`step`, :meth:`sensors`, :meth:`camera`, :meth:`surface`, :meth:`dive`,
+What planners may use: :meth:`step`, :meth:`sensors`, :meth:`camera`, :meth:`multibeam`, :meth:`surface`, :meth:`dive`,
 :attr:`time`. What they must not (evaluation, oracle perception and tests only):
 :meth:`ground_truth`, :meth:`predict`, :meth:`set_pose`, :attr:`trajectory`.
 """
@@ -21,6 +21,7 @@ from sim import scenario as scenario_mod
 from sim._bullet import connect, p
 from sim.currents import CurrentField
 from sim.faults import ActiveFault, Fault, LateralGust, MovingObstacle, ThrusterDegradation
+from sim.multibeam import MultibeamPing, MultibeamSpec, ping
 from sim.objects import ObjectState, SceneObject
 from sim.render import Camera, WaterOptics
 from sim.scenario import Scenario
@@ -111,6 +112,8 @@ class OceanWorld:
         # the IMU yaw's constant error (rad; ground truth); its own stream, so the other noise is unchanged
         sign = 1.0 if np.random.default_rng([self.seed, 102]).random() < 0.5 else -1.0
         self.compass_bias = sign * math.radians(scen.noise.heading_bias_deg)
+        self.multibeam_spec = MultibeamSpec()
+        self._sonar_rng = np.random.default_rng([self.seed, 13])  # its own stream: pinging leaves the rest
         self.objects = [SceneObject(self.client, spec, self.heights.height_at, k)
                         for k, spec in enumerate(scen.objects)]
         self._moving = [o for o in self.objects if o.spec.path]
@@ -352,6 +355,11 @@ class OceanWorld:
             return LaserReading(LASER_RANGE_M, LASER_RANGE_M, False)
         r = hit[2] * LASER_RANGE_M + float(self.rng.normal(0.0, self.scenario.noise.laser))
         return LaserReading(max(0.0, r), LASER_RANGE_M, True)
+
+    def multibeam(self) -> MultibeamPing:
+        """One ping of the downward multibeam echosounder under the hull (:mod:`sim.multibeam`)."""
+        s = self.state
+        return ping(self.client, s.x, s.y, s.z, s.yaw, self.multibeam_spec, self._sonar_rng, self.params.radius_m)
 
     def imu(self) -> ImuReading:
         t0, *v0 = self._vel_hist[0]
