@@ -5,12 +5,11 @@ square cells; arrays are indexed [iy, ix] (row = north). Bayesian search as sear
 (Koopman, Stone): a prior over cells from what the language model makes of the knowledge hints, each
 look that saw nothing multiplying a cell's probability by (1 - pd), renormalised over the map.
 
-What the prior reads, per cell:
-* the landscape belief: perception's per-frame class probabilities fused by summed log-likelihoods in
-  the cells a frame covered, and for cells never seen a Gaussian spread of the nearby observed ones;
-* the depth trend: a weighted least-squares plane through the seabed soundings near the vehicle, as
-  P(deeper | shallower | level seabed) than under the vehicle now. On the continental slope the
-  seabed deepens toward canyon axes over hundreds of metres: the one cue beyond the 25 m camera.
+What the prior reads, per cell: the landscape belief (`map/landscape.py`) and the depth trend
+(`map/bathymetry.py`): on the continental slope the seabed deepens toward canyon axes over hundreds
+of metres, a cue far beyond the 25 m camera. The sonar's swath is searched like a camera's footprint;
+its contacts (things standing off the seabed) raise their spot's probability by a likelihood ratio
+until a camera looks at them.
 """
 
 from __future__ import annotations
@@ -19,22 +18,43 @@ import math
 from collections.abc import Hashable, Mapping
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from oceanplan.errors import InputError
+from oceanplan.map.bathymetry import Bathymetry
+from oceanplan.map.landscape import Landscape
 
 LANDSCAPE_KINDS = ("bright plain", "dark rocky hill", "narrow canyon")
 """The knowledge file's landscape kinds (the default; the mission passes the file's own)."""
 DEPTH_TRENDS = ("deeper seabed", "shallower seabed", "level seabed")
 """The depth-trend classes the language model weighs beside the landscape kinds."""
-LANDSCAPE_FLOOR = 0.02
-"""No frame's class probability counts below this: one odd frame cannot veto a kind for good."""
-LANDSCAPE_PSEUDO = 0.02
-"""Pseudo-weight of the uniform landscape in the spread: beyond ~2 spreads from any observation, no opinion."""
-RIDGE_M = 40.0
-"""The depth plane's slope is shrunk unless the soundings spread well beyond this (a straight track
-fixes no slope across it)."""
+SONAR_REPEAT_S = 30.0
+"""A sonar ping looks at a cell afresh only this long after the last ping that covered it: the pings of
+one pass overlap (0.75 m apart against 5 m cells) and are not independent chances."""
+CONTACT_MERGE_M = 10.0
+"""Sonar returns standing off the seabed this close to a contact are the same contact."""
+CONTACT_CONFIRM = 2
+"""Pings a contact needs before it counts (one odd return is not an object)."""
+CONTACT_RADIUS_M = 5.0
+"""A confirmed contact raises the target probability of the cells this close to it."""
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Something a sonar saw standing off the seabed, unclassified: a camera must look to say what."""
+
+    x: float
+    y: float
+    height_m: float
+    time_s: float
+    """When it was first seen."""
+    pings: int
+    """Pings that saw it (several returns of one ping count once)."""
+    last_s: float
+
+    @property
+    def confirmed(self) -> bool:
+        return self.pings >= CONTACT_CONFIRM
 
 
 @dataclass(frozen=True)
@@ -46,10 +66,6 @@ class Sighting:
     y: float
     confidence: float
     time_s: float
-
-
-def _sigmoid(z: np.ndarray) -> np.ndarray:
-    return 0.5 * (1 + np.tanh(0.5 * z))
 
 
 class BeliefMap:
@@ -69,9 +85,7 @@ class BeliefMap:
         self.size_m, self.cell_m, self.pd = float(size_m), float(cell_m), float(pd)
         self.kinds = tuple(kinds)
         self.recovered_after_s = recovered_after_s
-        self.landscape_spread_m, self.trend_radius_m = landscape_spread_m, trend_radius_m
-        self.trend_reach_m = trend_reach_m
-        self.level_m, self.trend_scale_m, self.prior_floor = level_m, trend_scale_m, prior_floor
+        self.prior_floor = prior_floor
         self.n = n = math.ceil(size_m / cell_m - 1e-9)
         self.centres = (np.arange(n) + 0.5) * cell_m
         """Cell centre coordinates along either axis (m)."""
@@ -82,13 +96,20 @@ class BeliefMap:
         self.survival = np.ones((n, n), np.float32)
         """P(not detected yet | target in the cell): the product of (1 - pd) over those looks."""
         self.first_look = np.full((n, n), np.inf)
+        """When any sensor first covered each cell."""
+        self.camera_at = np.full((n, n), -np.inf)
+        """When a camera frame last covered each cell."""
+        self.pings = np.zeros((n, n), np.int32)
+        """Sonar pings whose swath covered each cell."""
+        self._sonar_at = np.full((n, n), -np.inf)
+        self.echo = np.ones((n, n), np.float32)
+        """The sonar contacts' likelihood ratio per cell: P(contact | target there) / P(contact | not)."""
+        self.contacts: tuple[Contact, ...] = ()
         self._sweep = np.full((n, n), -1, np.int64)
         self._sweep_ids: dict[Hashable, int] = {}
-        self.loglik = np.zeros((n, n, len(kinds)), np.float32)
-        self.frames = np.zeros((n, n), np.int32)
-        """Frames whose landscape evidence was fused into each cell."""
-        self._soundings = np.zeros((0, 3))
-        self._n_sound = 0
+        self.landscape = Landscape(n, cell_m, self.kinds, landscape_spread_m)
+        self.bathymetry = Bathymetry(n, cell_m, trend_radius_m=trend_radius_m, trend_reach_m=trend_reach_m,
+                                     level_m=level_m, trend_scale_m=trend_scale_m)
         self.sightings: tuple[Sighting, ...] = ()
         self.n_looks = 0
         """Frames that covered some cell."""
@@ -99,9 +120,6 @@ class BeliefMap:
         self.weights: dict[str, float] = {}
         self._prior = np.full((n, n), 1.0 / (n * n))
         self._posterior: np.ndarray | None = None
-        self._landscape: np.ndarray | None = None
-        self._depth: tuple[tuple, np.ndarray] | None = None
-        self._grid: tuple | None = None
 
     # ---- what the classes are ----------------------------------------------------------------------
     @property
@@ -143,38 +161,87 @@ class BeliefMap:
         self.n_looks += 1
         win = (slice(iy0, iy1), slice(ix0, ix1))
         self.looks[win][mask] += 1
-        first = self.first_look[win]
-        first[mask] = np.minimum(first[mask], time_s)
+        self.camera_at[win][mask] = time_s
+        self.echo[win][mask] = 1.0  # the camera's look replaces what the sonar's contact suggested
         miss = mask
         if sweep is not None:
             sid = self._sweep_ids.setdefault(sweep, len(self._sweep_ids))
             seen = self._sweep[win]
             miss = mask & (seen != sid)
             seen[mask] = sid
-        self.misses[win][miss] += 1
-        self.survival[win][miss] *= np.float32(1.0 - (self.pd if pd is None else pd))
+        self._searched(win, mask, miss, time_s, self.pd if pd is None else pd)
         if landscape:
-            self.loglik[win][mask] += self._log_evidence(landscape)
-            self.frames[win][mask] += 1
-            self._landscape = None
-        self._posterior = None
+            self.landscape.add(win, mask, landscape)
         return count
 
-    def _log_evidence(self, landscape: Mapping[str, float]) -> np.ndarray:
-        """Class probabilities as log-likelihoods over the kinds; the mass not given is shared by the kinds
-        not named ({'narrow canyon': 0.7} leaves 0.15 to each of two others)."""
-        unknown = sorted(set(landscape) - set(self.kinds))
-        if unknown:
-            raise InputError(f"unknown landscape {unknown[0]!r}; expected one of: {', '.join(self.kinds)}",
-                             where="belief map")
-        p = np.array([max(float(landscape.get(k, 0.0)), 0.0) for k in self.kinds])
-        missing = [i for i, k in enumerate(self.kinds) if k not in landscape]
-        if missing:
-            p[missing] = max(1.0 - p.sum(), 0.0) / len(missing)
-        if p.sum() <= 0:
-            return np.zeros(len(self.kinds), np.float32)
-        p = np.maximum(p / p.sum(), LANDSCAPE_FLOOR)
-        return np.log(p / p.sum()).astype(np.float32)
+    def _searched(self, win: tuple[slice, slice], mask: np.ndarray, miss: np.ndarray, time_s: float,
+                  pd: float) -> None:
+        """Book cells `mask` of window `win` as covered, and `miss` of them as an independent look that saw
+        nothing of the target (detecting it with probability `pd`)."""
+        first = self.first_look[win]
+        first[mask] = np.minimum(first[mask], time_s)
+        self.misses[win][miss] += 1
+        self.survival[win][miss] *= np.float32(1.0 - pd)
+        self._posterior = None
+
+    def look_swath(self, x0: float, y0: float, x1: float, y1: float, time_s: float, pd: float,
+                   clear: tuple[tuple[float, float], ...] = ()) -> int:
+        """One sonar ping's swath: the seabed strip from (x0, y0) to (x1, y1) (its outermost returns) looked
+        at, the target not seen there, except within CONTACT_RADIUS_M of the points in `clear` (what the
+        ping saw standing off the seabed: the contact's own evidence, :meth:`contact`). Returns the cells."""
+        c = self.cell_m
+        k = max(2, math.ceil(math.hypot(x1 - x0, y1 - y0) / (0.5 * c)) + 1)
+        t = np.linspace(0.0, 1.0, k)
+        px, py = x0 + (x1 - x0) * t, y0 + (y1 - y0) * t
+        inside = (px >= 0) & (px < self.size_m) & (py >= 0) & (py < self.size_m)
+        if not inside.any():
+            return 0
+        ix, iy = (px[inside] // c).astype(int), (py[inside] // c).astype(int)
+        ix0, ix1, iy0, iy1 = ix.min(), ix.max() + 1, iy.min(), iy.max() + 1
+        win = (slice(iy0, iy1), slice(ix0, ix1))
+        mask = np.zeros((iy1 - iy0, ix1 - ix0), bool)
+        mask[iy - iy0, ix - ix0] = True
+        for cx, cy in clear:
+            dx = self.centres[ix0:ix1][None, :] - cx
+            dy = self.centres[iy0:iy1][:, None] - cy
+            mask &= dx * dx + dy * dy > CONTACT_RADIUS_M**2
+        self.pings[win][mask] += 1
+        last = self._sonar_at[win]
+        miss = mask & (last <= time_s - SONAR_REPEAT_S)
+        last[mask] = time_s
+        self._searched(win, mask, miss, time_s, pd)
+        self.x, self.y, self.time_s = 0.5 * (x0 + x1), 0.5 * (y0 + y1), max(self.time_s, time_s)
+        return int(mask.sum())
+
+    def contact(self, x: float, y: float, height_m: float, time_s: float, gain: float) -> Contact:
+        """A sonar return standing `height_m` off the seabed at (x, y): merged into the contact within
+        CONTACT_MERGE_M (its position the mean of its pings'), else a new one. When a contact is confirmed,
+        the cells near it gain the likelihood ratio `gain` (P(contact | target) / P(contact | no target))."""
+        old_pings = 0
+        for i, old in enumerate(self.contacts):
+            if math.hypot(old.x - x, old.y - y) <= CONTACT_MERGE_M:
+                old_pings = old.pings
+                k, again = old.pings, time_s != old.last_s
+                new = Contact((k * old.x + x) / (k + 1), (k * old.y + y) / (k + 1), max(old.height_m, height_m),
+                              old.time_s, k + again, time_s)
+                self.contacts = (*self.contacts[:i], new, *self.contacts[i + 1:])
+                break
+        else:
+            new = Contact(float(x), float(y), float(height_m), float(time_s), 1, float(time_s))
+            self.contacts += (new,)
+        if new.pings == CONTACT_CONFIRM and new.pings > old_pings:
+            near = (self.centres[None, :] - new.x) ** 2 + (self.centres[:, None] - new.y) ** 2 <= CONTACT_RADIUS_M**2
+            self.echo[near] *= np.float32(gain)
+            self._posterior = None
+        return new
+
+    def inspected(self, contact: Contact) -> bool:
+        """Whether a camera frame covered the contact's cell after the contact was first seen."""
+        return bool(self.camera_at[self.cell(contact.x, contact.y)] >= contact.time_s)
+
+    def pending(self) -> tuple[Contact, ...]:
+        """Confirmed contacts no camera has looked at yet, oldest first."""
+        return tuple(c for c in self.contacts if c.confirmed and not self.inspected(c))
 
     def move(self, x0: float, y0: float, x1: float, y1: float, time_s: float) -> float:
         """Book one dead-reckoned track segment; returns its metres over ground a look covered more than
@@ -204,26 +271,19 @@ class BeliefMap:
         return self.recovered_m / self.track_m if self.track_m > 0 else 0.0
 
     def sound(self, x: float, y: float, seabed_z: float) -> None:
-        """A seabed depth sample under the vehicle (seabed_z = -(depth + altitude)); samples closer than half
-        a cell to the last kept one are dropped (a hovering sweep adds nothing to the slope)."""
+        """A seabed depth sample under the vehicle (seabed_z = -(depth + altitude)); it marks where the
+        vehicle is, around which the depth trend is fitted."""
         self.x, self.y = x, y
-        if not math.isfinite(seabed_z):
-            return
-        if self._n_sound:
-            lx, ly, _ = self._soundings[self._n_sound - 1]
-            if math.hypot(x - lx, y - ly) < 0.5 * self.cell_m:
-                return
-        if self._n_sound == len(self._soundings):
-            grown = np.zeros((max(64, 2 * self._n_sound), 3))
-            grown[:self._n_sound] = self._soundings[:self._n_sound]
-            self._soundings = grown
-        self._soundings[self._n_sound] = (x, y, seabed_z)
-        self._n_sound += 1
+        self.bathymetry.sound(x, y, seabed_z)
+
+    def sound_swath(self, x: np.ndarray, y: np.ndarray, seabed_z: np.ndarray) -> None:
+        """Seabed heights across a sonar swath."""
+        self.bathymetry.sound_swath(x, y, seabed_z)
 
     @property
     def soundings(self) -> np.ndarray:
-        """(m, 3) array of kept (x, y, seabed_z) samples."""
-        return self._soundings[:self._n_sound]
+        """(m, 3) rows of (x, y, seabed z): the track's samples, then the swath's per-cell means."""
+        return self.bathymetry.soundings
 
     def sight(self, label: str, x: float, y: float, confidence: float, time_s: float = 0.0) -> Sighting:
         """Record an object seen at an estimated position (a detection: the posterior is the caller's to end)."""
@@ -236,72 +296,17 @@ class BeliefMap:
     # ---- beliefs out -------------------------------------------------------------------------------
     @property
     def covered(self) -> np.ndarray:
-        return self.looks > 0
+        """Cells a camera frame or a sonar swath covered."""
+        return (self.looks > 0) | (self.pings > 0)
 
     def landscape_belief(self) -> np.ndarray:
-        """(n, n, K) P(kind | cell): the fused evidence where a frame saw the cell, elsewhere the observed
-        cells' beliefs spread by a Gaussian of `landscape_spread_m` (uniform far from any)."""
-        if self._landscape is not None:
-            return self._landscape
-        k, n = len(self.kinds), self.n
-        iy, ix = np.nonzero(self.frames)
-        ll = self.loglik[iy, ix]
-        obs = np.exp(ll - ll.max(axis=1, keepdims=True))
-        obs /= obs.sum(axis=1, keepdims=True)
-        f = max(1, round(self.landscape_spread_m / self.cell_m / 3.0))  # blur ~3 px wide on a coarser grid
-        nc = -(-n // f)
-        where = (iy // f) * nc + ix // f
-        sigma = self.landscape_spread_m / (self.cell_m * f)
-        if self._grid is None or self._grid[0] != f:
-            # coarse cell centres sit at (j + 0.5) * f - 0.5 fine cells: sample them bilinearly there
-            t = np.clip((np.arange(n) + 0.5) / f - 0.5, 0, nc - 1).astype(np.float32)
-            self._grid = (f, *np.meshgrid(t, t))
-        fine = []
-        for i in range(k):
-            coarse = np.bincount(where, obs[:, i], nc * nc).astype(np.float32).reshape(nc, nc) / (f * f)
-            fine.append(cv2.remap(cv2.GaussianBlur(coarse, (0, 0), sigma), self._grid[1], self._grid[2],
-                                  cv2.INTER_LINEAR))
-        # the observed share nearby is the sum of the spread beliefs (each observed cell's sums to 1)
-        weight = sum(fine) + np.float32(LANDSCAPE_PSEUDO)
-        belief = np.stack([(p + np.float32(LANDSCAPE_PSEUDO / k)) / weight for p in fine], axis=2)
-        belief[iy, ix] = obs
-        self._landscape = belief
-        return belief
+        """(n, n, K) P(kind | cell) (:meth:`Landscape.belief`)."""
+        return self.landscape.belief()
 
     def depth_belief(self) -> np.ndarray:
-        """(n, n, 3) P(deeper, shallower, level seabed | cell) than the median of all soundings so far (a
-        reference that moves slowly, so a place does not turn "deeper" because the vehicle climbed), from a
-        weighted least-squares plane through the soundings within `trend_radius_m` of the vehicle; logistic
-        in the predicted depth difference (`level_m` either side counts as level, `trend_scale_m` wide),
-        fading to no opinion beyond `trend_reach_m` of the vehicle: a plane extrapolated far would put the
-        deepest place always at the edge of its reach, a goal that recedes as the vehicle moves."""
-        key = (self.x, self.y, self._n_sound)
-        if self._depth is not None and self._depth[0] == key:
-            return self._depth[1]
-        n, big_r = self.n, self.trend_radius_m
-        out = np.full((n, n, 3), 1.0 / 3.0, np.float32)
-        s = self.soundings
-        dx, dy = s[:, 0] - self.x, s[:, 1] - self.y
-        r2 = dx * dx + dy * dy
-        near = r2 <= big_r * big_r
-        if near.sum() >= 3:
-            w = np.exp(-r2[near] / (2 * (0.5 * big_r) ** 2))
-            a = np.stack([np.ones_like(w), dx[near], dy[near]], axis=1)
-            normal = (a * w[:, None]).T @ a + np.diag([0.0, 1.0, 1.0]) * w.sum() * RIDGE_M**2
-            z0, gx, gy = np.linalg.solve(normal + 1e-9 * np.eye(3), (a * w[:, None]).T @ s[near, 2])
-            c = self.centres.astype(np.float32)
-            cx, cy = c[None, :] - np.float32(self.x), c[:, None] - np.float32(self.y)
-            below = np.float32(np.median(s[:, 2]) - z0)  # how much deeper than the median the seabed is here
-            deeper = below - (np.float32(gx) * cx + np.float32(gy) * cy)  # seabed_z falls as it deepens
-            sc, lv = np.float32(self.trend_scale_m), np.float32(self.level_m)
-            reach = np.float32(self.trend_reach_m)
-            fade = np.exp(-np.maximum(np.sqrt(cx * cx + cy * cy) - reach, 0) / reach)
-            p_deep, p_shallow = _sigmoid((deeper - lv) / sc), _sigmoid((-deeper - lv) / sc)
-            rest = (1 - fade) / 3
-            out = np.stack([fade * p_deep + rest, fade * p_shallow + rest, fade * (1 - p_deep - p_shallow) + rest],
-                           axis=2)
-        self._depth = (key, out)
-        return out
+        """(n, n, 3) P(deeper, shallower, level seabed | cell) than the seabed the vehicle has crossed, from
+        the soundings around it (:meth:`Bathymetry.trend`)."""
+        return self.bathymetry.trend(self.x, self.y)
 
     def set_prior(self, weights: Mapping[str, float]) -> None:
         """The target prior from the language model's weight per class (landscape kinds, depth trends):
@@ -342,12 +347,17 @@ class BeliefMap:
 
     @property
     def probability(self) -> np.ndarray:
-        """The normalised target posterior: prior * survival over the map."""
+        """The normalised target posterior: prior * survival * the contacts' echo over the map."""
         if self._posterior is None:
-            post = self._prior * self.survival
+            post = self._prior * self.survival * self.echo
             self._posterior = post / post.sum()
             self._posterior.flags.writeable = False
         return self._posterior
+
+    def mass_near(self, x: float, y: float, radius_m: float) -> float:
+        """Posterior mass of the cells centred within `radius_m` of (x, y)."""
+        near = (self.centres[None, :] - x) ** 2 + (self.centres[:, None] - y) ** 2 <= radius_m**2
+        return float(self.probability[near].sum())
 
     def coverage(self, x: float, y: float, radius_m: float) -> float:
         """Share of the cells centred within `radius_m` of (x, y) that some frame covered (0 off the map)."""
@@ -360,8 +370,9 @@ class BeliefMap:
         dy = self.centres[iy0:iy1][:, None] - y
         disc = dx * dx + dy * dy <= radius_m * radius_m
         if not disc.any():
-            return float(self.looks[self.cell(x, y)] > 0)
-        return float((self.looks[iy0:iy1, ix0:ix1] > 0)[disc].mean())
+            return float(self.looks[self.cell(x, y)] > 0 or self.pings[self.cell(x, y)] > 0)
+        win = (slice(iy0, iy1), slice(ix0, ix1))
+        return float(((self.looks[win] > 0) | (self.pings[win] > 0))[disc].mean())
 
     def explored(self, x: float, y: float, radius_m: float, threshold: float = 0.6) -> bool:
         """Whether at least `threshold` of the disc was covered."""
@@ -379,4 +390,6 @@ class BeliefMap:
                 "max_probability": float(f"{float(p.max()):.3g}"),
                 "pod": round(float(1.0 - (self._prior * survive).sum()), 4),
                 "sightings": len(self.sightings),
+                "contacts": sum(c.confirmed for c in self.contacts),
+                "contacts_pending": len(self.pending()),
                 "looks": self.n_looks}

@@ -3,7 +3,8 @@
 Two panels side by side, north up, `scale(belief_map)` pixels per cell: the landscape belief (a colour
 per kind, dimmed where no frame looked) and the target posterior (heat), each with the covered ground
 outlined, the dead-reckoned track (white), the candidate places (cyan), the chosen one (red), the
-sightings (yellow) and, for evaluation pictures, the ground truth (green: the true track and objects).
+sightings (yellow), the sonar's contacts (magenta; filled once a camera looked) and, for evaluation
+pictures, the ground truth (green: the true track and objects).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ UNSEEN_DIM = 0.45
 TARGET_PX = 600
 """About this many pixels per panel edge."""
 WHITE, CYAN, RED, YELLOW, GREEN = (255, 255, 255), (255, 230, 0), (40, 40, 255), (0, 230, 255), (60, 220, 60)
+MAGENTA = (255, 60, 255)
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,9 @@ def save_picture(belief_map: BeliefMap, path: str | Path, *, track: Iterable[tup
         mark(*xy, RED, 8, thick=2)
     for sighting in bm.sightings:
         mark(sighting.x, sighting.y, YELLOW, 3, sighting.label.replace("_", " "))
+    for contact in bm.contacts:
+        if contact.confirmed:  # filled: a camera looked at it since; hollow: still a lead
+            mark(contact.x, contact.y, MAGENTA, 3, thick=-1 if bm.inspected(contact) else 1)
     if truth is not None:
         for label, x, y in truth.objects:
             for dx in (0, side):

@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import cv2
 import numpy as np
 
 from oceanplan.errors import InputError
-from oceanplan.map.belief import DEPTH_TRENDS, BeliefMap, Sighting
+from oceanplan.map.belief import CONTACT_RADIUS_M, DEPTH_TRENDS, BeliefMap, Sighting
 
 LOOK_S = 30.0
 """What searching a place costs beyond the travel: a phase's sweep, planning and its shortest leg."""
@@ -206,7 +206,8 @@ def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_m
             one[bj, bi] = True
             places.append(_make(blocks, one, "landscape", x, y, pd, speed_mps, look_s))
     places.sort(key=lambda p: -p.score)
-    sightings = _sightings(blocks, x, y, speed_mps, look_s)
+    sightings = _sightings(blocks, x, y, speed_mps, look_s) + contact_places(belief_map, x, y, speed_mps=speed_mps,
+                                                                             look_s=look_s, blocks=blocks)
     names = {p.name for p in sightings}
     chosen = sightings + [p for p in places if p.name not in names][:max(k - len(sightings), 0)]
     return tuple(sorted(chosen, key=lambda p: -p.score)[:k])
@@ -225,6 +226,28 @@ def _sightings(blocks: Blocks, x: float, y: float, speed_mps: float, look_s: flo
         if p.name not in {q.name for q in out}:
             out.append(p)
     return out
+
+
+def contact_places(belief_map: BeliefMap, x: float, y: float, *, speed_mps: float = 1.5, look_s: float = LOOK_S,
+                   block_m: float = BLOCK_M, blocks: Blocks | None = None) -> list[Place]:
+    """The sonar contacts no camera has looked at, best first, at most MAX_SIGHTINGS, one per block. A
+    contact's probability is the posterior mass on its spot, its score that mass found per second (a
+    camera at the spot sees all of it, unlike a block's visit, scored by the ground around it)."""
+    blocks = blocks or Blocks(belief_map, block_m)
+    out: dict[str, Place] = {}
+    for c in belief_map.pending():
+        p = place_at(belief_map, c.x, c.y, x, y, "contact", f"a sonar contact standing {c.height_m:.0f} m off the "
+                     f"seabed, not looked at yet:", speed_mps=speed_mps, look_s=look_s, blocks=blocks)
+        mass = belief_map.mass_near(c.x, c.y, CONTACT_RADIUS_M)
+        p = replace(p, probability=mass, score=belief_map.pd * mass / (p.distance_m / speed_mps + look_s))
+        if p.name not in out or p.score > out[p.name].score:
+            out[p.name] = p
+    return sorted(out.values(), key=lambda p: -p.score)[:MAX_SIGHTINGS]
+
+
+def block_rate(place: Place, pd: float, speed_mps: float = 1.5, look_s: float = LOOK_S) -> float:
+    """What a visit to `place` finds per second counting its own patch's mass only (no ground around it)."""
+    return pd * place.probability / (place.distance_m / speed_mps + look_s)
 
 
 def place_at(belief_map: BeliefMap, tx: float, ty: float, x: float, y: float, kind: str, text: str = "", *,

@@ -35,6 +35,7 @@ from oceanplan.llm.planner import make_planner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.map.belief import BeliefMap
 from oceanplan.map.observe import MIN_REACH_M, observe_views
+from oceanplan.map.swath import SonarSettings, observe_ping, swath_m
 from oceanplan.mission.events import EventLog
 from oceanplan.mission.outputs import FrameRecorder
 from oceanplan.mission.scene import fold
@@ -56,6 +57,8 @@ from sim.envs import SPEED
 LASTING = frozenset({"captured", "reported", "replanned", "rescued"})
 """Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings
 (`approached` among them: it holds while the sweep sees the object close)."""
+PING_S = 1.0
+"""The map reads the multibeam once a second: a fan every 1.5 m of track, against 5 m cells."""
 
 
 @dataclass(frozen=True)
@@ -111,7 +114,11 @@ class Mission:
             """The target class the command names word for word: what the oracle heads for, the report times."""
             self.belief = BeliefMap(self.world.scenario.size_m, config.search.cell_m,
                                     tuple(kind for kind, _ in knowledge.landscapes), config.search.pd)
+            search = config.search
+            self.sonar = SonarSettings(search.sonar_pd, search.contact_gain, search.contact_m) if search.multibeam \
+                else None
             self.strategy = make_strategy(self._search_setup())
+            self._pinged_at = -math.inf
         self.startup_stages = clock.seconds
         self.context = dataclasses.replace(self.context, monitor=self._monitor,
                                            describer=self.perception.describe)
@@ -165,6 +172,9 @@ class Mission:
             self.belief.move(x0, y0, x, y, w.time)
         self.track.append((w.time, x, y))
         self.belief.sound(x, y, z - dvl.altitude_m)
+        if self.sonar is not None and w.time - self._pinged_at >= PING_S:
+            self._pinged_at = w.time
+            observe_ping(self.belief, w.multibeam(), x, y, z, self.context.heading(), w.time, self.sonar)
         self.frames.offer(lambda: w.camera(96, 96, rng=self._video_rng).rgb)
 
     # ---- the belief map and the search -------------------------------------------------------------
@@ -176,6 +186,8 @@ class Mission:
             wanted = wanted or [o for o in self.world.ground_truth().objects if o.kind == self.command_target]
             target = (wanted[0].x, wanted[0].y) if wanted else None
         swath = 2 * min(self.world.scenario.visibility_m, MIN_REACH_M)
+        if self.sonar is not None:  # the pattern's lanes as wide as the sonar sweeps at the start's altitude
+            swath = max(swath, swath_m(self.world.multibeam_spec.half_angle_deg, self.world.dvl().altitude_m))
         return SearchSetup(cfg.search, (start.x, start.y), start.heading, cfg.mission.max_sim_time_s, swath,
                            cfg.motion.navigate_distance_m, SPEED, cfg.llm.seed, target)
 
@@ -228,7 +240,8 @@ class Mission:
         described = [(math.remainder(v.heading - heading, 2 * math.pi), v.scene) for v in views]
         scene = fold(described, math.degrees(heading), self.config.vlm.fov_deg)
         places, problem = self._places(x, y, heading)
-        explored = {p.name for p in places if self.belief.explored(p.x, p.y, self.config.search.cell_m * 4)}
+        explored = {p.name for p in places  # a contact stays unexplored until a camera looked at it
+                    if p.kind != "contact" and self.belief.explored(p.x, p.y, self.config.search.cell_m * 4)}
         # Facts about targets persist; what is about the vehicle's surroundings (places explored, having
         # navigated or sensed here, being close to something) starts afresh each phase, from the scene
         # and the belief map.

@@ -1,13 +1,17 @@
 """Search strategies: the knowledge-guided belief search and the patterns an AUV operator would fly.
 
-* ``belief`` — the map's candidate places (frontiers, remembered landscape patches, the richest blocks),
-  ranked by target probability per unit of travel time (Koopman/Stone); the place being searched is kept
-  until another is worth ``switch_ratio`` times more, so the vehicle does not dither between two far ones.
+* ``belief`` — the map's candidate places (frontiers, remembered landscape patches, the richest blocks,
+  sonar contacts), ranked by target probability per unit of travel time (Koopman/Stone); the place being
+  searched is kept until another is worth ``switch_ratio`` times more, so the vehicle does not dither
+  between two far ones; a contact goes first when its own spot holds more than a visit to any patch finds.
   With ``prior = "uniform"`` the same map runs without knowledge.
 * ``lawnmower`` — boustrophedon lanes over a box centred on the start, lane spacing the sweep's swath.
 * ``expanding-square`` — the IAMSAR pattern from the start: legs S, S, 2S, 2S, 3S, ... turning 90 degrees.
 * ``random`` — the paper's no-LLM ablation: a place one leg away in a random direction.
 * ``oracle`` — straight to the true target (ground truth): the lower bound, never a planner.
+
+With the multibeam on, every strategy but the oracle breaks off for each sonar contact no camera has
+looked at (the patterns and the random walk nearest first, as an operator would), then flies on.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from typing import Protocol
 from oceanplan.config import SearchConfig
 from oceanplan.errors import InputError
 from oceanplan.map.belief import BeliefMap
-from oceanplan.map.places import Place, candidates, place_at
+from oceanplan.map.places import Place, block_rate, candidates, contact_places, place_at
 
 REACHED_M = 20.0
 """A waypoint counts as reached (the pattern moves on) this close to it."""
@@ -91,6 +95,12 @@ class BeliefSearch:
             if kept is not None and kept.score * self.ratio >= found[0].score:
                 found.remove(kept)
                 found.insert(0, kept)
+        leads = [p for p in found if p.kind == "contact"]
+        if leads:  # a contact worth more than a visit to any patch is looked at first
+            lead, pd = leads[0], state.belief.pd
+            if lead.score >= max((block_rate(p, pd, self.speed) for p in found if p.kind != "contact"), default=0.0):
+                found.remove(lead)
+                found.insert(0, lead)
         self.current = (found[0].x, found[0].y)
         return tuple(found)
 
@@ -98,13 +108,20 @@ class BeliefSearch:
 class PatternSearch:
     """Fly a fixed list of waypoints in order; each one reached (or passed) moves the pattern on."""
 
-    def __init__(self, name: str, waypoints: list[tuple[float, float]], describe: Callable[[int], str]) -> None:
+    def __init__(self, name: str, waypoints: list[tuple[float, float]], describe: Callable[[int], str],
+                 inspect: bool = True) -> None:
         self.name = name
+        self.inspect = inspect
+        """Break off for the sonar's contacts (not the oracle: it knows where to go)."""
         self.waypoints = waypoints
         self.describe = describe
         self.index = 0
 
     def places(self, state: SearchState) -> tuple[Place, ...]:
+        if self.inspect:
+            contact = contact_places(state.belief, state.x, state.y)
+            if contact:  # an operator looks at each sonar contact, then flies on with the pattern
+                return (min(contact, key=lambda p: p.distance_m),)
         while self.index < len(self.waypoints) - 1:
             wx, wy = self.waypoints[self.index]
             if math.hypot(wx - state.x, wy - state.y) > REACHED_M:
@@ -164,7 +181,7 @@ def oracle(setup: SearchSetup) -> PatternSearch:
     if setup.target is None:
         raise ValueError("the oracle strategy needs the true target position")
     points = _densify([setup.start, setup.target], ARRIVE_M)
-    return PatternSearch("oracle", points[1:], lambda i: "the true target position (oracle)")
+    return PatternSearch("oracle", points[1:], lambda i: "the true target position (oracle)", inspect=False)
 
 
 class RandomDirection:
@@ -177,6 +194,9 @@ class RandomDirection:
         self.leg = setup.leg_m
 
     def places(self, state: SearchState) -> tuple[Place, ...]:
+        contact = contact_places(state.belief, state.x, state.y)
+        if contact:  # a sonar contact is looked at whatever direction the draw would give
+            return (min(contact, key=lambda p: p.distance_m),)
         options = []
         for words, offset in DIRECTIONS:
             a = state.heading + offset

@@ -94,6 +94,8 @@ def test_depth_trend_marks_downslope_deeper():
     assert len(bm.soundings) == 67
     bm.sound(598.0, 500.0, -70.0)  # closer than half a cell to the last one: dropped
     assert len(bm.soundings) == 67
+    bm.sound_swath(np.array([600.0, 601.0, 640.0]), np.array([520.0, 521.0, 520.0]), np.array([-70.0, -72.0, -71.0]))
+    assert len(bm.soundings) == 69 and bm.soundings[-2:, 2].tolist() == [-71.0, -71.0]  # one per cell, averaged
 
 
 def test_uniform_prior_without_weights():

@@ -90,3 +90,33 @@ def test_belief_search_goes_where_the_prior_puts_the_target_and_keeps_its_place(
     assert first[0].x > 1200.0  # the rich far patch beats the empty ground next door
     again = strategy.places(SearchState(belief, 1036.0, 1000.0, 0.0, 30.0))
     assert again[0].name == first[0].name  # hysteresis: no dithering on the way there
+
+
+def _contact(belief: BeliefMap, x: float, y: float) -> None:
+    """A sonar contact confirmed by two pings."""
+    for t in (0.0, 1.0):
+        belief.contact(x, y, 4.0, t, gain=1000.0)
+
+
+@pytest.mark.parametrize("name", ["lawnmower", "expanding-square", "random"])
+def test_patterns_break_off_for_a_sonar_contact_then_fly_on(name):
+    strategy = make_strategy(_setup(name))
+    belief = BeliefMap(3000.0)
+    planned = strategy.places(SearchState(belief, 1000.0, 1000.0, 0.0, 0.0))[0]
+    _contact(belief, 1300.0, 900.0)
+    first = strategy.places(SearchState(belief, 1000.0, 1000.0, 0.0, 2.0))[0]
+    assert first.kind == "contact" and math.hypot(first.x - 1300.0, first.y - 900.0) < 1.0
+    belief.look(1300.0, 900.0, 0.0, 360.0, 20.0, time_s=5.0)  # a camera looked: the contact is no lead now
+    after = strategy.places(SearchState(belief, 1300.0, 900.0, 0.0, 6.0))[0]
+    assert after.kind != "contact"
+    if name != "random":
+        assert after.name == planned.name  # the pattern goes on where it broke off
+
+
+def test_the_oracle_ignores_contacts_and_the_belief_search_weighs_them():
+    oracle = make_strategy(_setup("oracle", target=(1500.0, 1000.0)))
+    belief = BeliefMap(3000.0)
+    _contact(belief, 1025.0, 1325.0)
+    assert oracle.places(SearchState(belief, 1000.0, 1000.0, 0.0, 2.0))[0].kind != "contact"
+    best = make_strategy(_setup("belief")).places(SearchState(belief, 1000.0, 1000.0, 0.0, 2.0))[0]
+    assert best.kind == "contact"  # a confirmed contact holds more probability than any patch of seabed
