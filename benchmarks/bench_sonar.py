@@ -2,8 +2,10 @@
 
 Flies straight lines at cruise depth — one across each object, the rest at random — pinging every
 1.5 m, folds each ping into a belief map, and counts confirmed contacts within 25 m of an object
-(hits) and elsewhere (false contacts, per km^2 of swath). The false-contact rate per 5 m spot is what
-`[search] contact_gain` stands for (sonar_pd / rate). Also times a ping and its map update.
+(hits) and elsewhere (false contacts, per km^2 of swath): the rate per 5 m spot is what
+`[search] contact_false_rate` stands for. Then passes each object at 0-30 m to either side: how often
+a contact marks an object the swath covered is each knowledge target's `sonar_pd`. Also times a ping
+and its map update.
 
     python benchmarks/bench_sonar.py --family wreck,glider-reef --seeds 1-4 [--json]
 """
@@ -32,7 +34,7 @@ def fly(family: str, seed: int, random_lines: int) -> dict:
     objects = world.ground_truth().objects
     cfg = SearchConfig()
     belief = BeliefMap(world.scenario.size_m)
-    settings = SonarSettings(cfg.sonar_pd, cfg.contact_gain, cfg.contact_m)
+    settings = SonarSettings(cfg.sonar_pd, cfg.contact_false_rate, cfg.contact_m)
     rng = np.random.default_rng(seed)
     lines = []
     for o in objects:
@@ -67,6 +69,30 @@ def fly(family: str, seed: int, random_lines: int) -> dict:
             "spot_rate": false / swath_km2 * math.pi * CONTACT_RADIUS_M**2 / 1e6}
 
 
+def detection(family: str, seed: int, offsets: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0)) -> list[dict]:
+    """Pass each object at each lateral offset (either side); whether a confirmed contact lies within
+    10 m of it, and whether the swath covered it at all: P(contact | the swath covered the object)."""
+    world = OceanWorld(f"procedural:{family}", seed)
+    cfg = SearchConfig()
+    settings = SonarSettings(cfg.sonar_pd, cfg.contact_false_rate, cfg.contact_m)
+    rows = []
+    for o in world.ground_truth().objects:
+        a = float(np.random.default_rng([seed, int(o.x)]).uniform(0.0, math.pi))
+        for off in offsets:
+            for side in (1.0, -1.0):
+                belief = BeliefMap(world.scenario.size_m)
+                ox, oy = o.x - side * off * math.sin(a), o.y + side * off * math.cos(a)
+                for k, s in enumerate(np.arange(-60.0, 60.0, STEP_M)):
+                    x, y = ox + s * math.cos(a), oy + s * math.sin(a)
+                    world.set_pose(x, y, max(-CRUISE_DEPTH_M, world.heights.height_at(x, y) + 3.0), a)
+                    observe_ping(belief, world.multibeam(), x, y, world.state.z, a, float(k), settings)
+                covered = bool(belief.covered[belief.cell(o.x, o.y)])
+                seen = any(c.confirmed and math.hypot(c.x - o.x, c.y - o.y) < 10.0 for c in belief.contacts)
+                rows.append({"kind": o.kind, "offset_m": off, "covered": covered, "seen": seen})
+    world.close()
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--family", default="wreck,glider-reef")
@@ -79,8 +105,9 @@ def main(argv: list[str] | None = None) -> int:
     if max(seeds) > SEED_RANGES["development"][1]:
         ap.error("tune the sonar on development seeds only (0-9999)")
     rows = [fly(f, s, args.random_lines) for f in args.family.split(",") for s in seeds]
+    passes = [r for f in args.family.split(",") for s in seeds for r in detection(f, s)]
     if args.json:
-        print(json.dumps(rows, indent=1))
+        print(json.dumps({"lines": rows, "passes": passes}, indent=1))
         return 0
     print(f"{'family':12} {'seed':>4} {'track km':>8} {'swath km2':>9} {'seen':>6} {'contacts':>8} {'false':>5} "
           f"{'false/km2':>9} {'ping ms':>7} {'map ms':>6}")
@@ -90,9 +117,15 @@ def main(argv: list[str] | None = None) -> int:
               f"{r['ping_ms']:>7} {r['map_ms']:>6}")
     rate = sum(r["false"] for r in rows) / sum(r["swath_km2"] for r in rows) * math.pi * CONTACT_RADIUS_M**2 / 1e6
     seen = sum(r["objects_seen"] for r in rows) / sum(r["objects"] for r in rows)
+    print("\nP(contact | swath covered the object), by kind and lateral offset:")
+    for kind in sorted({p["kind"] for p in passes}):
+        cells = []
+        for off in sorted({p["offset_m"] for p in passes}):
+            got = [p["seen"] for p in passes if p["kind"] == kind and p["offset_m"] == off and p["covered"]]
+            cells.append(f"{off:g} m: {sum(got)}/{len(got)}")
+        print(f"  {kind:10} " + "  ".join(cells))
     print(f"objects seen {100 * seen:.0f} %; false contacts per {CONTACT_RADIUS_M:g} m spot {rate:.2g}; "
-          f"sonar_pd / that = {SearchConfig().sonar_pd / max(rate, 1e-12):.0f} (contact_gain is "
-          f"{SearchConfig().contact_gain:g})")
+          f"(contact_false_rate is {SearchConfig().contact_false_rate:g})")
     return 0
 
 

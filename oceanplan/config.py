@@ -201,15 +201,16 @@ class SearchConfig:
     """Side of the lawnmower's box around the start (m); 0: the box its track can cover in the time budget."""
     lane_m: float = 0.0
     """Lawnmower lane and expanding-square leg spacing (m); 0: the widest swath the sensors sweep at the start."""
-    multibeam: bool = True
-    """Ping the downward multibeam every dead-reckoning step and fold it into the map (soundings, the swath
-    searched, contacts), whatever the strategy; false: cameras, depth and DVL only."""
-    sonar_pd: float = 0.9
-    """P(the target makes a sonar contact | the swath covered it): a wreck stands metres off the seabed."""
-    contact_gain: float = 1000.0
-    """Likelihood ratio a confirmed contact gives its cells, P(contact | target) / P(contact | no target):
-    about 1.5 unrelated contacts per 0.15 km^2 swept were measured on development worlds (so about 8e-4 per
-    5 m spot), and sonar_pd / 8e-4 is about 1000: a contact is a strong lead until a camera looks."""
+    multibeam: bool = False
+    """Ping the downward multibeam once a second and fold it into the map (soundings, the swath searched,
+    contacts), whatever the strategy; false (the default, as the paper's vehicle): cameras, depth and DVL."""
+    sonar_pd: float = 0.5
+    """P(the target makes a sonar contact | the swath covered it), for targets whose knowledge entry gives
+    no `sonar_pd` of their own."""
+    contact_false_rate: float = 4e-4
+    """P(a contact | no target) per 5 m spot the swath covered: the seabed's own false contacts, 4.3e-4 on
+    development worlds (`python benchmarks/bench_sonar.py`). A confirmed contact multiplies its spot's
+    probability by sonar_pd / this: a strong lead until a camera looks."""
     contact_m: float = 1.5
     """A sonar return this far above the local seabed is something standing on it (a contact)."""
 

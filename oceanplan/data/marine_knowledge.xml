@@ -7,9 +7,12 @@
   landscape lists the seabed kinds the vehicle may see (their mean match is the prior of an unseen area);
   other lists things found in the ocean that are not targets, so a command about them is not
   mistaken for the nearest target.
+  target/@sonar_pd is how often a downward multibeam passing over one marks it as standing off the
+  seabed (measured on development worlds by benchmarks/bench_sonar.py): a wreck stands metres high,
+  a reef's corals a metre or two, a glider is a slender body in the water column.
 -->
 <marine_knowledge>
-  <target name="warship" label="warship">
+  <target name="warship" label="warship" sonar_pd="0.85">
     <description>A naval ship that sank or was aborted; it lies still on the seabed as a wreck</description>
     <synonym>shipwreck</synonym>
     <synonym>wreck</synonym>
@@ -21,7 +24,7 @@
     <hint where="dark deep seabed or canyon">warships and wrecks lie on the dark deep seabed and at the bottom of canyons</hint>
     <hint where="deeper seabed">on a continental slope the seabed deepens toward a canyon's axis over hundreds of metres, and wrecks settle at the bottom</hint>
   </target>
-  <target name="glider" label="glider">
+  <target name="glider" label="glider" sonar_pd="0.1">
     <description>An underwater glider, a slender winged robot that drifts through the water column collecting data</description>
     <synonym>underwater glider</synonym>
     <synonym>AUV glider</synonym>
@@ -30,7 +33,7 @@
     <hint where="near a shipwreck or warship">gliders are often deployed near wrecks and ships to monitor them</hint>
     <hint where="above a coral reef">gliders survey coral reefs from the water above them</hint>
   </target>
-  <target name="coral_reef" label="coral reef">
+  <target name="coral_reef" label="coral reef" sonar_pd="0.3">
     <description>A living reef built by corals, colourful and rough, rising from the seabed</description>
     <synonym>reef</synonym>
     <synonym>coral</synonym>

@@ -34,6 +34,8 @@ class TargetKnowledge:
     description: str
     synonyms: tuple[str, ...]
     hints: tuple[Hint, ...]
+    sonar_pd: float | None = None
+    """How often a downward multibeam passing over one marks it as a contact (None: not known)."""
 
 
 @dataclass(frozen=True)
@@ -97,7 +99,14 @@ def _target(element: Element, where: str) -> TargetKnowledge:
             raise InputError(f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, "
                              "hint", where=where)
     label = element.get("label") or name.replace("_", " ")
-    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints))
+    sonar = element.get("sonar_pd")
+    try:
+        sonar_pd = None if sonar is None else float(sonar)
+    except ValueError:
+        sonar_pd = -1.0
+    if sonar_pd is not None and not 0.0 < sonar_pd < 1.0:
+        raise InputError(f"<target name={name!r}> sonar_pd={sonar!r}: expected a probability in (0, 1)", where=where)
+    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd)
 
 
 def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:

@@ -3,7 +3,9 @@
 The fan's returns are placed on the dead-reckoned track (across the compass heading, the ping's lever
 arm under the depth sensor). What stands well above the seabed around it — a line fitted across the fan
 nearby, so slopes and canyon walls do not count — is a contact: an object to be classified by a camera.
-Everything else is seabed: a sounding, and ground where the target is not (seen with the sonar's pd).
+An object has a top: seabed on both sides of it within the fan, and no more than MAX_CONTACT_M of
+height; a run of high returns reaching the fan's edge, or a wall far taller, is terrain. Everything
+else is seabed: a sounding, and ground where the target is not (seen with the sonar's pd).
 """
 
 from __future__ import annotations
@@ -21,6 +23,8 @@ WINDOW_M = 15.0
 """Across-track width of the local seabed fit: wider than the objects sought across the fan, narrower
 than the seabed's curves."""
 
+MAX_CONTACT_M = 12.0
+"""Taller than anything sought (a wreck stands up to ~7 m): a return this far above the fit is a wall."""
 OUTLIER_M = 0.5
 """Returns this far above a round's fit are left out of the next: the seabed's own roughness is less."""
 
@@ -31,15 +35,20 @@ class SonarSettings:
 
     pd: float
     """P(the target makes a contact | the swath covered its cell)."""
-    gain: float
-    """Likelihood ratio a confirmed contact gives its cells: P(contact | target) / P(contact | no target)."""
+    false_rate: float
+    """P(a contact | no target) per spot the swath covered."""
     standing_m: float
     """A return this far above the local seabed is something standing on it."""
 
     def __post_init__(self) -> None:
-        if not (0.0 < self.pd < 1.0 and self.gain >= 1.0 and self.standing_m > 0.0):
-            raise InputError(f"sonar_pd {self.pd!r} must lie in (0, 1), contact_gain {self.gain!r} be >= 1 and "
-                             f"contact_m {self.standing_m!r} be > 0", where="[search]")
+        if not (0.0 < self.pd < 1.0 and 0.0 < self.false_rate < self.pd and self.standing_m > 0.0):
+            raise InputError(f"sonar_pd {self.pd!r} must lie in (0, 1), contact_false_rate {self.false_rate!r} in "
+                             f"(0, sonar_pd) and contact_m {self.standing_m!r} be > 0", where="[search]")
+
+    @property
+    def gain(self) -> float:
+        """The likelihood ratio a confirmed contact gives its spot: P(contact | target) / P(contact | none)."""
+        return self.pd / self.false_rate
 
 
 def swath_m(half_angle_deg: float, altitude_m: float, reach_m: float = REACH_M, overlap: float = 0.2) -> float:
@@ -95,6 +104,9 @@ def observe_ping(belief: BeliefMap, ping: MultibeamPing, x: float, y: float, z: 
         while end + 1 < len(up) and up[end + 1]:
             end += 1
         top = k + int(np.argmax(height[k:end + 1]))
+        if k == 0 or end == len(up) - 1 or height[top] > MAX_CONTACT_M:  # a rise or a wall, not an object
+            k = end + 1
+            continue
         if tops and across[top] - across[tops[-1]] <= CONTACT_MERGE_M:  # one object, a wall's return between
             top = max(top, tops.pop(), key=lambda i: height[i])
         tops.append(top)

@@ -115,8 +115,9 @@ class Mission:
             self.belief = BeliefMap(self.world.scenario.size_m, config.search.cell_m,
                                     tuple(kind for kind, _ in knowledge.landscapes), config.search.pd)
             search = config.search
-            self.sonar = SonarSettings(search.sonar_pd, search.contact_gain, search.contact_m) if search.multibeam \
-                else None
+            known = knowledge.target(self.command_target).sonar_pd if self.command_target else None
+            self.sonar = SonarSettings(known or search.sonar_pd, search.contact_false_rate, search.contact_m) \
+                if search.multibeam else None
             self.strategy = make_strategy(self._search_setup())
             self._pinged_at = -math.inf
         self.startup_stages = clock.seconds

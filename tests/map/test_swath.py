@@ -10,7 +10,7 @@ from oceanplan.map.belief import BeliefMap
 from oceanplan.map.swath import SonarSettings, observe_ping, seabed_points, standing, swath_m
 from sim.multibeam import MultibeamPing
 
-SETTINGS = SonarSettings(pd=0.9, gain=1000.0, standing_m=1.5)
+SETTINGS = SonarSettings(pd=0.9, false_rate=9e-4, standing_m=1.5)  # a likelihood ratio of 1000
 
 
 def fan(seabed, x=500.0, y=500.0, z=-10.0, heading=0.0, beams=41, half_deg=65.0):
@@ -79,4 +79,6 @@ def test_repeated_pings_of_one_pass_are_one_look():
 
 def test_bad_sonar_settings_are_refused():
     with pytest.raises(InputError, match="sonar_pd"):
-        SonarSettings(pd=1.5, gain=1000.0, standing_m=1.5)
+        SonarSettings(pd=1.5, false_rate=9e-4, standing_m=1.5)
+    with pytest.raises(InputError, match="contact_false_rate"):
+        SonarSettings(pd=0.5, false_rate=0.6, standing_m=1.5)

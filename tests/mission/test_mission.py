@@ -51,6 +51,14 @@ def test_tiny_mission_end_to_end(tmp_path):
     assert navigated and all(a.startswith("navigate(ecomapper, region_") for a in navigated)
 
 
+def test_the_multibeam_widens_what_the_map_covers(tmp_path):
+    cameras = run_mission(COMMAND, "tiny", seed=3, out=tmp_path / "cameras", config=short())
+    sonar = run_mission(COMMAND, "tiny", seed=3, out=tmp_path / "sonar",
+                        config=dataclasses.replace(short(), search=SearchConfig(multibeam=True)))
+    assert sonar["end"] != "error" and sonar["config_hash"] != cameras["config_hash"]
+    assert sonar["search"]["belief"]["covered_ha"] > cameras["search"]["belief"]["covered_ha"]
+
+
 def test_same_seed_and_config_give_the_same_report(tmp_path):
     reports = [run_mission(COMMAND, "tiny", seed=5, out=tmp_path / str(i), config=short()) for i in range(2)]
     for r in reports:
