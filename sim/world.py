@@ -90,6 +90,7 @@ class OceanWorld:
     def __init__(self, scenario: Scenario | str = "tiny", seed: int | None = None, dt: float = 0.1,
                  imu_window_s: float = 0.5):
         self.client = connect()
+        self.closed = False
         self.dt = dt
         self.imu_window_s = imu_window_s
         self._setup(scenario_mod.resolve(scenario, seed), seed)
@@ -166,9 +167,9 @@ class OceanWorld:
 
     def close(self) -> None:
         """Disconnect the pybullet client (also done by ``with OceanWorld(...) as world:``)."""
-        if self.client is not None and p.isConnected(self.client):
+        if not self.closed and p.isConnected(self.client):
             p.disconnect(self.client)
-        self.client = None
+        self.closed = True
 
     def __enter__(self) -> OceanWorld:
         return self

@@ -131,7 +131,7 @@ def test_world_is_a_context_manager():
         client = world.client
     from sim._bullet import p
 
-    assert world.client is None and not p.isConnected(client)
+    assert world.closed and not p.isConnected(client)
 
 
 def test_importing_sim_prints_nothing():
