@@ -103,9 +103,14 @@ HARD = [
     ("look for the atoll", SEEN_R, "coral_reef", REPORT.format("coral_reef")),
 ]
 
-MISSION1 = [Scene(), Scene((), (Land("dark rocky hill", "left"), Land("narrow canyon", "front"))), Scene(),
-            Scene((), (Land("bright plain", "right"), Land("narrow canyon", "back"))), SEEN_W,
-            Scene((Obs("warship", "close"),))]
+MISSION1 = [
+    Scene(),
+    Scene((), (Land("dark rocky hill", "left"), Land("narrow canyon", "front"))),
+    Scene(),
+    Scene((), (Land("bright plain", "right"), Land("narrow canyon", "back"))),
+    SEEN_W,
+    Scene((Obs("warship", "close"),)),
+]
 MISSION2 = [M2P1, Scene((), (Land("bright plain", "front"), Land("dark rocky hill", "back")))]
 
 
@@ -153,8 +158,10 @@ def latency(planner: EmbeddedPlanner, repeats: int, static: dict):
             t0 = time.perf_counter()
             planner.plan(command, scene, SemanticMap().update(scene))
             first.append(time.perf_counter() - t0)
-        for command, phases in (("Search the aborted warship", MISSION1),
-                                ("Search the glider near coral reef", MISSION2)):
+        for command, phases in (
+            ("Search the aborted warship", MISSION1),
+            ("Search the glider near coral reef", MISSION2),
+        ):
             m, explored = SemanticMap(), []
             for i, scene in enumerate(phases):
                 m = m.update(scene, explored=explored)  # M_t: the areas searched last phase, this phase's scene
@@ -188,8 +195,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="latency repetitions of the whole command set")
     parser.add_argument("--fuzz", type=int, default=0, help="hypothesis examples per fuzzing property (0: skip)")
-    parser.add_argument("--threads", type=int, default=LLMConfig.threads,
-                        help="CPU threads of the model (0: torch's default)")
+    parser.add_argument(
+        "--threads", type=int, default=LLMConfig.threads, help="CPU threads of the model (0: torch's default)"
+    )
     parser.add_argument("--verbose", action="store_true", help="print every miss")
     args = parser.parse_args()
 
@@ -198,21 +206,29 @@ def main() -> None:
     planner = EmbeddedPlanner(problem, knowledge, config)
     planner.encoder.wait()
     static = dict(planner.encoder._cache)  # names, hints, landscape kinds: embedded once at start
-    print(f"model load: {planner.load_s:.2f} s (planner ready after {time.perf_counter() - t0:.2f} s), "
-          f"{args.threads or 'default'} CPU threads in its worker process, load average {os.getloadavg()[0]:.2f}")
+    print(
+        f"model load: {planner.load_s:.2f} s (planner ready after {time.perf_counter() - t0:.2f} s), "
+        f"{args.threads or 'default'} CPU threads in its worker process, load average {os.getloadavg()[0]:.2f}"
+    )
     session = PlanningSession(problem)
     known = sum(1 for c in CASES if c[2] is not None)
     print(f"commands: {len(CASES)} ({known} with a target, {len(CASES) - known} unknown targets)")
     tgt, goal, planned = evaluate(planner, planner.grounder, session, CASES, args.verbose)
     base = sum(keyword_baseline(knowledge, c) == t for c, _, t, _ in CASES)
-    print(f"embedded target accuracy: {tgt}/{len(CASES)} = {tgt / len(CASES):.1%}  "
-          f"(keyword baseline, same run: {base}/{len(CASES)} = {base / len(CASES):.1%})")
-    print(f"embedded goal accuracy:   {goal}/{len(CASES)} = {goal / len(CASES):.1%}  "
-          f"(every grounded task planned: {planned}/{known})")
+    print(
+        f"embedded target accuracy: {tgt}/{len(CASES)} = {tgt / len(CASES):.1%}  "
+        f"(keyword baseline, same run: {base}/{len(CASES)} = {base / len(CASES):.1%})"
+    )
+    print(
+        f"embedded goal accuracy:   {goal}/{len(CASES)} = {goal / len(CASES):.1%}  "
+        f"(every grounded task planned: {planned}/{known})"
+    )
     hard, hard_goal, _ = evaluate(planner, planner.grounder, session, HARD, args.verbose)
     hard_base = sum(keyword_baseline(knowledge, c) == t for c, _, t, _ in HARD)
-    print(f"hard paraphrases (no word in the knowledge file's names): target {hard}/{len(HARD)}, goal "
-          f"{hard_goal}/{len(HARD)} (keyword baseline: {hard_base}/{len(HARD)})")
+    print(
+        f"hard paraphrases (no word in the knowledge file's names): target {hard}/{len(HARD)}, goal "
+        f"{hard_goal}/{len(HARD)} (keyword baseline: {hard_base}/{len(HARD)})"
+    )
     print(f"threshold sweep (configured {config.ground_threshold}):")
     for threshold in (0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75):
         g = Grounder(planner.encoder, knowledge, threshold)
@@ -225,12 +241,21 @@ def main() -> None:
     session.close()
     if args.fuzz:
         env = dict(os.environ, OCEANPLAN_FUZZ_EXAMPLES=str(args.fuzz))
-        cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--hypothesis-show-statistics",
-               str(ROOT / "tests" / "llm" / "test_fuzz_parsing.py")]
+        cmd = [
+            sys.executable,
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "--hypothesis-show-statistics",
+            str(ROOT / "tests" / "llm" / "test_fuzz_parsing.py"),
+        ]
         t1 = time.perf_counter()
         out = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
-        lines = [ln for ln in out.stdout.splitlines() if "passing" in ln or "test_" in ln or "passed" in ln
-                 or "failed" in ln]
+        lines = [
+            ln for ln in out.stdout.splitlines() if "passing" in ln or "test_" in ln or "passed" in ln or "failed" in ln
+        ]
         print(f"fuzzing ({args.fuzz} answers per property, {time.perf_counter() - t1:.1f} s):")
         print("\n".join(f"  {ln.strip()}" for ln in lines))
 

@@ -26,8 +26,14 @@ import numpy as np
 from oceanplan.map import BeliefMap, candidates, save_picture
 
 LOOK_TARGET_MS = 2.0
-WEIGHTS = {"narrow canyon": 1.0, "dark rocky hill": 0.4, "bright plain": 0.1, "deeper seabed": 1.0,
-           "level seabed": 0.4, "shallower seabed": 0.1}
+WEIGHTS = {
+    "narrow canyon": 1.0,
+    "dark rocky hill": 0.4,
+    "bright plain": 0.1,
+    "deeper seabed": 1.0,
+    "level seabed": 0.4,
+    "shallower seabed": 0.1,
+}
 
 
 def _ms(seconds: list[float]) -> float:
@@ -73,10 +79,19 @@ def bench_map(size_m: float, sweeps: int, seed: int) -> dict:
             t0 = time.perf_counter()
             save_picture(bm, Path(tmp) / f"map{i}.png", places=found, chosen=found[0] if found else None)
             pictures.append(time.perf_counter() - t0)
-    return {"cells": bm.n * bm.n, "sweeps": sweeps, "looks": len(looks) * 2,
-            "look_ms": _ms(looks), "look_p95_ms": round(1e3 * float(np.percentile(looks, 95)), 4),
-            "step_ms": _ms(steps), "set_prior_ms": _ms(priors), "candidates_ms": _ms(cands),
-            "state_ms": _ms(states), "picture_ms": _ms(pictures), "state": bm.state()}
+    return {
+        "cells": bm.n * bm.n,
+        "sweeps": sweeps,
+        "looks": len(looks) * 2,
+        "look_ms": _ms(looks),
+        "look_p95_ms": round(1e3 * float(np.percentile(looks, 95)), 4),
+        "step_ms": _ms(steps),
+        "set_prior_ms": _ms(priors),
+        "candidates_ms": _ms(cands),
+        "state_ms": _ms(states),
+        "picture_ms": _ms(pictures),
+        "state": bm.state(),
+    }
 
 
 def bench_render(frames: int) -> dict:
@@ -107,8 +122,10 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(result, sort_keys=True))
         return 0
     print(f"belief map {args.size_m:g} m, {result['cells']} cells, {result['sweeps']} sweeps, {result['looks']} looks")
-    print(f"  look()            {result['look_ms']:.3f} ms median (p95 {result['look_p95_ms']:.3f}; target "
-          f"<= {LOOK_TARGET_MS} ms: {'ok' if result['look_within_target'] else 'MISSED'})")
+    print(
+        f"  look()            {result['look_ms']:.3f} ms median (p95 {result['look_p95_ms']:.3f}; target "
+        f"<= {LOOK_TARGET_MS} ms: {'ok' if result['look_within_target'] else 'MISSED'})"
+    )
     print(f"  move()+sound()    {result['step_ms']:.3f} ms per 1 s step")
     print(f"  set_prior()       {result['set_prior_ms']:.2f} ms after a sweep")
     print(f"  candidates()      {result['candidates_ms']:.2f} ms")

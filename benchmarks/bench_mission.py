@@ -43,22 +43,28 @@ def main() -> None:
     parser.add_argument("--seed", type=int)
     parser.add_argument("--command", default="Search the aborted warship")
     args = parser.parse_args()
-    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {args.runs} runs of "
-          f"{args.command!r} --scenario {args.scenario}" + (f" --seed {args.seed}" if args.seed is not None else ""))
+    print(
+        f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {args.runs} runs of "
+        f"{args.command!r} --scenario {args.scenario}" + (f" --seed {args.seed}" if args.seed is not None else "")
+    )
     reports = []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.runs):
             r = run_once(args.command, args.scenario, args.seed, Path(tmp) / str(i))
             reports.append(r)
             stages = ", ".join(f"{k} {r['startup_stages_s'][k]:.2f}" for k in STAGES)
-            print(f"run {i + 1}: startup {r['startup_s']:.2f} s ({stages}); first heuristic "
-                  f"{r['first_heuristic_s']:.2f} s; wall {r['wall_time_s']:.1f} s; "
-                  f"sim {r['sim_time_s']:.0f} s, {len(r['phases'])} phases, success {r['success']}")
+            print(
+                f"run {i + 1}: startup {r['startup_s']:.2f} s ({stages}); first heuristic "
+                f"{r['first_heuristic_s']:.2f} s; wall {r['wall_time_s']:.1f} s; "
+                f"sim {r['sim_time_s']:.0f} s, {len(r['phases'])} phases, success {r['success']}"
+            )
     startup = statistics.median(r["startup_s"] for r in reports)
     wall = statistics.median(r["wall_time_s"] for r in reports)
     first = statistics.median(r["first_heuristic_s"] for r in reports)
-    print(f"median startup {startup:.2f} s (target ≤ 5 s), median first heuristic {first:.2f} s, "
-          f"median wall {wall:.1f} s (target ≤ 60 s), max wall {max(r['wall_time_s'] for r in reports):.1f} s")
+    print(
+        f"median startup {startup:.2f} s (target ≤ 5 s), median first heuristic {first:.2f} s, "
+        f"median wall {wall:.1f} s (target ≤ 60 s), max wall {max(r['wall_time_s'] for r in reports):.1f} s"
+    )
     for stage in STAGES:
         print(f"  {stage:<18} median {statistics.median(r['startup_stages_s'][stage] for r in reports):.2f} s")
 

@@ -43,8 +43,9 @@ def drift_run(cruise_s: float) -> dict[str, np.ndarray]:
         blind += 1.5 * 5.0 * np.array([math.cos(heading), math.sin(heading)])
         travelled += float(np.linalg.norm(here - last))
         last = here
-        rows.append((travelled, float(np.linalg.norm(here - ctx.estimator.position[:2])),
-                     float(np.linalg.norm(here - blind))))
+        rows.append(
+            (travelled, float(np.linalg.norm(here - ctx.estimator.position[:2])), float(np.linalg.norm(here - blind)))
+        )
     world.close()
     a = np.array(rows)
     return {"distance": a[:, 0], "dvl": a[:, 1], "blind": a[:, 2]}
@@ -104,14 +105,18 @@ def main() -> None:
     for target in (100, 500, 1000, 2000, 3000):
         if target <= d["distance"][-1]:
             i = int(np.searchsorted(d["distance"], target))
-            print(f"{d['distance'][i]:>12.0f} {d['dvl'][i]:>13.2f} {100 * d['dvl'][i] / d['distance'][i]:>9.2f}% "
-                  f"{d['blind'][i]:>16.1f}")
+            print(
+                f"{d['distance'][i]:>12.0f} {d['dvl'][i]:>13.2f} {100 * d['dvl'][i] / d['distance'][i]:>9.2f}% "
+                f"{d['blind'][i]:>16.1f}"
+            )
     print("\nnavigate executor, mission1 + mission2, 4 starts x 4 areas")
     for policy in ("", "scripted"):
         t0 = time.monotonic()
         r = navigate_runs(policy)
-        print(f"{policy or 'dqn (shipped)':<14} success {r['success']:.0%}  runs with a collision {r['collided']:.0%}"
-              f"  ({r['runs']} runs, {time.monotonic() - t0:.0f} s)")
+        print(
+            f"{policy or 'dqn (shipped)':<14} success {r['success']:.0%}  runs with a collision {r['collided']:.0%}"
+            f"  ({r['runs']} runs, {time.monotonic() - t0:.0f} s)"
+        )
 
 
 if __name__ == "__main__":

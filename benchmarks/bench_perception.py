@@ -76,8 +76,11 @@ def cruise_frames(count: int, seeds: range, rng: np.random.Generator):
                 yaw = rng.uniform(-math.pi, math.pi)
                 world.set_pose(x, y, z, yaw, 0.0)
                 size = SIZES[k % len(SIZES)]
-                yield altitude, world.camera(size, size, pitch_offset=SEABED_PITCH).rgb, \
-                    seabed_kinds(world, yaw, SEABED_PITCH, 2.0 * world.scenario.visibility_m)
+                yield (
+                    altitude,
+                    world.camera(size, size, pitch_offset=SEABED_PITCH).rgb,
+                    seabed_kinds(world, yaw, SEABED_PITCH, 2.0 * world.scenario.visibility_m),
+                )
                 k += 1
         finally:
             world.close()
@@ -112,16 +115,24 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=360)
     parser.add_argument("--seeds", type=int, default=8, help="random worlds (the missions and tiny are added)")
-    parser.add_argument("--first-seed", type=int, default=100,
-                        help="seed of the first random world (the detector was tuned on worlds 0-3 and 100-107 and its "
-                             "verifier trained on 100-115; use 200 with --seed 2 for worlds and placements they "
-                             "never saw)")
+    parser.add_argument(
+        "--first-seed",
+        type=int,
+        default=100,
+        help="seed of the first random world (the detector was tuned on worlds 0-3 and 100-107 and its "
+        "verifier trained on 100-115; use 200 with --seed 2 for worlds and placements they "
+        "never saw)",
+    )
     parser.add_argument("--seed", type=int, default=1, help="seed of the camera placements")
     parser.add_argument("--cruise", type=int, default=360, help="seabed frames from a cruise depth")
     parser.add_argument("--views", type=int, default=360, help="sense views (level + seabed frame) at 9 m")
     parser.add_argument("--references", type=Path, default=REFERENCE_DIR, help="reference folder to compare")
-    parser.add_argument("--verifier", choices=("learnt", "rules"), default="learnt",
-                        help="the detector's check (vlm.verifier); with learnt, rules is the same-run baseline")
+    parser.add_argument(
+        "--verifier",
+        choices=("learnt", "rules"),
+        default="learnt",
+        help="the detector's check (vlm.verifier); with learnt, rules is the same-run baseline",
+    )
     args = parser.parse_args(argv)
     config = VLMConfig()
     refs = load_references(args.references)
@@ -142,7 +153,8 @@ def main(argv: list[str] | None = None) -> int:
     n = 0
     beyond_hits = 0
     for _, rgb, seen, beyond, level, seabed, under in frames(
-            args.frames, range(args.first_seed, args.first_seed + args.seeds), np.random.default_rng(args.seed)):
+        args.frames, range(args.first_seed, args.first_seed + args.seeds), np.random.default_rng(args.seed)
+    ):
         n += 1
         h, w = rgb.shape[:2]
         t0 = time.perf_counter()
@@ -187,8 +199,9 @@ def main(argv: list[str] | None = None) -> int:
                 cls_table["none", kind] += 1
     cruise_table: Counter = Counter()
     by_altitude = [[0, 0] for _ in ALTITUDES]
-    for altitude, seabed, under in cruise_frames(args.cruise, range(args.first_seed, args.first_seed + args.seeds),
-                                                 np.random.default_rng(args.seed + 1)):
+    for altitude, seabed, under in cruise_frames(
+        args.cruise, range(args.first_seed, args.first_seed + args.seeds), np.random.default_rng(args.seed + 1)
+    ):
         band = by_altitude[min(int(altitude / 5.0), len(ALTITUDES) - 1)]
         right, scored = score_thirds(seabed_model, seabed, under, cruise_table)
         band[0] += right
@@ -213,38 +226,55 @@ def main(argv: list[str] | None = None) -> int:
     precision, recall = tp / max(1, tp + fp), tp / max(1, tp + fn)
     right = sum(c for (a, b), c in pos_table.items() if a == b)
     accuracy = right / max(1, sum(pos_table.values()))
-    print(f"frames: {n} (random worlds {args.first_seed}..{args.first_seed + args.seeds - 1} + mission1, mission2, "
-          f"tiny; sizes {SIZES}; camera seed {args.seed})")
+    print(
+        f"frames: {n} (random worlds {args.first_seed}..{args.first_seed + args.seeds - 1} + mission1, mission2, "
+        f"tiny; sizes {SIZES}; camera seed {args.seed})"
+    )
     print(f"visible objects: {tp + fn}; specks below the least area (ignored): {specks}")
     print(f"detections of objects beyond the visibility range, in view (not scored): {beyond_hits}")
     print(f"detection precision: {precision:.3f} ({tp}/{tp + fp})   target >= 0.95")
     print(f"detection recall:    {recall:.3f} ({tp}/{tp + fn})   target >= 0.95")
     if baseline:
-        print(f"  same frames, verifier = rules (the colour evidence and size thresholds only): precision "
-              f"{base['tp'] / max(1, base['tp'] + base['fp']):.3f} ({base['tp']}/{base['tp'] + base['fp']}), recall "
-              f"{base['tp'] / max(1, base['tp'] + base['fn']):.3f} ({base['tp']}/{base['tp'] + base['fn']})")
+        print(
+            f"  same frames, verifier = rules (the colour evidence and size thresholds only): precision "
+            f"{base['tp'] / max(1, base['tp'] + base['fp']):.3f} ({base['tp']}/{base['tp'] + base['fp']}), recall "
+            f"{base['tp'] / max(1, base['tp'] + base['fn']):.3f} ({base['tp']}/{base['tp'] + base['fn']})"
+        )
     print(f"position accuracy:   {accuracy:.3f} ({right}/{sum(pos_table.values())})   target >= 0.90")
     print("recall by distance: " + ", ".join(f"{b}: {f / max(1, n):.3f} ({f}/{n})" for b, (f, n) in zip(BANDS, bands)))
     land_right = sum(c for (a, b), c in land_table.items() if a == b)
-    print(f"landscape per third, seabed frames: {land_right / max(1, sum(land_table.values())):.3f} "
-          f"({land_right}/{sum(land_table.values())}; truth: the region where the third's centre ray meets the seabed)"
-          "   target >= 0.90")
-    print(f"landscape per third, level frames (no seabed frame): {level_right / max(1, level_total):.3f} "
-          f"({level_right}/{level_total}; truth: the region map 15 m ahead in that third)")
+    print(
+        f"landscape per third, seabed frames: {land_right / max(1, sum(land_table.values())):.3f} "
+        f"({land_right}/{sum(land_table.values())}; truth: the region where the third's centre ray meets the seabed)"
+        "   target >= 0.90"
+    )
+    print(
+        f"landscape per third, level frames (no seabed frame): {level_right / max(1, level_total):.3f} "
+        f"({level_right}/{level_total}; truth: the region map 15 m ahead in that third)"
+    )
     cruise_right, cruise_n = sum(r for r, _ in by_altitude), sum(n for _, n in by_altitude)
     both_right, both_n = land_right + cruise_right, sum(land_table.values()) + cruise_n
-    print(f"landscape per third, cruise-depth seabed frames: {cruise_right / max(1, cruise_n):.3f} "
-          f"({cruise_right}/{cruise_n}); both kinds of placement: {both_right / max(1, both_n):.3f} "
-          f"({both_right}/{both_n})   target >= 0.90")
-    print("cruise-depth landscape by altitude: " + ", ".join(
-        f"{b}: {r / max(1, n):.3f} ({r}/{n})" for b, (r, n) in zip(ALTITUDES, by_altitude)))
+    print(
+        f"landscape per third, cruise-depth seabed frames: {cruise_right / max(1, cruise_n):.3f} "
+        f"({cruise_right}/{cruise_n}); both kinds of placement: {both_right / max(1, both_n):.3f} "
+        f"({both_right}/{both_n})   target >= 0.90"
+    )
+    print(
+        "cruise-depth landscape by altitude: "
+        + ", ".join(f"{b}: {r / max(1, n):.3f} ({r}/{n})" for b, (r, n) in zip(ALTITUDES, by_altitude))
+    )
     worlds = f"worlds {MISSION_SEEDS.start}-{MISSION_SEEDS.stop - 1}"
-    print(f"mission start sweeps ({worlds}, 8 views at 128 px): " + ", ".join(
-        f"{name}: {r / max(1, n):.3f} ({r}/{n})" for name, (r, n) in missions.items()) + "   target >= 0.90")
+    print(
+        f"mission start sweeps ({worlds}, 8 views at 128 px): "
+        + ", ".join(f"{name}: {r / max(1, n):.3f} ({r}/{n})" for name, (r, n) in missions.items())
+        + "   target >= 0.90"
+    )
     print(f"sense views at {CRUISE_Z_M:.0f} m depth ({args.views}; truth: objects in the level or the seabed frame):")
     for what, c in sense.items():
-        print(f"  {what}: precision {c['tp'] / max(1, c['tp'] + c['fp']):.3f} ({c['tp']}/{c['tp'] + c['fp']}), "
-              f"recall {c['tp'] / max(1, c['tp'] + c['fn']):.3f} ({c['tp']}/{c['tp'] + c['fn']})")
+        print(
+            f"  {what}: precision {c['tp'] / max(1, c['tp'] + c['fp']):.3f} ({c['tp']}/{c['tp'] + c['fp']}), "
+            f"recall {c['tp'] / max(1, c['tp'] + c['fn']):.3f} ({c['tp']}/{c['tp'] + c['fn']})"
+        )
     print("\nclass confusion (rows: truth, columns: detected)")
     _table(cls_table, LABELS)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")

@@ -61,8 +61,13 @@ def bench_navigate(steps: int) -> dict:
             episodes += 1
         t_env += time.perf_counter() - t0
     env.close()
-    return {"steps_per_s": steps / t_env, "step_only_per_s": steps / t_step, "raw_per_s": steps / t_raw,
-            "overhead": t_step / t_raw - 1.0, "episodes": episodes}
+    return {
+        "steps_per_s": steps / t_env,
+        "step_only_per_s": steps / t_step,
+        "raw_per_s": steps / t_raw,
+        "overhead": t_step / t_raw - 1.0,
+        "episodes": episodes,
+    }
 
 
 class Cruise:
@@ -73,8 +78,9 @@ class Cruise:
     def __init__(self, size_m: float):
         c, r = self.centre, self.radius
         self.size_m = size_m
-        self.world = OceanWorld(Scenario(name=f"bench-{size_m:g}", seed=1, size_m=size_m,
-                                         start=Start(c + r, c, 10.0, math.pi / 2)))
+        self.world = OceanWorld(
+            Scenario(name=f"bench-{size_m:g}", seed=1, size_m=size_m, start=Start(c + r, c, 10.0, math.pi / 2))
+        )
         self.world.step(Control(self.world.state.yaw, 0.0, self.speed), 1.0)  # warm-up: tiles, camera
         self.world.sensors()
         self.seconds = 0.0
@@ -86,8 +92,10 @@ class Cruise:
         tangent = math.atan2(s.y - self.centre, s.x - self.centre) + math.pi / 2
         drift = math.hypot(s.x - self.centre, s.y - self.centre) - self.radius  # steer back onto the circle
         heading = tangent + max(-0.5, min(0.5, 0.05 * drift))
-        ahead = max(world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
-                    for d in (0.0, 5.0, 10.0, 15.0, 20.0, 25.0))
+        ahead = max(
+            world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
+            for d in (0.0, 5.0, 10.0, 15.0, 20.0, 25.0)
+        )
         pitch = max(-0.6, min(0.6, 0.2 * (min(ahead + 8.0, -3.0) - s.z)))  # 8 m over what lies ahead
         world.step(Control(heading, pitch, self.speed), 1.0)
         world.sensors()
@@ -96,10 +104,14 @@ class Cruise:
 
     def row(self) -> dict:
         traj = self.world.trajectory
-        return {"size_km": self.size_m / 1000, "ms_per_step": 1000 * self.seconds / self.steps,
-                "tile_loads": self.world.tiles.loads,
-                "distance_km": float(np.sum(np.hypot(*np.diff(traj[:, 1:3], axis=0).T))) / 1000,
-                "collisions": self.world.collisions, "recycles": self.world.recycles}
+        return {
+            "size_km": self.size_m / 1000,
+            "ms_per_step": 1000 * self.seconds / self.steps,
+            "tile_loads": self.world.tiles.loads,
+            "distance_km": float(np.sum(np.hypot(*np.diff(traj[:, 1:3], axis=0).T))) / 1000,
+            "collisions": self.world.collisions,
+            "recycles": self.world.recycles,
+        }
 
 
 def main() -> int:
@@ -132,20 +144,26 @@ def main() -> int:
     rows = [cruise.row() for cruise in cruises]
     base = rows[0]["ms_per_step"]
     print("OceanWorld cruise: step(1 s) + sensors(), 64x64 camera")
-    print(f"  {'world':>8} {'ms/step':>9} {'vs 0.5 km':>10} {'tile loads':>11} {'km cruised':>11}"
-          f" {'collisions':>11} {'recycles':>9}")
+    print(
+        f"  {'world':>8} {'ms/step':>9} {'vs 0.5 km':>10} {'tile loads':>11} {'km cruised':>11}"
+        f" {'collisions':>11} {'recycles':>9}"
+    )
     for r in rows:
-        print(f"  {r['size_km']:>6g}km {r['ms_per_step']:>9.2f} {100 * (r['ms_per_step'] / base - 1):>+9.1f}%"
-              f" {r['tile_loads']:>11d} {r['distance_km']:>11.2f} {r['collisions']:>11d} {r['recycles']:>9d}")
+        print(
+            f"  {r['size_km']:>6g}km {r['ms_per_step']:>9.2f} {100 * (r['ms_per_step'] / base - 1):>+9.1f}%"
+            f" {r['tile_loads']:>11d} {r['distance_km']:>11.2f} {r['collisions']:>11d} {r['recycles']:>9d}"
+        )
     spread = max(r["ms_per_step"] for r in rows) / min(r["ms_per_step"] for r in rows) - 1
     print(f"  spread of step cost: {100 * spread:.1f}%   target <= 20%")
     print()
     print("Memory of one 10 km x 10 km world (resident set of this process)")
     print(f"  {'before building it':<40}{rss0:>8.0f} MB")
     print(f"  {'built':<40}{rss_built:>8.0f} MB  ({rss_built - rss0:+.0f})")
-    print(f"  {'after a ' + format(solo_row['distance_km'], '.2f') + ' km cruise':<40}{rss_cruised:>8.0f} MB  "
-          f"({rss_cruised - rss_built:+.0f} over {solo_row['tile_loads']} tile loads, "
-          f"{solo_row['recycles']} recycles)")
+    print(
+        f"  {'after a ' + format(solo_row['distance_km'], '.2f') + ' km cruise':<40}{rss_cruised:>8.0f} MB  "
+        f"({rss_cruised - rss_built:+.0f} over {solo_row['tile_loads']} tile loads, "
+        f"{solo_row['recycles']} recycles)"
+    )
     for cruise in cruises:
         cruise.world.close()
     return 0

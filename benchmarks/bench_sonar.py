@@ -62,11 +62,20 @@ def fly(family: str, seed: int, random_lines: int) -> dict:
     seen = {o.name for o in objects if any(math.hypot(o.x - c.x, o.y - c.y) < 25.0 for c in confirmed)}
     swath_km2 = float(belief.covered.sum()) * belief.cell_m**2 / 1e6
     false = len(confirmed) - len(hit)
-    return {"family": family, "seed": seed, "track_km": round(pings * STEP_M / 1000, 2),
-            "swath_km2": round(swath_km2, 3), "objects": len(objects), "objects_seen": len(seen),
-            "contacts": len(confirmed), "false": false, "false_per_km2": round(false / swath_km2, 1),
-            "ping_ms": round(1e3 * ping_s / pings, 3), "map_ms": round(1e3 * map_s / pings, 3),
-            "spot_rate": false / swath_km2 * math.pi * CONTACT_RADIUS_M**2 / 1e6}
+    return {
+        "family": family,
+        "seed": seed,
+        "track_km": round(pings * STEP_M / 1000, 2),
+        "swath_km2": round(swath_km2, 3),
+        "objects": len(objects),
+        "objects_seen": len(seen),
+        "contacts": len(confirmed),
+        "false": false,
+        "false_per_km2": round(false / swath_km2, 1),
+        "ping_ms": round(1e3 * ping_s / pings, 3),
+        "map_ms": round(1e3 * map_s / pings, 3),
+        "spot_rate": false / swath_km2 * math.pi * CONTACT_RADIUS_M**2 / 1e6,
+    }
 
 
 def detection(family: str, seed: int, offsets: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0)) -> list[dict]:
@@ -109,12 +118,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps({"lines": rows, "passes": passes}, indent=1))
         return 0
-    print(f"{'family':12} {'seed':>4} {'track km':>8} {'swath km2':>9} {'seen':>6} {'contacts':>8} {'false':>5} "
-          f"{'false/km2':>9} {'ping ms':>7} {'map ms':>6}")
+    print(
+        f"{'family':12} {'seed':>4} {'track km':>8} {'swath km2':>9} {'seen':>6} {'contacts':>8} {'false':>5} "
+        f"{'false/km2':>9} {'ping ms':>7} {'map ms':>6}"
+    )
     for r in rows:
-        print(f"{r['family']:12} {r['seed']:>4} {r['track_km']:>8} {r['swath_km2']:>9} "
-              f"{r['objects_seen']:>3}/{r['objects']:<2} {r['contacts']:>8} {r['false']:>5} {r['false_per_km2']:>9} "
-              f"{r['ping_ms']:>7} {r['map_ms']:>6}")
+        print(
+            f"{r['family']:12} {r['seed']:>4} {r['track_km']:>8} {r['swath_km2']:>9} "
+            f"{r['objects_seen']:>3}/{r['objects']:<2} {r['contacts']:>8} {r['false']:>5} {r['false_per_km2']:>9} "
+            f"{r['ping_ms']:>7} {r['map_ms']:>6}"
+        )
     rate = sum(r["false"] for r in rows) / sum(r["swath_km2"] for r in rows) * math.pi * CONTACT_RADIUS_M**2 / 1e6
     seen = sum(r["objects_seen"] for r in rows) / sum(r["objects"] for r in rows)
     print("\nP(contact | swath covered the object), by kind and lateral offset:")
@@ -124,8 +137,10 @@ def main(argv: list[str] | None = None) -> int:
             got = [p["seen"] for p in passes if p["kind"] == kind and p["offset_m"] == off and p["covered"]]
             cells.append(f"{off:g} m: {sum(got)}/{len(got)}")
         print(f"  {kind:10} " + "  ".join(cells))
-    print(f"objects seen {100 * seen:.0f} %; false contacts per {CONTACT_RADIUS_M:g} m spot {rate:.2g}; "
-          f"(contact_false_rate is {SearchConfig().contact_false_rate:g})")
+    print(
+        f"objects seen {100 * seen:.0f} %; false contacts per {CONTACT_RADIUS_M:g} m spot {rate:.2g}; "
+        f"(contact_false_rate is {SearchConfig().contact_false_rate:g})"
+    )
     return 0
 
 

@@ -43,23 +43,32 @@ VALIDATION_SEEDS = "10000-10019"
 BLOCK = re.compile(r"(?P<open><!-- results:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(?P<close><!-- /results -->)", re.S)
 
 SITUATIONS = {
-    "speed_drop": ("1: thrust drops to 15 % at 20 s",
-                   "flag 2 (speed drop, no impact) → state rewritten with `replanned` → re-solved → "
-                   "`[rescue(ecomapper)]` → surfaced, rescue record written"),
-    "gust": ("2: 3 m/s leftward gust at 15 s", "flag 3 (radical leftward acceleration) → \"turn right\" correction"),
-    "obstacle": ("3: a glider glides across the path 8 m ahead",
-                 "flag 3 (laser return < 6 m) → turn away, climb and slow"),
+    "speed_drop": (
+        "1: thrust drops to 15 % at 20 s",
+        "flag 2 (speed drop, no impact) → state rewritten with `replanned` → re-solved → "
+        "`[rescue(ecomapper)]` → surfaced, rescue record written",
+    ),
+    "gust": ("2: 3 m/s leftward gust at 15 s", 'flag 3 (radical leftward acceleration) → "turn right" correction'),
+    "obstacle": (
+        "3: a glider glides across the path 8 m ahead",
+        "flag 3 (laser return < 6 m) → turn away, climb and slow",
+    ),
 }
-VARIANTS = {"full": "full", "no-llm": "no LLM planner (random direction)",
-            "no-task-planner": "no task planner (model orders the actions)"}
+VARIANTS = {
+    "full": "full",
+    "no-llm": "no LLM planner (random direction)",
+    "no-task-planner": "no task planner (model orders the actions)",
+}
 PAPER = {1: {"ratio": "no LLM ≈ 3×", "invalid": "6/10"}, 2: {"ratio": "no LLM ≈ 2×", "invalid": "7/10"}}
 """The paper's figures beside the ablation (as in oceanplan/experiments/summary.py)."""
 
 
 # --- stamps ------------------------------------------------------------------------------------------
 
+
 def commit() -> str:
     """The short commit of the checkout, `-dirty` when a tracked file differs from it."""
+
     def git(*args: str) -> str:
         return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
 
@@ -80,8 +89,20 @@ def stamp(data: dict) -> str:
 
 # --- measuring ---------------------------------------------------------------------------------------
 
-RUN_KEYS = ("label", "seed", "success", "end", "sim_time_s", "budget_s", "wall_time_s", "collisions",
-            "invalid_plans", "startup_s", "startup_stages_s", "first_heuristic_s")
+RUN_KEYS = (
+    "label",
+    "seed",
+    "success",
+    "end",
+    "sim_time_s",
+    "budget_s",
+    "wall_time_s",
+    "collisions",
+    "invalid_plans",
+    "startup_s",
+    "startup_stages_s",
+    "first_heuristic_s",
+)
 
 
 def _trim(report: dict) -> dict:
@@ -114,13 +135,17 @@ def _experiment(argv: list[str], args: argparse.Namespace) -> dict:
         subprocess.run(cmd, cwd=ROOT, check=True)
         saved = json.loads((Path(tmp) / "summary.json").read_text())
     summary = {k: v for k, v in saved["summary"].items() if k in ("variants", "checks")}
-    return {"command": "python -m oceanplan.experiments " + " ".join(argv), "summary": summary,
-            "runs": [_trim(r) for r in saved["runs"]]}
+    return {
+        "command": "python -m oceanplan.experiments " + " ".join(argv),
+        "summary": summary,
+        "runs": [_trim(r) for r in saved["runs"]],
+    }
 
 
 def measure_mission(number: int) -> Callable[[argparse.Namespace], dict]:
     def measure(args: argparse.Namespace) -> dict:
         return {"mission": number, **_experiment([f"mission{number}", "--seeds", args.seeds], args)}
+
     return measure
 
 
@@ -130,8 +155,11 @@ def measure_mission3(args: argparse.Namespace) -> dict:
 
 def measure_ablation(number: int) -> Callable[[argparse.Namespace], dict]:
     def measure(args: argparse.Namespace) -> dict:
-        return {"mission": number,
-                **_experiment(["ablation", "--mission", str(number), "--runs", "10", "--seeds", args.seeds], args)}
+        return {
+            "mission": number,
+            **_experiment(["ablation", "--mission", str(number), "--runs", "10", "--seeds", args.seeds], args),
+        }
+
     return measure
 
 
@@ -147,6 +175,7 @@ MEASURES: dict[str, Callable[[argparse.Namespace], dict]] = {
 
 # --- tables ------------------------------------------------------------------------------------------
 
+
 def _s(value: float | None, digits: int = 0) -> str:
     return "—" if value is None else f"{value:.{digits}f} s"
 
@@ -161,37 +190,42 @@ def table_bench_mission(data: dict) -> str:
     seen = {k for r in runs for k in r.get("startup_stages_s", {})}
     stages = _bench_mission().STAGES
     order = [k for k in stages if k in seen] + sorted(seen - set(stages))
-    stages = ", ".join(f"{k} {statistics.median(r['startup_stages_s'].get(k, 0.0) for r in runs):.2f}"
-                       for k in order)
+    stages = ", ".join(f"{k} {statistics.median(r['startup_stages_s'].get(k, 0.0) for r in runs):.2f}" for k in order)
     walls = [r["wall_time_s"] for r in runs]
     sims = sorted({round(r["sim_time_s"]) for r in runs})
     phases = sorted({r["phases"] for r in runs})
-    return "\n".join([
-        f"| figure | median of {len(runs)} fresh process{'es' if len(runs) != 1 else ''} | target |",
-        "|---|---|---|",
-        f"| startup, until the first sense sweep | {_s(_median(runs, 'startup_s'), 2)} ({stages}) | ≤ 5 s |",
-        f"| first plan heuristic | {_s(_median(runs, 'first_heuristic_s'), 2)} | |",
-        f"| mission wall time | {_s(statistics.median(walls), 1)} (max {max(walls):.1f} s) | ≤ 60 s |",
-        f"| each run | {'/'.join(map(str, phases))} phases, {'/'.join(map(str, sims))} s simulated, "
-        f"{sum(r.get('collisions') or 0 for r in runs)} collisions, "
-        f"{sum(bool(r.get('success')) for r in runs)}/{len(runs)} successful | |",
-    ])
+    return "\n".join(
+        [
+            f"| figure | median of {len(runs)} fresh process{'es' if len(runs) != 1 else ''} | target |",
+            "|---|---|---|",
+            f"| startup, until the first sense sweep | {_s(_median(runs, 'startup_s'), 2)} ({stages}) | ≤ 5 s |",
+            f"| first plan heuristic | {_s(_median(runs, 'first_heuristic_s'), 2)} | |",
+            f"| mission wall time | {_s(statistics.median(walls), 1)} (max {max(walls):.1f} s) | ≤ 60 s |",
+            f"| each run | {'/'.join(map(str, phases))} phases, {'/'.join(map(str, sims))} s simulated, "
+            f"{sum(r.get('collisions') or 0 for r in runs)} collisions, "
+            f"{sum(bool(r.get('success')) for r in runs)}/{len(runs)} successful | |",
+        ]
+    )
 
 
 def table_missions(*datas: dict) -> str:
-    lines = ["| mission | success (verified against ground truth) | collisions | sim time: mean / median | "
-             "phases: median (range) | wall time per run: mean / max | runs whose heuristic cites the XML |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| mission | success (verified against ground truth) | collisions | sim time: mean / median | "
+        "phases: median (range) | wall time per run: mean / max | runs whose heuristic cites the XML |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for data in datas:
         row = data["summary"]["variants"]["full"]
         phases = [r["phases"] for r in data["runs"]]
         walls = [r["wall_time_s"] for r in data["runs"] if r.get("wall_time_s") is not None]
-        title = f"{data['mission']}: \"{COMMANDS[data['mission']][0]}\""
-        lines.append(f"| {title} | {row['successes']}/{row['runs']} | {row['collisions']} | "
-                     f"{_s(row['mean_time_s'])} / {_s(row['median_time_s'])} | "
-                     f"{statistics.median(phases):g} ({min(phases)}-{max(phases)}) | "
-                     f"{_s(row['mean_wall_s'], 1)} / {_s(max(walls) if walls else None, 1)} | "
-                     f"{row['runs_citing_knowledge']}/{row['runs']} |")
+        title = f'{data["mission"]}: "{COMMANDS[data["mission"]][0]}"'
+        lines.append(
+            f"| {title} | {row['successes']}/{row['runs']} | {row['collisions']} | "
+            f"{_s(row['mean_time_s'])} / {_s(row['median_time_s'])} | "
+            f"{statistics.median(phases):g} ({min(phases)}-{max(phases)}) | "
+            f"{_s(row['mean_wall_s'], 1)} / {_s(max(walls) if walls else None, 1)} | "
+            f"{row['runs_citing_knowledge']}/{row['runs']} |"
+        )
     return "\n".join(lines)
 
 
@@ -210,8 +244,11 @@ def table_ablation(*datas: dict) -> str:
     def times(name: str, r: dict) -> str:
         def part(time: float | None, ratio: float | None) -> str:
             return _s(time) + (f" ({ratio:.2f}× full)" if name != "full" and ratio else "")
-        return (f"{part(r['mean_time_s'], r.get('time_ratio_vs_full'))} / "
-                f"{part(r['mean_time_all_s'], r.get('time_ratio_all_vs_full'))}")
+
+        return (
+            f"{part(r['mean_time_s'], r.get('time_ratio_vs_full'))} / "
+            f"{part(r['mean_time_all_s'], r.get('time_ratio_all_vs_full'))}"
+        )
 
     for data in datas:
         m, rows = data["mission"], data["summary"]["variants"]
@@ -223,7 +260,8 @@ def table_ablation(*datas: dict) -> str:
             f"| Mission {m} success | " + each(lambda _, r: f"{r['successes']}/{r['runs']}") + " | |",
             f"| Mission {m} mean time: successful runs / all runs | " + each(times) + f" | {PAPER[m]['ratio']} |",
             f"| Mission {m} runs with an invalid plan | "
-            + each(lambda _, r: f"{r['runs_with_invalid_plan']}/{r['runs']}") + f" | {PAPER[m]['invalid']} |",
+            + each(lambda _, r: f"{r['runs_with_invalid_plan']}/{r['runs']}")
+            + f" | {PAPER[m]['invalid']} |",
             f"| Mission {m} collisions | " + each(lambda _, r: str(r["collisions"])) + " | |",
         ]
     return "\n".join(lines)
@@ -243,9 +281,11 @@ def render(block: str, datas: list[dict]) -> str:
     commands = "; ".join(f"`{d['command']}`" for d in datas)
     stamps = sorted({stamp(d) for d in datas})
     remeasure = " ".join(f"--measure {n}" for n in names)
-    return (f"{commands} (`python benchmarks/write_results.py {remeasure}` measures "
-            f"{'them' if len(names) > 1 else 'it'} again).\n\n"
-            f"Measured on {' and '.join(stamps)}.\n\n{table(*datas)}\n")
+    return (
+        f"{commands} (`python benchmarks/write_results.py {remeasure}` measures "
+        f"{'them' if len(names) > 1 else 'it'} again).\n\n"
+        f"Measured on {' and '.join(stamps)}.\n\n{table(*datas)}\n"
+    )
 
 
 def regenerate(doc: str, results: Path) -> tuple[str, list[str], list[str]]:
@@ -270,8 +310,13 @@ def regenerate(doc: str, results: Path) -> tuple[str, list[str], list[str]]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--measure", action="append", choices=list(MEASURES), default=[],
-                        help="run this measurement and write docs/results/NAME.json first (repeatable)")
+    parser.add_argument(
+        "--measure",
+        action="append",
+        choices=list(MEASURES),
+        default=[],
+        help="run this measurement and write docs/results/NAME.json first (repeatable)",
+    )
     parser.add_argument("--seeds", default=VALIDATION_SEEDS, help="world seeds, A-B (the ablation uses 10)")
     parser.add_argument("--runs", type=int, default=3, help="bench_mission: fresh processes")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="experiments: missions at a time")
@@ -280,14 +325,21 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     for name in args.measure:
         print(f"measuring {name} ...", file=sys.stderr)
-        data = {"name": name, "commit": commit(), "machine": machine(),
-                "load_average": round(os.getloadavg()[0], 2), **MEASURES[name](args)}
+        data = {
+            "name": name,
+            "commit": commit(),
+            "machine": machine(),
+            "load_average": round(os.getloadavg()[0], 2),
+            **MEASURES[name](args),
+        }
         args.results.mkdir(parents=True, exist_ok=True)
         (args.results / f"{name}.json").write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
     text, done, kept = regenerate(args.doc.read_text(), args.results)
     args.doc.write_text(text)
-    print(f"{args.doc}: regenerated {', '.join(done) or 'nothing'}"
-          + (f"; kept as written (no JSON yet): {', '.join(kept)}" if kept else ""))
+    print(
+        f"{args.doc}: regenerated {', '.join(done) or 'nothing'}"
+        + (f"; kept as written (no JSON yet): {', '.join(kept)}" if kept else "")
+    )
     return 0
 
 

@@ -47,16 +47,23 @@ class ChatClient:
     """Chat completions with retries and backoff. `role` prefixes the log lines ("llm", "vlm") and
     `show` renders the messages for the log (the VLM leaves its images out)."""
 
-    def __init__(self, config: RemoteModel, log: Callable[[str], object], sleep: Callable[[float], None] = time.sleep,
-                 role: str = "llm", show: Callable[[list], str] = json.dumps) -> None:
+    def __init__(
+        self,
+        config: RemoteModel,
+        log: Callable[[str], object],
+        sleep: Callable[[float], None] = time.sleep,
+        role: str = "llm",
+        show: Callable[[list], str] = json.dumps,
+    ) -> None:
         self.config = config
         self.role = role
         self._log = log
         self._sleep = sleep
         self._show = show
         self._key = os.environ.get(config.api_key_env, "")
-        self.client = openai.OpenAI(base_url=config.base_url, api_key=self._key or "not-set",
-                                    timeout=config.timeout_s, max_retries=0)
+        self.client = openai.OpenAI(
+            base_url=config.base_url, api_key=self._key or "not-set", timeout=config.timeout_s, max_retries=0
+        )
 
     def log(self, text: str) -> None:
         self._log(text.replace(self._key, "***") if self._key else text)
@@ -68,13 +75,14 @@ class ChatClient:
         attempt = 0
         while True:
             try:
-                response = self.client.chat.completions.create(model=self.config.model, messages=messages,
-                                                               temperature=0)
+                response = self.client.chat.completions.create(
+                    model=self.config.model, messages=messages, temperature=0
+                )
             except RETRYABLE as exc:
                 self.log(f"{role} request failed ({type(exc).__name__}: {exc}), attempt {attempt + 1}")
                 if attempt >= self.config.retries:
                     raise TransportError(f"{type(exc).__name__} after {attempt + 1} attempts") from exc
-                self._sleep(self.config.backoff_s * 2 ** attempt)
+                self._sleep(self.config.backoff_s * 2**attempt)
                 attempt += 1
                 continue
             except (openai.OpenAIError, ValueError) as exc:  # 4xx, bodies that are not JSON: retrying won't help

@@ -99,8 +99,10 @@ def _print(result: dict) -> None:
     if result["methods"]:
         print("methods  " + ", ".join(result["methods"]))
     t = result["timings_ms"]
-    print(f"timings  parse {t['parse_s']:.1f} ms · compile {t['compile_s']:.1f} ms · "
-          f"search {t['search_s']:.1f} ms · validate {t['validate_s']:.1f} ms")
+    print(
+        f"timings  parse {t['parse_s']:.1f} ms · compile {t['compile_s']:.1f} ms · "
+        f"search {t['search_s']:.1f} ms · validate {t['validate_s']:.1f} ms"
+    )
     for path in result["written"]:
         print(f"wrote    {path}")
 

@@ -81,8 +81,14 @@ class Plan:
 POSITIONS = ("left-far", "right-far", "center-far", "top-far", "bottom-far", "close")
 AREAS = ("left", "right", "front", "back")
 # Where an object in each position category lies, as a navigable area.
-POSITION_AREA = {"left-far": "left", "right-far": "right", "center-far": "front", "top-far": "front",
-                 "bottom-far": "front", "close": "front"}
+POSITION_AREA = {
+    "left-far": "left",
+    "right-far": "right",
+    "center-far": "front",
+    "top-far": "front",
+    "bottom-far": "front",
+    "close": "front",
+}
 AREA_PHRASE = {"left": "on the left", "right": "on the right", "front": "in front", "back": "behind"}
 
 
@@ -114,8 +120,9 @@ class Observation:
     def __post_init__(self) -> None:
         object.__setattr__(self, "label", object_name(self.label))
         if self.position not in POSITIONS:
-            raise InputError(f"unknown position {self.position!r}; expected one of: {', '.join(POSITIONS)}",
-                             where="observation")
+            raise InputError(
+                f"unknown position {self.position!r}; expected one of: {', '.join(POSITIONS)}", where="observation"
+            )
         if not 0.0 <= self.confidence <= 1.0:
             raise InputError(f"confidence {self.confidence!r} is not within [0, 1]", where="observation")
 

@@ -74,6 +74,7 @@ def open_loop_actor(climbs: int) -> ActorFactory:
     def factory(env):
         policy, step = blind_policy(climbs), iter(range(10**6))
         return lambda obs: policy(next(step))
+
     return factory
 
 
@@ -83,6 +84,7 @@ def scripted_actor(env: gym.Env) -> Actor:
     def act(obs):
         laser = world.laser()
         return nav.act(laser.range_m, laser.hit)
+
     return act
 
 
@@ -133,8 +135,12 @@ def table(results: dict[str, dict]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m policies.evaluate", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seeds", type=parse_seeds, default=parse_seeds("5000-5049"),
-                    help="held-out course seeds, e.g. 5000-5049 (default)")
+    ap.add_argument(
+        "--seeds",
+        type=parse_seeds,
+        default=parse_seeds("5000-5049"),
+        help="held-out course seeds, e.g. 5000-5049 (default)",
+    )
     ap.add_argument("--policy", help="a saved policy .pt (default: the shipped policies/navigate_dqn.pt)")
     ap.add_argument("--json", action="store_true", help="print {policy: {success_rate, ...}} as JSON")
     args = ap.parse_args(argv)

@@ -38,8 +38,7 @@ class NavigatePolicy:
 
 
 def network_params(image_size: tuple[int, int], channels: tuple[int, int, int], features_dim: int) -> dict:
-    return {"image_size": list(image_size), "channels": list(channels), "features_dim": features_dim,
-            "n_actions": 4}
+    return {"image_size": list(image_size), "channels": list(channels), "features_dim": features_dim, "n_actions": 4}
 
 
 def save_policy(path: Path | str, state_dict: dict, meta: dict) -> Path:

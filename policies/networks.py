@@ -20,14 +20,21 @@ DEFAULT_FEATURES = 256
 class NavigateFeatures(nn.Module):
     """Conv 8x8/4, 4x4/2, 3x3/1 (ReLU) -> flatten -> FC ``features_dim`` (ReLU), on CHW images in [0, 1]."""
 
-    def __init__(self, image_shape: tuple[int, int, int], channels: tuple[int, int, int] = DEFAULT_CHANNELS,
-                 features_dim: int = DEFAULT_FEATURES):
+    def __init__(
+        self,
+        image_shape: tuple[int, int, int],
+        channels: tuple[int, int, int] = DEFAULT_CHANNELS,
+        features_dim: int = DEFAULT_FEATURES,
+    ):
         super().__init__()
         c0, c1, c2 = channels
         self.cnn = nn.Sequential(
-            nn.Conv2d(image_shape[0], c0, 8, stride=4), nn.ReLU(),
-            nn.Conv2d(c0, c1, 4, stride=2), nn.ReLU(),
-            nn.Conv2d(c1, c2, 3, stride=1), nn.ReLU(),
+            nn.Conv2d(image_shape[0], c0, 8, stride=4),
+            nn.ReLU(),
+            nn.Conv2d(c0, c1, 4, stride=2),
+            nn.ReLU(),
+            nn.Conv2d(c1, c2, 3, stride=1),
+            nn.ReLU(),
             nn.Flatten(),
         )
         with torch.no_grad():
@@ -41,8 +48,13 @@ class NavigateFeatures(nn.Module):
 class QNetwork(nn.Module):
     """CNN features -> linear Q head; ``forward`` takes uint8 NHWC images as the env returns them."""
 
-    def __init__(self, image_size: tuple[int, int], channels: tuple[int, int, int] = DEFAULT_CHANNELS,
-                 features_dim: int = DEFAULT_FEATURES, n_actions: int = 4):
+    def __init__(
+        self,
+        image_size: tuple[int, int],
+        channels: tuple[int, int, int] = DEFAULT_CHANNELS,
+        features_dim: int = DEFAULT_FEATURES,
+        n_actions: int = 4,
+    ):
         super().__init__()
         w, h = image_size
         self.features_extractor = NavigateFeatures((3, h, w), channels, features_dim)

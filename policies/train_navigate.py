@@ -112,17 +112,32 @@ class TrainConfig:
 
 PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
-    "paper": {"reward": "paper", "learning_rate": 0.005, "target_update": 500, "n_steps": 1,
-              "explore_probs": (0.25, 0.25, 0.25, 0.25), "eps_fraction": 0.1},
-    "smoke": {"episodes": 6, "learning_starts": 64, "batch_size": 16, "train_freq": 1, "target_update": 50,
-              "demo_episodes": 1, "eval_every": 100, "validation_episodes": 2, "test_episodes": 2, "buffer_size": 1000,
-              "time_budget_min": 2.0},
+    "paper": {
+        "reward": "paper",
+        "learning_rate": 0.005,
+        "target_update": 500,
+        "n_steps": 1,
+        "explore_probs": (0.25, 0.25, 0.25, 0.25),
+        "eps_fraction": 0.1,
+    },
+    "smoke": {
+        "episodes": 6,
+        "learning_starts": 64,
+        "batch_size": 16,
+        "train_freq": 1,
+        "target_update": 50,
+        "demo_episodes": 1,
+        "eval_every": 100,
+        "validation_episodes": 2,
+        "test_episodes": 2,
+        "buffer_size": 1000,
+        "time_budget_min": 2.0,
+    },
 }
 
 
 def make_env(cfg: TrainConfig) -> gym.Env:
-    return gym.make("OceanNavigate-v0", image_size=cfg.image_size, reward=cfg.reward,
-                    on_collision=cfg.on_collision)
+    return gym.make("OceanNavigate-v0", image_size=cfg.image_size, reward=cfg.reward, on_collision=cfg.on_collision)
 
 
 class BiasedDiscrete(gym.spaces.Discrete):
@@ -142,8 +157,12 @@ class NavigateCNN(BaseFeaturesExtractor):
     ``cnn`` and ``linear`` layers under the same names, so ``model.q_net.state_dict()`` is a
     :class:`~policies.networks.QNetwork`'s and the run-time policy never imports SB3."""
 
-    def __init__(self, observation_space: gym.spaces.Box, channels: tuple[int, int, int] = DEFAULT_CHANNELS,
-                 features_dim: int = DEFAULT_FEATURES):
+    def __init__(
+        self,
+        observation_space: gym.spaces.Box,
+        channels: tuple[int, int, int] = DEFAULT_CHANNELS,
+        features_dim: int = DEFAULT_FEATURES,
+    ):
         super().__init__(observation_space, features_dim)
         c, h, w = observation_space.shape
         plain = NavigateFeatures((c, h, w), channels, features_dim)
@@ -167,14 +186,28 @@ class LossRecordingDQN(DQN):
 
 def build_model(cfg: TrainConfig, env: DummyVecEnv) -> LossRecordingDQN:
     model = LossRecordingDQN(
-        "CnnPolicy", env, learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
-        learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, gamma=cfg.gamma,
-        train_freq=cfg.train_freq, gradient_steps=1, target_update_interval=cfg.target_update,
-        n_steps=cfg.n_steps, exploration_fraction=cfg.eps_fraction,
-        exploration_initial_eps=cfg.eps_start, exploration_final_eps=cfg.eps_final, seed=cfg.seed,
-        device="cpu", policy_kwargs={"features_extractor_class": NavigateCNN, "net_arch": [],
-                                     "features_extractor_kwargs": {"channels": cfg.channels,
-                                                                   "features_dim": cfg.features_dim}})
+        "CnnPolicy",
+        env,
+        learning_rate=cfg.learning_rate,
+        buffer_size=cfg.buffer_size,
+        learning_starts=cfg.learning_starts,
+        batch_size=cfg.batch_size,
+        gamma=cfg.gamma,
+        train_freq=cfg.train_freq,
+        gradient_steps=1,
+        target_update_interval=cfg.target_update,
+        n_steps=cfg.n_steps,
+        exploration_fraction=cfg.eps_fraction,
+        exploration_initial_eps=cfg.eps_start,
+        exploration_final_eps=cfg.eps_final,
+        seed=cfg.seed,
+        device="cpu",
+        policy_kwargs={
+            "features_extractor_class": NavigateCNN,
+            "net_arch": [],
+            "features_extractor_kwargs": {"channels": cfg.channels, "features_dim": cfg.features_dim},
+        },
+    )
     model.action_space = BiasedDiscrete(cfg.explore_probs, cfg.seed)
     return model
 
@@ -233,8 +266,17 @@ class TrainingLog(BaseCallback):
             loss = float(np.mean(losses)) if losses else ""
             losses.clear()
             self.episodes += 1
-            self.ep_csv.writerow([self.episodes, self.num_timesteps, round(self.ep_reward, 3), loss,
-                                  int(info["success"]), info["steps"], round(time.monotonic() - self.t0, 1)])
+            self.ep_csv.writerow(
+                [
+                    self.episodes,
+                    self.num_timesteps,
+                    round(self.ep_reward, 3),
+                    loss,
+                    int(info["success"]),
+                    info["steps"],
+                    round(time.monotonic() - self.t0, 1),
+                ]
+            )
             self.ep_reward = 0.0
             self.bar.update(1)
         if self.num_timesteps % self.cfg.eval_every == 0:
@@ -247,8 +289,16 @@ class TrainingLog(BaseCallback):
     def validate(self) -> None:
         seeds = list(VALIDATION_SEEDS)[: self.cfg.validation_episodes]
         m = run_episodes(self.val_env, dqn_actor(current_policy(self.model, self.cfg)), seeds)
-        self.val_csv.writerow([self.episodes, self.num_timesteps, m.success_rate, m.collision_rate, m.mean_steps,
-                               round(time.monotonic() - self.t0, 1)])
+        self.val_csv.writerow(
+            [
+                self.episodes,
+                self.num_timesteps,
+                m.success_rate,
+                m.collision_rate,
+                m.mean_steps,
+                round(time.monotonic() - self.t0, 1),
+            ]
+        )
         self.val_file.flush()
         self.ep_file.flush()
         if self.best is None or (m.success_rate, -m.mean_steps) > (self.best["success_rate"], -self.best["mean_steps"]):
@@ -280,8 +330,12 @@ def plot_curves(run_dir: Path, title: str) -> Path:
         ok = ~np.isnan(y)
         if ok.sum() >= 2:
             k = min(100, int(ok.sum()))
-            ax.plot(ep[ok][k - 1:], np.convolve(y[ok], np.ones(k) / k, mode="valid"), color="tab:red",
-                    label=f"{k}-episode mean")
+            ax.plot(
+                ep[ok][k - 1 :],
+                np.convolve(y[ok], np.ones(k) / k, mode="valid"),
+                color="tab:red",
+                label=f"{k}-episode mean",
+            )
             ax.legend(loc="best", fontsize=8)
         ax.set_xlabel("episode")
         ax.set_ylabel(label)
@@ -321,12 +375,19 @@ def train(cfg: TrainConfig) -> dict:
     test_env.close()
     summary = {
         "network": network_params((cfg.image_size,) * 2, cfg.channels, cfg.features_dim),
-        "config": dataclasses.asdict(cfg), "run": name, "train_wall_s": round(wall, 1),
-        "timesteps": int(model.num_timesteps), "episodes": log.episodes, "updates": int(model._n_updates),
-        "demo_transitions": demos, "selected": log.best,
+        "config": dataclasses.asdict(cfg),
+        "run": name,
+        "train_wall_s": round(wall, 1),
+        "timesteps": int(model.num_timesteps),
+        "episodes": log.episodes,
+        "updates": int(model._n_updates),
+        "demo_transitions": demos,
+        "selected": log.best,
         "validation_seeds": f"{VALIDATION_SEEDS.start}-{VALIDATION_SEEDS.start + cfg.validation_episodes - 1}",
-        "heldout": {**dataclasses.asdict(test),
-                    "seeds": f"{TEST_SEEDS.start}-{TEST_SEEDS.start + cfg.test_episodes - 1}"},
+        "heldout": {
+            **dataclasses.asdict(test),
+            "seeds": f"{TEST_SEEDS.start}-{TEST_SEEDS.start + cfg.test_episodes - 1}",
+        },
         "versions": {"torch": torch.__version__, "stable_baselines3": stable_baselines3.__version__},
     }
     save_policy(run_dir / "policy.pt", policy.net.state_dict(), summary)
@@ -371,8 +432,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"shipped {ship(Path(options.ship_from))}")
         return 0
     summary = train(cfg)
-    print(json.dumps({k: summary[k] for k in ("run", "train_wall_s", "timesteps", "episodes", "selected",
-                                               "heldout")}, indent=2))
+    print(
+        json.dumps(
+            {k: summary[k] for k in ("run", "train_wall_s", "timesteps", "episodes", "selected", "heldout")}, indent=2
+        )
+    )
     if options.ship:
         print(f"shipped {ship(Path(cfg.out) / summary['run'])}")
     return 0

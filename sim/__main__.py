@@ -36,9 +36,11 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["preview"]:
         return preview(argv[1:])
-    ap = argparse.ArgumentParser(prog="python -m sim",
-                                 description="List the scenarios, or check scenario files or names. "
-                                             "'python -m sim preview SCENARIO' writes a map.")
+    ap = argparse.ArgumentParser(
+        prog="python -m sim",
+        description="List the scenarios, or check scenario files or names. "
+        "'python -m sim preview SCENARIO' writes a map.",
+    )
     ap.add_argument("files", nargs="*", help="scenario files (TOML or JSON) or names to check")
     ap.add_argument("--seed", type=int, help="seed to check them with (generated worlds: the world itself)")
     args = ap.parse_args(argv)

@@ -104,5 +104,6 @@ def make_course(seed: int) -> Course:
     fence = np.maximum(fence, _smooth((1.5 - X) / 1.5))
     h = np.maximum(h, WALL_M * fence)
     terrain = GridTerrain(floor + h, SPACING_M, kind)
-    return Course(int(seed), layout, kind, terrain, (START_X, y0, floor + START_ALTITUDE), GOAL_X,
-                  floor + CEILING_ALTITUDE)
+    return Course(
+        int(seed), layout, kind, terrain, (START_X, y0, floor + START_ALTITUDE), GOAL_X, floor + CEILING_ALTITUDE
+    )

@@ -46,8 +46,9 @@ SPEED = 1.5
 ACTIONS = ("turn_left", "turn_right", "forward", "up")
 
 
-def action_control(action: int, heading_cmd: float, level_pitch: Callable[[], float] | None = None
-                   ) -> tuple[Control, float]:
+def action_control(
+    action: int, heading_cmd: float, level_pitch: Callable[[], float] | None = None
+) -> tuple[Control, float]:
     """The control an action applies from the heading command ``heading_cmd``, and the new command: the
     one mapping that training and a mission's navigate executor share, so the policy meets in a mission
     the controls it learnt on. Actions other than "up" hold ``level_pitch()`` (None: level, as in
@@ -68,11 +69,20 @@ def action_control(action: int, heading_cmd: float, level_pitch: Callable[[], fl
 def course_scenario(course: Course, image_size: tuple[int, int], visibility_m: float = 30.0) -> Scenario:
     """The world of one navigate course: just the seabed, no objects, no current, no faults."""
     x, y, z = course.start
-    return Scenario(name=f"navigate-{course.seed}", seed=course.seed, size_m=course.terrain.bounds[2],
-                    start=Start(x, y, -z, 0.0), description=f"navigate course ({course.layout})",
-                    vehicle=VehicleParams(min_depth_m=-course.ceiling_z), visibility_m=visibility_m,
-                    camera_size=image_size, camera_fov_deg=90.0, tile_m=course.terrain.bounds[2],
-                    tile_samples=course.terrain.heights.shape[0], terrain=course.terrain)
+    return Scenario(
+        name=f"navigate-{course.seed}",
+        seed=course.seed,
+        size_m=course.terrain.bounds[2],
+        start=Start(x, y, -z, 0.0),
+        description=f"navigate course ({course.layout})",
+        vehicle=VehicleParams(min_depth_m=-course.ceiling_z),
+        visibility_m=visibility_m,
+        camera_size=image_size,
+        camera_fov_deg=90.0,
+        tile_m=course.terrain.bounds[2],
+        tile_samples=course.terrain.heights.shape[0],
+        terrain=course.terrain,
+    )
 
 
 class OceanNavigateEnv(gym.Env):
@@ -81,8 +91,14 @@ class OceanNavigateEnv(gym.Env):
     # declared as gym.Env declares it; a class attribute still, since gym.make reads it before building one
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 4}  # noqa: RUF012
 
-    def __init__(self, image_size: int | tuple[int, int] = 64, reward: str = "paper",
-                 on_collision: str = "push_back", max_steps: int = 30, render_mode: str | None = None):
+    def __init__(
+        self,
+        image_size: int | tuple[int, int] = 64,
+        reward: str = "paper",
+        on_collision: str = "push_back",
+        max_steps: int = 30,
+        render_mode: str | None = None,
+    ):
         if reward not in ("paper", "progress"):
             raise ValueError(f"reward must be 'paper' or 'progress', got {reward!r}")
         if on_collision not in ("push_back", "terminate"):
@@ -120,8 +136,7 @@ class OceanNavigateEnv(gym.Env):
         """The state after a collision in push_back mode: where the action began, stopped."""
         return VehicleState(before.x, before.y, before.z, 0.0, after.pitch, after.yaw)
 
-    def transition(self, state: VehicleState, heading_cmd: float, action: int
-                   ) -> tuple[VehicleState, float, bool]:
+    def transition(self, state: VehicleState, heading_cmd: float, action: int) -> tuple[VehicleState, float, bool]:
         """Model of one step without side effects (exact here: the course is static)."""
         control, heading_cmd = self.control_for(int(action), heading_cmd)
         after, collided = self.world.predict(control, ACTION_S, state)
@@ -131,10 +146,18 @@ class OceanNavigateEnv(gym.Env):
 
     def _info(self, collided: bool, success: bool) -> dict:
         s, c = self.world.state, self.course
-        return {"position": np.array([s.x, s.y, s.z]), "heading": float(s.yaw), "region": c.kind,
-                "layout": c.layout, "course_seed": c.seed, "collided": bool(collided),
-                "collisions": self._collisions, "progress": float((s.x - c.start[0]) / (c.goal_x - c.start[0])),
-                "success": bool(success), "steps": self._steps}
+        return {
+            "position": np.array([s.x, s.y, s.z]),
+            "heading": float(s.yaw),
+            "region": c.kind,
+            "layout": c.layout,
+            "course_seed": c.seed,
+            "collided": bool(collided),
+            "collisions": self._collisions,
+            "progress": float((s.x - c.start[0]) / (c.goal_x - c.start[0])),
+            "success": bool(success),
+            "steps": self._steps,
+        }
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -179,5 +202,8 @@ class OceanNavigateEnv(gym.Env):
 def register_envs() -> None:
     """Register the ids (idempotent): ``OceanNavigate-v0`` with the paper's reward and push-back."""
     if "OceanNavigate-v0" not in gym.registry:
-        gym.register("OceanNavigate-v0", entry_point="sim.envs:OceanNavigateEnv",
-                     kwargs={"reward": "paper", "on_collision": "push_back"})
+        gym.register(
+            "OceanNavigate-v0",
+            entry_point="sim.envs:OceanNavigateEnv",
+            kwargs={"reward": "paper", "on_collision": "push_back"},
+        )

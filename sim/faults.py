@@ -75,8 +75,11 @@ class MovingObstacle:
 
 
 Fault = ThrusterDegradation | LateralGust | MovingObstacle
-FAULT_TYPES = {"thruster_degradation": ThrusterDegradation, "lateral_gust": LateralGust,
-               "moving_obstacle": MovingObstacle}
+FAULT_TYPES = {
+    "thruster_degradation": ThrusterDegradation,
+    "lateral_gust": LateralGust,
+    "moving_obstacle": MovingObstacle,
+}
 
 
 @dataclass(frozen=True)

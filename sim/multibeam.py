@@ -48,8 +48,16 @@ class MultibeamPing:
     below_m: float = 0.0
 
 
-def ping(client: int, x: float, y: float, z: float, heading: float, spec: MultibeamSpec,
-         rng: np.random.Generator, below_m: float = 0.0) -> MultibeamPing:
+def ping(
+    client: int,
+    x: float,
+    y: float,
+    z: float,
+    heading: float,
+    spec: MultibeamSpec,
+    rng: np.random.Generator,
+    below_m: float = 0.0,
+) -> MultibeamPing:
     """Cast the fan from `below_m` under (x, y, z) across `heading` (ENU, rad); what the beams met."""
     z -= below_m
     angles = np.linspace(-math.radians(spec.half_angle_deg), math.radians(spec.half_angle_deg), spec.beams)

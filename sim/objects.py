@@ -106,8 +106,15 @@ def _reef_parts(name_seed: int, height_at) -> tuple[list[Part], float]:
         colour = _CORAL[k % 3]
         if k % 4 == 3:  # a branch
             length = rng.uniform(1.2, 2.4)
-            parts.append(("cylinder", (0.18, length), (dx, dy, ground + 0.5 * length),
-                          (rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), 0.0), colour))
+            parts.append(
+                (
+                    "cylinder",
+                    (0.18, length),
+                    (dx, dy, ground + 0.5 * length),
+                    (rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), 0.0),
+                    colour,
+                )
+            )
         else:
             rad = rng.uniform(0.45, 1.2)
             parts.append(("sphere", (rad,), (dx, dy, ground + 0.5 * rad), (0, 0, 0), colour))
@@ -121,13 +128,19 @@ def _shape(client: int, part: Part) -> tuple[int, int]:
     col = dict(collisionFramePosition=pos, collisionFrameOrientation=orn, **frame)
     vis = dict(visualFramePosition=pos, visualFrameOrientation=orn, rgbaColor=rgba, **frame)
     if geom == "box":
-        return (p.createCollisionShape(p.GEOM_BOX, halfExtents=size, **col),
-                p.createVisualShape(p.GEOM_BOX, halfExtents=size, **vis))
+        return (
+            p.createCollisionShape(p.GEOM_BOX, halfExtents=size, **col),
+            p.createVisualShape(p.GEOM_BOX, halfExtents=size, **vis),
+        )
     if geom == "sphere":
-        return (p.createCollisionShape(p.GEOM_SPHERE, radius=size[0], **col),
-                p.createVisualShape(p.GEOM_SPHERE, radius=size[0], **vis))
-    return (p.createCollisionShape(p.GEOM_CYLINDER, radius=size[0], height=size[1], **col),
-            p.createVisualShape(p.GEOM_CYLINDER, radius=size[0], length=size[1], **vis))
+        return (
+            p.createCollisionShape(p.GEOM_SPHERE, radius=size[0], **col),
+            p.createVisualShape(p.GEOM_SPHERE, radius=size[0], **vis),
+        )
+    return (
+        p.createCollisionShape(p.GEOM_CYLINDER, radius=size[0], height=size[1], **col),
+        p.createVisualShape(p.GEOM_CYLINDER, radius=size[0], length=size[1], **vis),
+    )
 
 
 def _build(client: int, parts: list[Part], position, orientation) -> int:
@@ -136,13 +149,23 @@ def _build(client: int, parts: list[Part], position, orientation) -> int:
     shapes = [_shape(client, part) for part in parts]
     n = len(parts) - 1
     return p.createMultiBody(
-        0, shapes[0][0], shapes[0][1], basePosition=position, baseOrientation=orientation,
-        linkMasses=[0] * n, linkCollisionShapeIndices=[c for c, _ in shapes[1:]],
+        0,
+        shapes[0][0],
+        shapes[0][1],
+        basePosition=position,
+        baseOrientation=orientation,
+        linkMasses=[0] * n,
+        linkCollisionShapeIndices=[c for c, _ in shapes[1:]],
         linkVisualShapeIndices=[v for _, v in shapes[1:]],
-        linkPositions=[[0, 0, 0]] * n, linkOrientations=[[0, 0, 0, 1]] * n,
-        linkInertialFramePositions=[[0, 0, 0]] * n, linkInertialFrameOrientations=[[0, 0, 0, 1]] * n,
-        linkParentIndices=[0] * n, linkJointTypes=[p.JOINT_FIXED] * n, linkJointAxis=[[0, 0, 1]] * n,
-        physicsClientId=client)
+        linkPositions=[[0, 0, 0]] * n,
+        linkOrientations=[[0, 0, 0, 1]] * n,
+        linkInertialFramePositions=[[0, 0, 0]] * n,
+        linkInertialFrameOrientations=[[0, 0, 0, 1]] * n,
+        linkParentIndices=[0] * n,
+        linkJointTypes=[p.JOINT_FIXED] * n,
+        linkJointAxis=[[0, 0, 1]] * n,
+        physicsClientId=client,
+    )
 
 
 class SceneObject:
@@ -160,8 +183,9 @@ class SceneObject:
             parts, self.radius_m = _glider_parts()
             lift = LIFT_M["glider"]
         else:
-            parts, self.radius_m = _reef_parts(1000 + index,
-                                               lambda dx, dy: height_at(spec.x + dx, spec.y + dy) - ground)
+            parts, self.radius_m = _reef_parts(
+                1000 + index, lambda dx, dy: height_at(spec.x + dx, spec.y + dy) - ground
+            )
             lift = LIFT_M["coral_reef"]
         z = ground + lift if spec.z is None else spec.z
         self.start = (spec.x, spec.y, z)
@@ -173,8 +197,12 @@ class SceneObject:
 
     def build(self) -> None:
         """(Re)create the pybullet body at the current pose (after a simulation reset)."""
-        self.body = _build(self.client, self._parts, [self.x, self.y, self.z],
-                           p.getQuaternionFromEuler([self.roll, self.pitch, self.yaw]))
+        self.body = _build(
+            self.client,
+            self._parts,
+            [self.x, self.y, self.z],
+            p.getQuaternionFromEuler([self.roll, self.pitch, self.yaw]),
+        )
 
     def drive_across(self, t0: float, x0: float, y0: float, vx: float, vy: float) -> None:
         """Replace the scripted loop by a straight crossing from (x0, y0) at (vx, vy) from t0."""
@@ -189,9 +217,12 @@ class SceneObject:
             self.x, self.y, self.yaw = self._along_path(t)
         else:
             return
-        p.resetBasePositionAndOrientation(self.body, [self.x, self.y, self.z],
-                                          p.getQuaternionFromEuler([self.roll, self.pitch, self.yaw]),
-                                          physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(
+            self.body,
+            [self.x, self.y, self.z],
+            p.getQuaternionFromEuler([self.roll, self.pitch, self.yaw]),
+            physicsClientId=self.client,
+        )
 
     def _along_path(self, t: float) -> tuple[float, float, float]:
         pts = [self.start[:2], *self.spec.path, self.start[:2]]

@@ -21,8 +21,14 @@ MAX_PROGRESS_PER_STEP_M = 3.1
 
 
 def _key(state, heading_cmd: float) -> tuple:
-    return (round(state.x / 0.4), round(state.y / 0.4), round(state.z / 0.4), round(heading_cmd / 0.5236),
-            round(state.pitch * 8), round(state.speed * 4))
+    return (
+        round(state.x / 0.4),
+        round(state.y / 0.4),
+        round(state.z / 0.4),
+        round(heading_cmd / 0.5236),
+        round(state.pitch * 8),
+        round(state.speed * 4),
+    )
 
 
 def navigate_env(env: gym.Env) -> OceanNavigateEnv:
@@ -33,8 +39,9 @@ def navigate_env(env: gym.Env) -> OceanNavigateEnv:
     return base
 
 
-def plan(env: gym.Env, max_steps: int | None = None, weight: float = 1.5,
-         max_expansions: int = 20000) -> list[int] | None:
+def plan(
+    env: gym.Env, max_steps: int | None = None, weight: float = 1.5, max_expansions: int = 20000
+) -> list[int] | None:
     """Actions from the env's current state to the goal plane (None if none found in budget)."""
     env = navigate_env(env)
     limit = env.max_steps - env.steps if max_steps is None else max_steps
@@ -46,7 +53,8 @@ def plan(env: gym.Env, max_steps: int | None = None, weight: float = 1.5,
         return max(0.0, goal - state.x) / MAX_PROGRESS_PER_STEP_M
 
     frontier: list[tuple[float, int, int, tuple[VehicleState, float], list[int]]] = [
-        (weight * h(start[0]), next(tie), 0, start, [])]
+        (weight * h(start[0]), next(tie), 0, start, [])
+    ]
     seen = {_key(*start)}
     for _ in range(max_expansions):
         if not frontier:

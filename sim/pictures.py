@@ -27,8 +27,9 @@ def _bgr(rgb) -> tuple[int, int, int]:
     return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
 
 
-def map_image(world, size_px: int = 800, extent: tuple[float, float, float, float] | None = None,
-              legend: bool | None = None) -> np.ndarray:
+def map_image(
+    world, size_px: int = 800, extent: tuple[float, float, float, float] | None = None, legend: bool | None = None
+) -> np.ndarray:
     """RGB uint8 (size_px, size_px, 3) top-down map of ``world`` (an OceanWorld) over ``extent``
     (x0, y0, x1, y1; default: the scenario's square). North is up. The legend box (default: on maps
     of 400 px and more) names the colours; smaller maps get only the scale bar."""
@@ -154,8 +155,11 @@ def reference_images(size: int = 128) -> dict[str, np.ndarray]:
     images = {}
     world = OceanWorld("tiny")
     for obj in world.objects:
-        distance, lift, pitch, side = {"glider": (4.0, 1.2, -0.25, 1.0), "coral_reef": (7.0, 3.0, -0.3, 0.0),
-                                       "warship": (14.0, 5.0, -0.25, 1.6)}[obj.spec.kind]
+        distance, lift, pitch, side = {
+            "glider": (4.0, 1.2, -0.25, 1.0),
+            "coral_reef": (7.0, 3.0, -0.3, 0.0),
+            "warship": (14.0, 5.0, -0.25, 1.6),
+        }[obj.spec.kind]
         look = obj.yaw + side  # a three-quarter or broadside view
         x, y = obj.x - distance * math.cos(look), obj.y - distance * math.sin(look)
         z = (obj.z if obj.spec.kind == "glider" else world.heights.height_at(x, y)) + lift
@@ -189,8 +193,10 @@ def main(argv: list[str] | None = None) -> int:
     for k in range(int(args.seconds)):  # a gentle S-curve, 6 m above the seabed ahead, over obstacles
         s = world.state
         heading = heading0 + 0.6 * math.sin(k / 15.0)
-        ahead = max(world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
-                    for d in (0.0, 5.0, 10.0, 15.0))
+        ahead = max(
+            world.heights.height_at(s.x + d * math.cos(heading), s.y + d * math.sin(heading))
+            for d in (0.0, 5.0, 10.0, 15.0)
+        )
         pitch = max(-0.5, min(0.5, 0.2 * (min(ahead + 6.0, -2.0) - s.z)))
         laser = world.laser()
         if laser.hit and laser.range_m < 12.0:

@@ -100,8 +100,9 @@ def _on_axis(rng: np.random.Generator, canyon: Canyon) -> tuple[float, float, fl
     return float(ax + f * (bx - ax)), float(ay + f * (by - ay)), float(math.remainder(yaw, 2 * math.pi))
 
 
-def _spot(rng: np.random.Generator, size: float, margin: float, ok: Callable[[float, float], bool],
-          tries: int = 400) -> tuple[float, float]:
+def _spot(
+    rng: np.random.Generator, size: float, margin: float, ok: Callable[[float, float], bool], tries: int = 400
+) -> tuple[float, float]:
     """A uniform point at least ``margin`` inside the square for which ``ok`` holds."""
     for _ in range(tries):
         x, y = (float(v) for v in rng.uniform(margin, size - margin, 2))
@@ -110,9 +111,17 @@ def _spot(rng: np.random.Generator, size: float, margin: float, ok: Callable[[fl
     raise _Redraw
 
 
-def _around(rng: np.random.Generator, cx: float, cy: float, r_lo: float, r_hi: float, size: float,
-            margin: float, ok: Callable[[float, float], bool] = lambda x, y: True,
-            tries: int = 400) -> tuple[float, float]:
+def _around(
+    rng: np.random.Generator,
+    cx: float,
+    cy: float,
+    r_lo: float,
+    r_hi: float,
+    size: float,
+    margin: float,
+    ok: Callable[[float, float], bool] = lambda x, y: True,
+    tries: int = 400,
+) -> tuple[float, float]:
     """A point ``r_lo``..``r_hi`` m from (cx, cy) at a uniform bearing, inside the square, ``ok``."""
     for _ in range(tries):
         r, a = rng.uniform(r_lo, r_hi), rng.uniform(-math.pi, math.pi)
@@ -125,12 +134,14 @@ def _around(rng: np.random.Generator, cx: float, cy: float, r_lo: float, r_hi: f
 def _reef_with_glider(rng: np.random.Generator, x: float, y: float, glider: str) -> tuple[ObjectSpec, ObjectSpec]:
     """A coral reef and a glider circling it on a 12 m loop of six waypoints."""
     phase = rng.uniform(0.0, 2 * math.pi)
-    loop = [(x + 12.0 * math.cos(phase + k * math.pi / 3), y + 12.0 * math.sin(phase + k * math.pi / 3))
-            for k in range(6)]
+    loop = [
+        (x + 12.0 * math.cos(phase + k * math.pi / 3), y + 12.0 * math.sin(phase + k * math.pi / 3)) for k in range(6)
+    ]
     yaw = math.remainder(phase + 2 * math.pi / 3, 2 * math.pi)
-    return (ObjectSpec("coral_reef", "reef", x, y),
-            ObjectSpec("glider", glider, *loop[0], yaw=yaw, path=tuple(loop[1:]),
-                       speed_mps=float(rng.uniform(0.2, 0.35))))
+    return (
+        ObjectSpec("coral_reef", "reef", x, y),
+        ObjectSpec("glider", glider, *loop[0], yaw=yaw, path=tuple(loop[1:]), speed_mps=float(rng.uniform(0.2, 0.35))),
+    )
 
 
 def _off_axes(canyons: list[Canyon], x: float, y: float, distance_m: float) -> bool:
@@ -150,16 +161,29 @@ def _open_plain(terrain: SlopeTerrain, x: float, y: float, radius_m: float) -> b
     return bool((terrain.region(xs, ys) == REGION_KINDS.index("plain")).all())
 
 
-def _finish(family: str, seed: int, rng: np.random.Generator, terrain: SlopeTerrain, start: tuple[float, float],
-            objects: list[ObjectSpec], what: str) -> Scenario:
+def _finish(
+    family: str,
+    seed: int,
+    rng: np.random.Generator,
+    terrain: SlopeTerrain,
+    start: tuple[float, float],
+    objects: list[ObjectSpec],
+    what: str,
+) -> Scenario:
     d = {o.name: math.dist(start, (o.x, o.y)) for o in objects}
     current = CurrentSpec((float(rng.uniform(-0.05, 0.05)), float(rng.uniform(-0.05, 0.05))), 0.05)
-    return Scenario(name=f"procedural-{family}-{seed}", seed=seed, size_m=terrain.size_m,
-                    start=Start(*start, CRUISE_DEPTH_M, float(rng.uniform(-math.pi, math.pi))),
-                    description=f"procedural {family} world, seed {seed}: {len(terrain.canyons)} canyons; "
-                                f"{what} (the {TARGETS[family]} {d[TARGETS[family]]:.0f} m from the start)",
-                    objects=tuple(objects), current=current, terrain=terrain,
-                    noise=NoiseSpec(heading_bias_deg=COMPASS_BIAS_DEG))
+    return Scenario(
+        name=f"procedural-{family}-{seed}",
+        seed=seed,
+        size_m=terrain.size_m,
+        start=Start(*start, CRUISE_DEPTH_M, float(rng.uniform(-math.pi, math.pi))),
+        description=f"procedural {family} world, seed {seed}: {len(terrain.canyons)} canyons; "
+        f"{what} (the {TARGETS[family]} {d[TARGETS[family]]:.0f} m from the start)",
+        objects=tuple(objects),
+        current=current,
+        terrain=terrain,
+        noise=NoiseSpec(heading_bias_deg=COMPASS_BIAS_DEG),
+    )
 
 
 def _target_seen_from_cruise(terrain: SlopeTerrain, x: float, y: float) -> None:
@@ -174,20 +198,28 @@ def _slope(rng: np.random.Generator, size: float, lo: int, hi: int) -> tuple[lis
     return canyons, tseed, SlopeTerrain(tseed, size, tuple(canyons))
 
 
-def _plain_centre(rng: np.random.Generator, size: float, canyons: list[Canyon], base: SlopeTerrain,
-                  margin_m: float, axis_m: float) -> tuple[float, float]:
+def _plain_centre(
+    rng: np.random.Generator, size: float, canyons: list[Canyon], base: SlopeTerrain, margin_m: float, axis_m: float
+) -> tuple[float, float]:
     """The middle of an open plain at least `axis_m` from every canyon axis."""
-    return _spot(rng, size, margin_m, lambda x, y: _off_axes(canyons, x, y, axis_m)
-                 and _open_plain(base, x, y, 150.0))
+    return _spot(rng, size, margin_m, lambda x, y: _off_axes(canyons, x, y, axis_m) and _open_plain(base, x, y, 150.0))
 
 
 def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
     canyons, tseed, base = _slope(rng, size, 2, 5)
     wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
     start = _around(rng, wx, wy, 200.0, 1500.0, size, 200.0)
-    reef = _spot(rng, size, 250.0, lambda x, y: _off_axes(canyons, x, y, 350.0)
-                 and math.dist((x, y), (wx, wy)) >= 300.0 and math.dist((x, y), start) >= 100.0
-                 and _open_plain(base, x, y, 100.0))
+    reef = _spot(
+        rng,
+        size,
+        250.0,
+        lambda x, y: (
+            _off_axes(canyons, x, y, 350.0)
+            and math.dist((x, y), (wx, wy)) >= 300.0
+            and math.dist((x, y), start) >= 100.0
+            and _open_plain(base, x, y, 100.0)
+        ),
+    )
     terrain = SlopeTerrain(tseed, size, tuple(canyons), (RegionDisc("plain", *reef, 120.0),))
     _target_seen_from_cruise(terrain, wx, wy)
     objects = [ObjectSpec("warship", "warship", wx, wy, yaw=yaw), *_reef_with_glider(rng, *reef, "glider")]
@@ -202,8 +234,11 @@ def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
         r = float(rng.uniform(150.0, 250.0))
 
         def apart(x: float, y: float, r: float = r) -> bool:
-            return (math.dist((x, y), centre) >= 800.0 and _off_axes(canyons, x, y, r + 100.0)
-                    and _open_plain(base, x, y, 0.6 * r))
+            return (
+                math.dist((x, y), centre) >= 800.0
+                and _off_axes(canyons, x, y, r + 100.0)
+                and _open_plain(base, x, y, 0.6 * r)
+            )
 
         spot = _spot(rng, size, 200.0, apart)
         plains.append(RegionDisc("plain", *spot, r))
@@ -215,8 +250,17 @@ def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
         for _ in range(50):
             wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
             try:
-                start = _around(rng, wx, wy, 25.0, 45.0, size, 200.0,
-                                lambda x, y: 215.0 <= math.dist((x, y), reef) <= 1485.0, tries=20)
+                start = _around(
+                    rng,
+                    wx,
+                    wy,
+                    25.0,
+                    45.0,
+                    size,
+                    200.0,
+                    lambda x, y: 215.0 <= math.dist((x, y), reef) <= 1485.0,
+                    tries=20,
+                )
                 break
             except _Redraw:
                 continue
@@ -224,8 +268,10 @@ def _glider_reef(rng: np.random.Generator, seed: int, size: float) -> Scenario:
             raise _Redraw
         side = 1.0 if rng.random() < 0.5 else -1.0
         gx, gy = wx - side * 9.0 * math.sin(yaw), wy + side * 9.0 * math.cos(yaw)
-        objects += [ObjectSpec("warship", "warship", wx, wy, yaw=yaw),
-                    ObjectSpec("glider", "decoy_glider", gx, gy, yaw=float(rng.uniform(-math.pi, math.pi)))]
+        objects += [
+            ObjectSpec("warship", "warship", wx, wy, yaw=yaw),
+            ObjectSpec("glider", "decoy_glider", gx, gy, yaw=float(rng.uniform(-math.pi, math.pi))),
+        ]
         what = "the glider circles a reef on a raised plain; a decoy glider lies by a wreck near the start"
     else:
         start = _around(rng, *reef, 215.0, 1485.0, size, 200.0)  # the glider's 12 m loop stays in 200-1500 m
@@ -238,16 +284,27 @@ def _against_knowledge(rng: np.random.Generator, seed: int, size: float) -> Scen
     centre = _plain_centre(rng, size, canyons, base, 400.0, 600.0)
     wx, wy = _around(rng, *centre, 0.0, 60.0, size, 300.0)
     start = _around(rng, wx, wy, 150.0, 600.0, size, 200.0)
-    reef = _spot(rng, size, 250.0, lambda x, y: _off_axes(canyons, x, y, 350.0)
-                 and math.dist((x, y), (wx, wy)) >= 400.0 and math.dist((x, y), start) >= 100.0
-                 and _open_plain(base, x, y, 100.0))
+    reef = _spot(
+        rng,
+        size,
+        250.0,
+        lambda x, y: (
+            _off_axes(canyons, x, y, 350.0)
+            and math.dist((x, y), (wx, wy)) >= 400.0
+            and math.dist((x, y), start) >= 100.0
+            and _open_plain(base, x, y, 100.0)
+        ),
+    )
     plains = (RegionDisc("plain", *centre, float(rng.uniform(200.0, 300.0))), RegionDisc("plain", *reef, 120.0))
     terrain = SlopeTerrain(tseed, size, tuple(canyons), plains)
     _target_seen_from_cruise(terrain, wx, wy)
-    objects = [ObjectSpec("warship", "warship", wx, wy, yaw=float(rng.uniform(-math.pi, math.pi))),
-               *_reef_with_glider(rng, *reef, "glider")]
-    return _finish("against-knowledge", seed, rng, terrain, start, objects,
-                   "the warship lies on an open plain, not in a canyon")
+    objects = [
+        ObjectSpec("warship", "warship", wx, wy, yaw=float(rng.uniform(-math.pi, math.pi))),
+        *_reef_with_glider(rng, *reef, "glider"),
+    ]
+    return _finish(
+        "against-knowledge", seed, rng, terrain, start, objects, "the warship lies on an open plain, not in a canyon"
+    )
 
 
 FAMILIES: dict[str, Callable[[np.random.Generator, int, float], Scenario]] = {
@@ -265,8 +322,9 @@ def generate(family: str, seed: int, size_m: float = 3000.0) -> Scenario:
     if family not in FAMILIES:
         raise ScenarioError(f"unknown procedural family {family!r} (allowed: {', '.join(FAMILIES)})")
     if int(seed) < 0 or size_m < 1500.0:
-        raise ScenarioError(f"procedural:{family}: expected a seed >= 0 and a size >= 1500 m, "
-                            f"got seed {seed!r}, size {size_m!r}")
+        raise ScenarioError(
+            f"procedural:{family}: expected a seed >= 0 and a size >= 1500 m, got seed {seed!r}, size {size_m!r}"
+        )
     rng = np.random.default_rng([list(FAMILIES).index(family), int(seed)])
     for _ in range(100):
         try:

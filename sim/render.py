@@ -38,8 +38,15 @@ class WaterOptics:
 class Camera:
     """A forward camera of a fixed size; ``capture`` returns RGB uint8 (H, W, 3) and distance (m)."""
 
-    def __init__(self, client: int, width: int = 64, height: int = 64, fov_deg: float = 70.0,
-                 optics: WaterOptics = WaterOptics(), near_m: float = 0.1):
+    def __init__(
+        self,
+        client: int,
+        width: int = 64,
+        height: int = 64,
+        fov_deg: float = 70.0,
+        optics: WaterOptics = WaterOptics(),
+        near_m: float = 0.1,
+    ):
         self.client, self.width, self.height, self.optics = client, int(width), int(height), optics
         self.near, self.far = near_m, 2.0 * optics.visibility_m
         self.proj = p.computeProjectionMatrixFOV(fov_deg, self.width / self.height, self.near, self.far)
@@ -63,9 +70,19 @@ class Camera:
         target = [eye[0] + fwd[0], eye[1] + fwd[1], eye[2] + fwd[2]]
         view = p.computeViewMatrix(list(eye), target, list(up))
         return p.getCameraImage(
-            self.width, self.height, view, self.proj, renderer=p.ER_TINY_RENDERER, shadow=0,
-            lightDirection=[0.3, 0.2, 1.0], lightAmbientCoeff=0.55, lightDiffuseCoeff=0.6,
-            lightSpecularCoeff=0.0, flags=flags, physicsClientId=self.client)
+            self.width,
+            self.height,
+            view,
+            self.proj,
+            renderer=p.ER_TINY_RENDERER,
+            shadow=0,
+            lightDirection=[0.3, 0.2, 1.0],
+            lightAmbientCoeff=0.55,
+            lightDiffuseCoeff=0.6,
+            lightSpecularCoeff=0.0,
+            flags=flags,
+            physicsClientId=self.client,
+        )
 
     def raw(self, eye, yaw: float, pitch: float):
         """The pybullet render only: (rgba uint8 (H, W, 4), depth buffer (H, W)); benchmarks time it."""
@@ -79,8 +96,9 @@ class Camera:
         zlin = (self.far * self.near) / (self.far - (self.far - self.near) * buf)
         return np.asarray(seg).reshape(self.height, self.width), zlin * self._norm
 
-    def capture(self, eye, yaw: float, pitch: float, rng: np.random.Generator | None = None,
-                noise_std: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def capture(
+        self, eye, yaw: float, pitch: float, rng: np.random.Generator | None = None, noise_std: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Render and apply the water model. Distance is metres along each pixel's ray (``far`` where
         nothing was hit). ``rng``/``noise_std`` add seeded Gaussian pixel noise (in 0-255 units)."""
         rgba, buf = self.raw(eye, yaw, pitch)
@@ -117,4 +135,4 @@ def _noise(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
     if size > _BANK.size:
         return rng.standard_normal(shape, dtype=np.float32)
     start = int(rng.integers(0, _BANK.size - size + 1))
-    return _BANK[start:start + size].reshape(shape)
+    return _BANK[start : start + size].reshape(shape)

@@ -91,8 +91,10 @@ def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scen
         problems.append(f"object names are not unique: {names_seen}")
     ground = float(terrain.height(st.x, st.y))
     if cruise_z - ground < clearance_m:
-        problems.append(f"the start at depth {st.depth_m:g} m is within {clearance_m:g} m of the seabed "
-                        f"(seabed depth {-ground:.1f} m)")
+        problems.append(
+            f"the start at depth {st.depth_m:g} m is within {clearance_m:g} m of the seabed "
+            f"(seabed depth {-ground:.1f} m)"
+        )
     for o in scen.objects:
         if outside(o.x, o.y) or any(outside(*q) for q in o.path):
             problems.append(f"object {o.name!r} (or its path) leaves the {size:g} m world")
@@ -103,8 +105,10 @@ def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scen
         t = np.linspace(0.0, 1.0, n)
         line = terrain.height(st.x + t * (o.x - st.x), st.y + t * (o.y - st.y))
         if (high := float(np.max(line))) > cruise_z - clearance_m:
-            problems.append(f"object {o.name!r} is not reachable at cruise depth {st.depth_m:g} m: the seabed "
-                            f"rises to {-high:.1f} m depth on the straight line from the start")
+            problems.append(
+                f"object {o.name!r} is not reachable at cruise depth {st.depth_m:g} m: the seabed "
+                f"rises to {-high:.1f} m depth on the straight line from the start"
+            )
     if problems:
         raise ScenarioError(f"{scen.name}: " + "; ".join(problems))
     return scen

@@ -94,8 +94,14 @@ class WorldTerrain:
 
     finite = False  # heights exist beyond the mapped square; tiles stream there too
 
-    def __init__(self, seed: int, size_m: float, regions: tuple[RegionDisc, ...] = (),
-                 cell_m: float = 300.0, blend_m: float = 40.0):
+    def __init__(
+        self,
+        seed: int,
+        size_m: float,
+        regions: tuple[RegionDisc, ...] = (),
+        cell_m: float = 300.0,
+        blend_m: float = 40.0,
+    ):
         self.seed = int(seed)
         self.size_m = float(size_m)
         self.regions = tuple(regions)
@@ -140,7 +146,7 @@ class WorldTerrain:
         bumps = fbm(x, y, 110.0, s + 3, 4)
         hill = -40.0 + 26.0 * np.clip(bumps + 0.15, 0.0, None) ** 0.8 + 1.2 * fbm(x, y, 12.0, s + 4, 2)
         channel = fbm(x, y, 260.0, s + 5, 3)
-        cut = np.exp(-(channel / 0.035) ** 2)
+        cut = np.exp(-((channel / 0.035) ** 2))
         canyon = -26.0 + 2.0 * fbm(x, y, 50.0, s + 6, 3) - 30.0 * cut + 0.8 * value_noise(x, y, 9.0, s + 7)
         return np.stack([plain, hill, canyon])
 
@@ -161,8 +167,7 @@ class GridTerrain:
 
     finite = True  # only tiles overlapping the grid are streamed
 
-    def __init__(self, heights: np.ndarray, spacing_m: float, kind: str,
-                 origin: tuple[float, float] = (0.0, 0.0)):
+    def __init__(self, heights: np.ndarray, spacing_m: float, kind: str, origin: tuple[float, float] = (0.0, 0.0)):
         self.heights = np.asarray(heights, float)
         self.spacing_m = float(spacing_m)
         self.kind = kind
@@ -172,8 +177,7 @@ class GridTerrain:
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
-        return (self.origin[0], self.origin[1],
-                self.origin[0] + self._extent[0], self.origin[1] + self._extent[1])
+        return (self.origin[0], self.origin[1], self.origin[0] + self._extent[0], self.origin[1] + self._extent[1])
 
     def height(self, x, y) -> np.ndarray:
         ny, nx = self.heights.shape
@@ -238,9 +242,13 @@ def segment_distance(x: np.ndarray, y: np.ndarray, a: np.ndarray, b: np.ndarray,
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     chunk = 40_000
     for k in range(0, x.size, chunk):
-        px, py = x[k:k + chunk], y[k:k + chunk]
-        near = ((hi[:, 0] >= px.min() - reach) & (lo[:, 0] <= px.max() + reach)
-                & (hi[:, 1] >= py.min() - reach) & (lo[:, 1] <= py.max() + reach))
+        px, py = x[k : k + chunk], y[k : k + chunk]
+        near = (
+            (hi[:, 0] >= px.min() - reach)
+            & (lo[:, 0] <= px.max() + reach)
+            & (hi[:, 1] >= py.min() - reach)
+            & (lo[:, 1] <= py.max() + reach)
+        )
         if not near.any():
             continue
         ax, ay = a[near, 0], a[near, 1]
@@ -252,7 +260,7 @@ def segment_distance(x: np.ndarray, y: np.ndarray, a: np.ndarray, b: np.ndarray,
         rx -= t * dx
         ry -= t * dy
         d = np.sqrt((rx * rx + ry * ry).min(axis=1))
-        out[k:k + chunk] = np.where(d <= reach, d, np.inf)
+        out[k : k + chunk] = np.where(d <= reach, d, np.inf)
     return out
 
 
@@ -303,9 +311,16 @@ class SlopeTerrain:
     finite = False  # heights exist beyond the mapped square; tiles stream there too
     SLOPE_CELL_M = 5.0
 
-    def __init__(self, seed: int, size_m: float, canyons: tuple[Canyon, ...] = (),
-                 plains: tuple[RegionDisc, ...] = (), rises: tuple[Rise, ...] = (), hill_share: float = 0.4,
-                 blend_m: float = 30.0):
+    def __init__(
+        self,
+        seed: int,
+        size_m: float,
+        canyons: tuple[Canyon, ...] = (),
+        plains: tuple[RegionDisc, ...] = (),
+        rises: tuple[Rise, ...] = (),
+        hill_share: float = 0.4,
+        blend_m: float = 30.0,
+    ):
         self.seed, self.size_m = int(seed), float(size_m)
         self.canyons, self.plains, self.rises = tuple(canyons), tuple(plains), tuple(rises)
         self.blend_m = blend_m

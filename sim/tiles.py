@@ -171,11 +171,17 @@ class TileStreamer:
         n, L, s = self.cache.samples, self.cache.tile_m, self.cache.spacing_m
         lo, hi = float(g.min()), float(g.max())
         shape = p.createCollisionShape(
-            p.GEOM_HEIGHTFIELD, meshScale=[s, s, 1.0], heightfieldData=g.ravel().tolist(),
-            numHeightfieldRows=n, numHeightfieldColumns=n, physicsClientId=self.client)
+            p.GEOM_HEIGHTFIELD,
+            meshScale=[s, s, 1.0],
+            heightfieldData=g.ravel().tolist(),
+            numHeightfieldRows=n,
+            numHeightfieldColumns=n,
+            physicsClientId=self.client,
+        )
         i, j = key
-        body = p.createMultiBody(0, shape, basePosition=[(i + 0.5) * L, (j + 0.5) * L, 0.5 * (lo + hi)],
-                                 physicsClientId=self.client)
+        body = p.createMultiBody(
+            0, shape, basePosition=[(i + 0.5) * L, (j + 0.5) * L, 0.5 * (lo + hi)], physicsClientId=self.client
+        )
         p.changeVisualShape(body, -1, textureUniqueId=self._texture(key), physicsClientId=self.client)
         return body
 

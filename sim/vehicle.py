@@ -72,8 +72,11 @@ class VehicleState:
         h = 0.5 * length_m
         cp = math.cos(self.pitch)
         dx, dy, dz = h * cp * math.cos(self.yaw), h * cp * math.sin(self.yaw), h * math.sin(self.pitch)
-        return ((self.x + dx, self.y + dy, self.z + dz), (self.x, self.y, self.z),
-                (self.x - dx, self.y - dy, self.z - dz))
+        return (
+            (self.x + dx, self.y + dy, self.z + dz),
+            (self.x, self.y, self.z),
+            (self.x - dx, self.y - dy, self.z - dz),
+        )
 
 
 def wrap_angle(a: float) -> float:
@@ -85,8 +88,15 @@ def _toward(value: float, target: float, max_step: float) -> float:
     return value + max(-max_step, min(max_step, target - value))
 
 
-def substep(s: VehicleState, c: Control, dt: float, prm: VehicleParams, water: tuple[float, float, float],
-            thrust: float = 1.0, vertical_rate: float | None = None) -> VehicleState:
+def substep(
+    s: VehicleState,
+    c: Control,
+    dt: float,
+    prm: VehicleParams,
+    water: tuple[float, float, float],
+    thrust: float = 1.0,
+    vertical_rate: float | None = None,
+) -> VehicleState:
     """One integration step of ``dt`` seconds.
 
     ``water`` is the water velocity at the vehicle (current plus gusts, m/s, world frame); ``thrust``
@@ -94,8 +104,7 @@ def substep(s: VehicleState, c: Control, dt: float, prm: VehicleParams, water: t
     to a pure vertical manoeuvre (surfacing/diving: propeller stopped, pitch levelled) ignoring the
     depth envelope.
     """
-    yaw = wrap_angle(s.yaw + max(-prm.max_yaw_rate * dt, min(prm.max_yaw_rate * dt,
-                                                             wrap_angle(c.heading - s.yaw))))
+    yaw = wrap_angle(s.yaw + max(-prm.max_yaw_rate * dt, min(prm.max_yaw_rate * dt, wrap_angle(c.heading - s.yaw))))
     yaw_rate = wrap_angle(yaw - s.yaw) / dt
     if vertical_rate is None:
         target_pitch = max(-prm.max_pitch, min(prm.max_pitch, c.pitch))

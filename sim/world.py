@@ -87,8 +87,9 @@ class StepResult:
 class OceanWorld:
     """See the module docstring. ``dt`` is the physics sub-step (s)."""
 
-    def __init__(self, scenario: Scenario | str = "tiny", seed: int | None = None, dt: float = 0.1,
-                 imu_window_s: float = 0.5):
+    def __init__(
+        self, scenario: Scenario | str = "tiny", seed: int | None = None, dt: float = 0.1, imu_window_s: float = 0.5
+    ):
         self.client = connect()
         self.closed = False
         self.dt = dt
@@ -115,8 +116,9 @@ class OceanWorld:
         self.compass_bias = sign * math.radians(scen.noise.heading_bias_deg)
         self.multibeam_spec = MultibeamSpec()
         self._sonar_rng = np.random.default_rng([self.seed, 13])  # its own stream: pinging leaves the rest
-        self.objects = [SceneObject(self.client, spec, self.heights.height_at, k)
-                        for k, spec in enumerate(scen.objects)]
+        self.objects = [
+            SceneObject(self.client, spec, self.heights.height_at, k) for k, spec in enumerate(scen.objects)
+        ]
         self._moving = [o for o in self.objects if o.spec.path]
         self._pending: list[Fault] = []
         self.active_faults: list[ActiveFault] = []
@@ -135,8 +137,10 @@ class OceanWorld:
         self._build_bullet(rebuild_objects=False)
         if self._collides(self.state):
             ground = self.heights.height_at(st.x, st.y)
-            raise ValueError(f"scenario {scen.name!r}: the start ({st.x:g}, {st.y:g}) at depth {st.depth_m:g} m "
-                             f"is in the seabed or an object (seabed depth there: {-ground:.1f} m)")
+            raise ValueError(
+                f"scenario {scen.name!r}: the start ({st.x:g}, {st.y:g}) at depth {st.depth_m:g} m "
+                f"is in the seabed or an object (seabed depth there: {-ground:.1f} m)"
+            )
 
     def _build_bullet(self, rebuild_objects: bool = True) -> None:
         """(Re)create the pybullet side: tiles around the vehicle, objects, the hull probe.
@@ -152,10 +156,13 @@ class OceanWorld:
             self.tiles.forget()
             self.recycles += 1
         self._loads_at_build = self.tiles.loads
-        capsule = p.createCollisionShape(p.GEOM_CAPSULE, radius=self.params.radius_m,
-                                         height=self.params.length_m - 2 * self.params.radius_m,
-                                         collisionFrameOrientation=p.getQuaternionFromEuler([0, math.pi / 2, 0]),
-                                         physicsClientId=self.client)  # pybullet capsules stand on z
+        capsule = p.createCollisionShape(
+            p.GEOM_CAPSULE,
+            radius=self.params.radius_m,
+            height=self.params.length_m - 2 * self.params.radius_m,
+            collisionFrameOrientation=p.getQuaternionFromEuler([0, math.pi / 2, 0]),
+            physicsClientId=self.client,
+        )  # pybullet capsules stand on z
         self._hull = p.createMultiBody(0, capsule, basePosition=[0, 0, 500], physicsClientId=self.client)
         self.tiles.update(self.state.x, self.state.y)
 
@@ -189,8 +196,9 @@ class OceanWorld:
         reach = 0.5 * self.params.length_m + clearance
         near = [o for o in self.objects if math.dist((o.x, o.y, o.z), (s.x, s.y, s.z)) < o.radius_m + reach]
         if near:
-            p.resetBasePositionAndOrientation(self._hull, [s.x, s.y, s.z], self._quat(s.yaw, s.pitch, s.roll),
-                                              physicsClientId=self.client)
+            p.resetBasePositionAndOrientation(
+                self._hull, [s.x, s.y, s.z], self._quat(s.yaw, s.pitch, s.roll), physicsClientId=self.client
+            )
             for o in near:
                 for point in p.getClosestPoints(self._hull, o.body, clearance, physicsClientId=self.client):
                     margin = min(margin, point[8] - clearance)
@@ -205,8 +213,9 @@ class OceanWorld:
         # pybullet's Euler pitch is positive nose-down about +y; ours is nose-up
         return p.getQuaternionFromEuler([roll, -pitch, yaw])
 
-    def _advance(self, s: VehicleState, control: Control, water, thrust: float,
-                 vertical_rate: float | None = None) -> tuple[VehicleState, bool]:
+    def _advance(
+        self, s: VehicleState, control: Control, water, thrust: float, vertical_rate: float | None = None
+    ) -> tuple[VehicleState, bool]:
         new = substep(s, control, self.dt, self.params, water, thrust, vertical_rate)
         if self._margin(new) >= 0.0:
             return new, False
@@ -214,8 +223,11 @@ class OceanWorld:
         # first (a vehicle pitched up climbs along what it hit), then along the seabed — else stop
         # where it was (still free to turn and pitch)
         floor = min(0.0, self._margin(s))
-        for slid in (replace(new, x=s.x, y=s.y, vx=0.0, vy=0.0), replace(new, z=s.z, vz=0.0),
-                     replace(new, x=s.x, y=s.y, z=s.z, speed=0.0, vx=0.0, vy=0.0, vz=0.0)):
+        for slid in (
+            replace(new, x=s.x, y=s.y, vx=0.0, vy=0.0),
+            replace(new, z=s.z, vz=0.0),
+            replace(new, x=s.x, y=s.y, z=s.z, speed=0.0, vx=0.0, vy=0.0, vz=0.0),
+        ):
             if self._margin(slid) >= floor:
                 return slid, True
         return replace(s, speed=0.0, vx=0.0, vy=0.0, vz=0.0), True
@@ -253,15 +265,15 @@ class OceanWorld:
                 gy += side * math.cos(a.heading) * mag
         return thrust, (gx, gy)
 
-    def _run(self, control: Control, duration_s: float, vertical_rate: float | None = None,
-             until=None) -> bool:
+    def _run(self, control: Control, duration_s: float, vertical_rate: float | None = None, until=None) -> bool:
         collided = False
         base = self._water(self.state.x, self.state.y)
         for _ in range(max(1, round(duration_s / self.dt))):
             self._fire_triggers()
             thrust, (gx, gy) = self._fault_effects()
-            self.state, hit = self._advance(self.state, control, (base[0] + gx, base[1] + gy, base[2]),
-                                            thrust, vertical_rate)
+            self.state, hit = self._advance(
+                self.state, control, (base[0] + gx, base[1] + gy, base[2]), thrust, vertical_rate
+            )
             self._ticks += 1
             self.time = self._ticks * self.dt  # no drift from summing dt
             for obj in self._moving:
@@ -273,8 +285,10 @@ class OceanWorld:
             self._in_contact = hit
             collided |= hit
             self._record()
-            if (self.tiles.update(self.state.x, self.state.y)
-                    and self.tiles.loads - self._loads_at_build >= RECYCLE_TILES):
+            if (
+                self.tiles.update(self.state.x, self.state.y)
+                and self.tiles.loads - self._loads_at_build >= RECYCLE_TILES
+            ):
                 self._build_bullet()
             if until is not None and until(self.state):
                 break
@@ -303,8 +317,7 @@ class OceanWorld:
         """Sink vertically to ``depth_m`` (stops early on the seabed); returns the seconds it took."""
         t0 = self.time
         hold = Control(self.state.yaw, 0.0, 0.0)
-        self._run(hold, max_time_s, -self.params.ascent_rate_mps,
-                  until=lambda s: s.z <= -depth_m or self._in_contact)
+        self._run(hold, max_time_s, -self.params.ascent_rate_mps, until=lambda s: s.z <= -depth_m or self._in_contact)
         return self.time - t0
 
     def inject_fault(self, fault: Fault) -> None:
@@ -317,8 +330,10 @@ class OceanWorld:
         for o in self.objects:
             if o.spec.name == name:
                 return o
-        raise ValueError(f"no object named {name!r} in scenario {self.scenario.name!r} "
-                         f"(objects: {[o.spec.name for o in self.objects]})")
+        raise ValueError(
+            f"no object named {name!r} in scenario {self.scenario.name!r} "
+            f"(objects: {[o.spec.name for o in self.objects]})"
+        )
 
     # ----------------------------------------------------------------- sensing
     def _camera(self, width: int, height: int) -> Camera:
@@ -333,18 +348,32 @@ class OceanWorld:
         if ahead is None:
             ahead = 0.5 * self.params.length_m
         s = self.state
-        return [s.x + ahead * math.cos(pitch) * math.cos(yaw), s.y + ahead * math.cos(pitch) * math.sin(yaw),
-                s.z + ahead * math.sin(pitch)]
+        return [
+            s.x + ahead * math.cos(pitch) * math.cos(yaw),
+            s.y + ahead * math.cos(pitch) * math.sin(yaw),
+            s.z + ahead * math.sin(pitch),
+        ]
 
-    def camera(self, width: int | None = None, height: int | None = None, heading_offset: float = 0.0,
-               pitch_offset: float = 0.0, with_depth: bool = False,
-               rng: np.random.Generator | None = None) -> CameraImage:
+    def camera(
+        self,
+        width: int | None = None,
+        height: int | None = None,
+        heading_offset: float = 0.0,
+        pitch_offset: float = 0.0,
+        with_depth: bool = False,
+        rng: np.random.Generator | None = None,
+    ) -> CameraImage:
         """A photo from the nose camera, turned by the given offsets (rad) — for photos and sweeps. Its
         noise comes from `rng` when given: a recording (a video) must not change what the sensors read next."""
         w, h = width or self.camera_size[0], height or self.camera_size[1]
         yaw, pitch = self.state.yaw + heading_offset, self.state.pitch + pitch_offset
-        rgb, dist = self._camera(w, h).capture(self._nose(self.state.yaw, self.state.pitch), yaw, pitch,
-                                               self.rng if rng is None else rng, self.scenario.noise.camera)
+        rgb, dist = self._camera(w, h).capture(
+            self._nose(self.state.yaw, self.state.pitch),
+            yaw,
+            pitch,
+            self.rng if rng is None else rng,
+            self.scenario.noise.camera,
+        )
         return CameraImage(rgb, dist if with_depth else None, yaw, pitch, self.scenario.camera_fov_deg)
 
     def laser(self) -> LaserReading:
@@ -370,9 +399,12 @@ class OceanWorld:
         s, n = self.state, self.scenario.noise
         rates = tuple((a - b) / span for a, b in zip(v1[3:], v0[3:]))
         rates = (rates[0], rates[1], math.remainder(v1[5] - v0[5], 2 * math.pi) / span)
-        return ImuReading(noisy(to_body(acc, s.roll, s.pitch, s.yaw), n.accel, self.rng),
-                          noisy(rates, n.gyro, self.rng),
-                          noisy((s.roll, s.pitch, s.yaw + self.compass_bias), n.attitude, self.rng), span)
+        return ImuReading(
+            noisy(to_body(acc, s.roll, s.pitch, s.yaw), n.accel, self.rng),
+            noisy(rates, n.gyro, self.rng),
+            noisy((s.roll, s.pitch, s.yaw + self.compass_bias), n.attitude, self.rng),
+            span,
+        )
 
     def dvl(self) -> DvlReading:
         s, n = self.state, self.scenario.noise
@@ -389,32 +421,52 @@ class OceanWorld:
         if s.z >= SURFACE_Z:
             gx, gy = noisy((s.x, s.y), n.gps, self.rng)
             gps = GpsFix(gx, gy)
-        return SensorReadings(self.time, self.camera(with_depth=with_depth), self.imu(), self.dvl(),
-                              self.laser(), self.depth(), gps)
+        return SensorReadings(
+            self.time, self.camera(with_depth=with_depth), self.imu(), self.dvl(), self.laser(), self.depth(), gps
+        )
 
     # ----------------------------------------------------------------- ground truth (not for planners)
     def ground_truth(self) -> GroundTruth:
         s = self.state
         region = REGION_KINDS[int(self.terrain.region(s.x, s.y))]
-        return GroundTruth(self.time, s.pose, (s.vx, s.vy, s.vz), region, self.heights.height_at(s.x, s.y),
-                           tuple(o.state() for o in self.objects), self.collisions)
+        return GroundTruth(
+            self.time,
+            s.pose,
+            (s.vx, s.vy, s.vz),
+            region,
+            self.heights.height_at(s.x, s.y),
+            tuple(o.state() for o in self.objects),
+            self.collisions,
+        )
 
-    def objects_in_view(self, width: int | None = None, height: int | None = None, heading_offset: float = 0.0,
-                        pitch_offset: float = 0.0) -> tuple[ObjectInView, ...]:
+    def objects_in_view(
+        self,
+        width: int | None = None,
+        height: int | None = None,
+        heading_offset: float = 0.0,
+        pitch_offset: float = 0.0,
+    ) -> tuple[ObjectInView, ...]:
         """Which objects a :meth:`camera` call with the same arguments shows, and where (oracle
         perception, evaluation of a perception backend). Nearest first."""
         w, h = width or self.camera_size[0], height or self.camera_size[1]
         s = self.state
-        seg, dist = self._camera(w, h).segment(self._nose(s.yaw, s.pitch), s.yaw + heading_offset,
-                                               s.pitch + pitch_offset)
+        seg, dist = self._camera(w, h).segment(
+            self._nose(s.yaw, s.pitch), s.yaw + heading_offset, s.pitch + pitch_offset
+        )
         seen = []
         for obj in self.objects:
             mask = (seg == obj.body) & (dist < self.scenario.visibility_m)
             if mask.any():
                 rows, cols = np.nonzero(mask)
-                seen.append(ObjectInView(obj.spec.name, obj.spec.kind, int(mask.sum()),
-                                         (int(cols.min()), int(rows.min()), int(cols.max()), int(rows.max())),
-                                         float(dist[mask].min())))
+                seen.append(
+                    ObjectInView(
+                        obj.spec.name,
+                        obj.spec.kind,
+                        int(mask.sum()),
+                        (int(cols.min()), int(rows.min()), int(cols.max()), int(rows.max())),
+                        float(dist[mask].min()),
+                    )
+                )
         return tuple(sorted(seen, key=lambda o: o.distance_m))
 
     @property
@@ -431,8 +483,9 @@ class OceanWorld:
         self._record()
         self.tiles.update(x, y)
 
-    def predict(self, control: Control, duration_s: float, state: VehicleState | None = None
-                ) -> tuple[VehicleState, bool]:
+    def predict(
+        self, control: Control, duration_s: float, state: VehicleState | None = None
+    ) -> tuple[VehicleState, bool]:
         """What :meth:`step` would do from ``state`` (default: now) if faults and moving objects stood
         still — no side effects. For model-based oracles (:mod:`sim.oracle`)."""
         s = self.state if state is None else state

@@ -28,11 +28,21 @@ class Replay(BaseHTTPRequestHandler):
             self._send(200, step[1])
         else:
             content = server.responses[step[1]] if server.responses is not None else step[1]
-            self._send(200, json.dumps({
-                "id": "chatcmpl-1", "object": "chat.completion", "created": 0, "model": body["model"],
-                "choices": [{"index": 0, "finish_reason": "stop",
-                             "message": {"role": "assistant", "content": content}}],
-                "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2}}))
+            self._send(
+                200,
+                json.dumps(
+                    {
+                        "id": "chatcmpl-1",
+                        "object": "chat.completion",
+                        "created": 0,
+                        "model": body["model"],
+                        "choices": [
+                            {"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": content}}
+                        ],
+                        "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2},
+                    }
+                ),
+            )
 
     def _send(self, code, text):
         data = text.encode()

@@ -36,18 +36,31 @@ def test_solve_names_the_config_file_of_an_unknown_engine(tmp_path, capsys):
 MISSION = ["mission", "Search the aborted warship", "--scenario", "tiny", "--quiet"]
 
 
-@pytest.mark.parametrize(("text", "fragment"), [
-    ('[llm]\nbackend = "gpt"\n',
-     "[llm]: unknown LLM backend 'gpt'; expected one of: embedded, openai, no-task-planner, no-llm"),
-    ('[llm]\nbackend = "no-llm"\n[vlm]\nbackend = "sonar"\n',
-     "[vlm]: unknown perception backend 'sonar'; expected one of: embedded, oracle, openai"),
-    ('[llm]\nbackend = "no-llm"\n[planner]\nengine = "lama"\n',
-     "[planner]: unknown planner 'lama'; expected one of: pyperplan, pyperplan-opt"),
-    ('[llm]\nbackend = "no-llm"\n[search]\nstrategy = "spiral"\n',
-     "[search]: unknown search strategy 'spiral'; expected one of: belief, lawnmower"),
-    ('[llm]\nbackend = "openai"\nbase_url = "http://127.0.0.1:8000/v1"\n',
-     "[llm]: key 'base_url' has moved to the [llm.remote] table"),
-])
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        (
+            '[llm]\nbackend = "gpt"\n',
+            "[llm]: unknown LLM backend 'gpt'; expected one of: embedded, openai, no-task-planner, no-llm",
+        ),
+        (
+            '[llm]\nbackend = "no-llm"\n[vlm]\nbackend = "sonar"\n',
+            "[vlm]: unknown perception backend 'sonar'; expected one of: embedded, oracle, openai",
+        ),
+        (
+            '[llm]\nbackend = "no-llm"\n[planner]\nengine = "lama"\n',
+            "[planner]: unknown planner 'lama'; expected one of: pyperplan, pyperplan-opt",
+        ),
+        (
+            '[llm]\nbackend = "no-llm"\n[search]\nstrategy = "spiral"\n',
+            "[search]: unknown search strategy 'spiral'; expected one of: belief, lawnmower",
+        ),
+        (
+            '[llm]\nbackend = "openai"\nbase_url = "http://127.0.0.1:8000/v1"\n',
+            "[llm]: key 'base_url' has moved to the [llm.remote] table",
+        ),
+    ],
+)
 def test_a_mission_refuses_a_bad_config_before_it_starts(tmp_path, capsys, text, fragment):
     """The registries check the configured names at start-up: exit 2 naming the file, and no outputs."""
     config, out = tmp_path / "c.toml", tmp_path / "out"
@@ -58,10 +71,13 @@ def test_a_mission_refuses_a_bad_config_before_it_starts(tmp_path, capsys, text,
     assert not out.exists()
 
 
-@pytest.mark.parametrize(("domain", "fragment"), [
-    (None, "no such file (expected a PDDL domain or problem file)"),
-    ("(define (domain auv)\n  (:predicates (navigated ?auv - auv)\n", "bad.pddl"),
-])
+@pytest.mark.parametrize(
+    ("domain", "fragment"),
+    [
+        (None, "no such file (expected a PDDL domain or problem file)"),
+        ("(define (domain auv)\n  (:predicates (navigated ?auv - auv)\n", "bad.pddl"),
+    ],
+)
 def test_a_mission_reads_the_configured_domain_and_names_a_bad_one(tmp_path, capsys, domain, fragment):
     path = tmp_path / "bad.pddl"
     if domain is not None:
@@ -78,8 +94,9 @@ def test_a_mission_plans_over_the_configured_domain(tmp_path):
 
     path = tmp_path / "domain.pddl"
     path.write_text(pddl_io.default_domain().read_text().replace("(:predicates\n", "(:predicates\n    (custom)\n", 1))
-    config = dataclasses.replace(Config(), planner=PlannerConfig(domain=str(path)),
-                                 llm=dataclasses.replace(Config().llm, backend="no-llm"))
+    config = dataclasses.replace(
+        Config(), planner=PlannerConfig(domain=str(path)), llm=dataclasses.replace(Config().llm, backend="no-llm")
+    )
     mission = Mission(MISSION[1], "tiny", config, 3, tmp_path / "out")
     try:
         assert "custom" in {f.name for f in mission.problem.fluents}

@@ -21,17 +21,20 @@ def test_defaults_and_override(tmp_path):
     assert config.digest() != Config().digest()
 
 
-@pytest.mark.parametrize(("text", "fragment"), [
-    ('[planner]\nengin = "pyperplan"\n', "unknown key 'engin'; expected one of: engine, htn, domain"),
-    ('[planer]\n', "unknown key 'planer'; expected one of: planner"),
-    ('[search]\nprior = "flat"\n', "[search]: prior = 'flat' is not one of: knowledge, uniform"),
-    ('[vlm]\nbase_url = "http://x/v1"\n', "[vlm]: key 'base_url' has moved to the [vlm.remote] table"),
-    ('[llm]\nremote = 3\n', "[llm.remote]: expected a table of keys, got 3"),
-    ('[vlm.remote]\nretries = 1.5\n', "[vlm.remote]: retries must be a int, got 1.5"),
-    ('[planner]\nhtn = "yes"\n', "htn must be a bool, got 'yes'"),
-    ('planner = 3\n', "expected a table of keys, got 3"),
-    ('[planner\n', "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ('[planner]\nengin = "pyperplan"\n', "unknown key 'engin'; expected one of: engine, htn, domain"),
+        ("[planer]\n", "unknown key 'planer'; expected one of: planner"),
+        ('[search]\nprior = "flat"\n', "[search]: prior = 'flat' is not one of: knowledge, uniform"),
+        ('[vlm]\nbase_url = "http://x/v1"\n', "[vlm]: key 'base_url' has moved to the [vlm.remote] table"),
+        ("[llm]\nremote = 3\n", "[llm.remote]: expected a table of keys, got 3"),
+        ("[vlm.remote]\nretries = 1.5\n", "[vlm.remote]: retries must be a int, got 1.5"),
+        ('[planner]\nhtn = "yes"\n', "htn must be a bool, got 'yes'"),
+        ("planner = 3\n", "expected a table of keys, got 3"),
+        ("[planner\n", "not valid TOML"),
+    ],
+)
 def test_bad_config_is_rejected_with_its_location(tmp_path, text, fragment):
     path = write(tmp_path, text)
     with pytest.raises(InputError) as err:

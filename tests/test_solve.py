@@ -31,8 +31,9 @@ def test_default_problem_prints_plan_validity_and_timings(capsys):
 
 
 def test_json_output_and_init_goal(capsys):
-    code, out, _ = run(capsys, DOMAIN, "--init", "(detected glider) (approached glider)",
-                       "--goal", "(reported glider)", "--json")
+    code, out, _ = run(
+        capsys, DOMAIN, "--init", "(detected glider) (approached glider)", "--goal", "(reported glider)", "--json"
+    )
     result = json.loads(out)
     assert code == 0 and result["plan"] == ["capture(glider)", "report(glider)"] and result["valid"]
     assert set(result["timings_ms"]) == {"parse_s", "compile_s", "search_s", "validate_s"}
@@ -69,21 +70,40 @@ def _broken(tmp_path: Path, source: Path, old: str, new: str) -> str:
 
 
 CASES = {
-    "domain syntax": (lambda t: [_broken(t, default_domain(), "(:action capture", "(:action capture (")],
-                      2, "auv_domain.pddl:36:"),
-    "domain unknown predicate": (lambda t: [_broken(t, default_domain(), "(approached ?t))\n", "(aproached ?t))\n")],
-                                 2, "auv_domain.pddl:"),
-    "problem unknown object": (lambda t: [DOMAIN, _broken(t, default_problem(), "(detected warship))",
-                                                          "(detected submarine))")],
-                               2, "mission1_phase5.pddl:10"),
-    "problem wrong arity": (lambda t: [DOMAIN, _broken(t, default_problem(), "(:goal (reported warship))",
-                                                       "(:goal (reported warship glider))")],
-                            2, "has arity 1 but 2 parameters"),
-    "problem unbalanced": (lambda t: [DOMAIN, _broken(t, default_problem(), "(:init (detected warship))",
-                                                      "(:init (detected warship)")], 2, "mission1_phase5.pddl"),
+    "domain syntax": (
+        lambda t: [_broken(t, default_domain(), "(:action capture", "(:action capture (")],
+        2,
+        "auv_domain.pddl:36:",
+    ),
+    "domain unknown predicate": (
+        lambda t: [_broken(t, default_domain(), "(approached ?t))\n", "(aproached ?t))\n")],
+        2,
+        "auv_domain.pddl:",
+    ),
+    "problem unknown object": (
+        lambda t: [DOMAIN, _broken(t, default_problem(), "(detected warship))", "(detected submarine))")],
+        2,
+        "mission1_phase5.pddl:10",
+    ),
+    "problem wrong arity": (
+        lambda t: [
+            DOMAIN,
+            _broken(t, default_problem(), "(:goal (reported warship))", "(:goal (reported warship glider))"),
+        ],
+        2,
+        "has arity 1 but 2 parameters",
+    ),
+    "problem unbalanced": (
+        lambda t: [DOMAIN, _broken(t, default_problem(), "(:init (detected warship))", "(:init (detected warship)")],
+        2,
+        "mission1_phase5.pddl",
+    ),
     "missing file": (lambda t: [str(t / "nope.pddl")], 2, "no such file"),
-    "init unknown predicate": (lambda t: ["--init", "(detectd warship)", "--goal", "(reported warship)"],
-                               2, "s_init: unknown predicate 'detectd'"),
+    "init unknown predicate": (
+        lambda t: ["--init", "(detectd warship)", "--goal", "(reported warship)"],
+        2,
+        "s_init: unknown predicate 'detectd'",
+    ),
     "goal wrong arity": (lambda t: ["--goal", "(reported)"], 2, "s_goal: predicate 'reported' at column 2 takes 1"),
     "goal unknown object": (lambda t: ["--goal", "(reported submarine)"], 2, "unknown object 'submarine'"),
     "goal wrong type": (lambda t: ["--goal", "(reported left)"], 2, "is a area, but reported expects a target"),
@@ -126,7 +146,8 @@ def test_committed_htn_encoding_is_current_and_solvable(capsys, tmp_path):
     run(capsys, "--htn", "--goal", "(reported warship)", "--write-pddl", str(tmp_path))
     for path in generated.glob("*.pddl"):
         assert (tmp_path / path.name).read_text() == path.read_text(), f"regenerate {path}"
-    code, out, _ = run(capsys, str(generated / "htn_encoded_domain.pddl"), str(generated / "htn_encoded_problem.pddl"),
-                       "--json")
+    code, out, _ = run(
+        capsys, str(generated / "htn_encoded_domain.pddl"), str(generated / "htn_encoded_problem.pddl"), "--json"
+    )
     plan = json.loads(out)["plan"]
     assert code == 0 and plan[0].startswith("method_mission_search(warship")

@@ -69,11 +69,14 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--mission", type=int, choices=[1, 2], default=1, help="ablation: which mission")
         p.add_argument("--runs", type=int, default=10, help="ablation: runs per variant (seeds from --seeds)")
     p = sub.add_parser("search", parents=[common], help="search strategies on procedural worlds, by PAR-1")
-    p.add_argument("--family", action="append",
-                   help=f"procedural world family, repeatable or a comma list ({', '.join(search.FAMILIES)}; "
-                        "default wreck)")
-    p.add_argument("--planner", action="append",
-                   help=f"repeatable or a comma list ({', '.join(search.PLANNERS)}; default all)")
+    p.add_argument(
+        "--family",
+        action="append",
+        help=f"procedural world family, repeatable or a comma list ({', '.join(search.FAMILIES)}; default wreck)",
+    )
+    p.add_argument(
+        "--planner", action="append", help=f"repeatable or a comma list ({', '.join(search.PLANNERS)}; default all)"
+    )
     return parser
 
 
@@ -84,20 +87,30 @@ def specs_for(args) -> list[RunSpec]:
         command, scenario = COMMANDS[int(args.experiment[-1])]
         return [RunSpec("full", command, scenario, s, str(out / f"full-{s}"), args.config) for s in seeds]
     if args.experiment == "mission3":
-        return [RunSpec(name, "Search the aborted warship", scenario, s, str(out / f"{name}-{s}"), args.config,
-                        MISSION3_BUDGET) for name, scenario in SITUATIONS.items() for s in seeds]
+        return [
+            RunSpec(
+                name, "Search the aborted warship", scenario, s, str(out / f"{name}-{s}"), args.config, MISSION3_BUDGET
+            )
+            for name, scenario in SITUATIONS.items()
+            for s in seeds
+        ]
     if args.runs > len(seeds):
         raise InputError(f"--runs {args.runs} needs as many seeds, got {len(seeds)}", where="--seeds")
     command, scenario = COMMANDS[args.mission]
     # each run's random choices (the no-LLM directions, the sampled sequences) follow its world seed
-    return [RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config, (*overrides, ("llm", "seed", s)))
-            for name, overrides in VARIANTS.items() for s in seeds[: args.runs]]
+    return [
+        RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config, (*overrides, ("llm", "seed", s)))
+        for name, overrides in VARIANTS.items()
+        for s in seeds[: args.runs]
+    ]
 
 
 def _progress(report: dict) -> None:
     verdict = "ok" if report.get("success") else report.get("end")
-    print(f"  {report['label']:<16} seed {report['seed']:<5} {verdict:<20} "
-          f"sim {report.get('sim_time_s')} s", file=sys.stderr)
+    print(
+        f"  {report['label']:<16} seed {report['seed']:<5} {verdict:<20} sim {report.get('sim_time_s')} s",
+        file=sys.stderr,
+    )
 
 
 def search_main(args) -> int:
@@ -114,8 +127,9 @@ def search_main(args) -> int:
     (out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
     print(json.dumps(summary, indent=2) if args.json else summary["table"])
     if summary["all_errored"]:
-        print(f"error: all {len(reports)} runs errored (see the errors above and {out / 'summary.json'})",
-              file=sys.stderr)
+        print(
+            f"error: all {len(reports)} runs errored (see the errors above and {out / 'summary.json'})", file=sys.stderr
+        )
         return 1
     return 0
 
@@ -137,7 +151,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.experiment == "mission3":
         summary["checks"] = mission3_checks(reports)
         summary["table"] += "\n\nrecovered (paper's Mission 3 behaviour):\n" + "\n".join(
-            f"  {name:<12} {row['recovered']}/{row['runs']}" for name, row in summary["checks"].items())
+            f"  {name:<12} {row['recovered']}/{row['runs']}" for name, row in summary["checks"].items()
+        )
     if args.experiment == "ablation":
         summary["chart"] = str(ablation_chart(summary, args.mission, args.out / "ablation.png"))
     (args.out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")

@@ -33,8 +33,9 @@ class RunSpec:
     def config(self) -> Config:
         config = load_config(Path(self.config_path) if self.config_path else None)
         for section, key, value in self.overrides:
-            config = dataclasses.replace(config, **{section: dataclasses.replace(getattr(config, section),
-                                                                                  **{key: value})})
+            config = dataclasses.replace(
+                config, **{section: dataclasses.replace(getattr(config, section), **{key: value})}
+            )
         return config
 
 
@@ -45,8 +46,14 @@ def run_one(spec: RunSpec) -> dict:
     try:
         report = run_mission(spec.command, spec.scenario, seed=spec.seed, out=Path(spec.out), config=spec.config())
     except Exception as exc:
-        report = {"success": False, "end": "error", "end_detail": f"{type(exc).__name__}: {exc}",
-                  "traceback": traceback.format_exc(), "sim_time_s": None, "collisions": None}
+        report = {
+            "success": False,
+            "end": "error",
+            "end_detail": f"{type(exc).__name__}: {exc}",
+            "traceback": traceback.format_exc(),
+            "sim_time_s": None,
+            "collisions": None,
+        }
     return {"label": spec.label, "seed": spec.seed, **report}
 
 
@@ -82,8 +89,9 @@ RUNNERS: dict[str, Callable[[Sequence[RunSpec], int, Callable[[dict], None]], li
 }
 
 
-def run_all(specs: Sequence[RunSpec], jobs: int, runner: str = "process",
-            progress: Callable[[dict], None] = lambda report: None) -> list[dict]:
+def run_all(
+    specs: Sequence[RunSpec], jobs: int, runner: str = "process", progress: Callable[[dict], None] = lambda report: None
+) -> list[dict]:
     """Every spec's report, in the order of `specs`."""
     order = {(s.label, s.seed): i for i, s in enumerate(specs)}
     results = RUNNERS[runner](specs, max(1, jobs), progress)

@@ -53,8 +53,7 @@ def _names(values: Iterable[str] | None, known: dict, default: Sequence[str], wh
     names = [n.strip() for v in (values or []) for n in v.split(",") if n.strip()] or list(default)
     unknown = [n for n in names if n not in known]
     if unknown:
-        raise InputError(f"unknown {', '.join(map(repr, unknown))}; expected one of {', '.join(known)}",
-                         where=where)
+        raise InputError(f"unknown {', '.join(map(repr, unknown))}; expected one of {', '.join(known)}", where=where)
     return tuple(dict.fromkeys(names))
 
 
@@ -62,8 +61,11 @@ def selection(families: Iterable[str] | None, planners: Iterable[str] | None, se
     """The checked selection; an empty seed range (`5-3`) is refused rather than reported as zero runs."""
     if not seeds:
         raise InputError("the seed selection is empty (A-B needs A <= B)", where="--seeds")
-    return SearchSelection(_names(families, FAMILIES, ["wreck"], "--family"),
-                           _names(planners, PLANNERS, list(PLANNERS), "--planner"), tuple(dict.fromkeys(seeds)))
+    return SearchSelection(
+        _names(families, FAMILIES, ["wreck"], "--family"),
+        _names(planners, PLANNERS, list(PLANNERS), "--planner"),
+        tuple(dict.fromkeys(seeds)),
+    )
 
 
 def default_out(families: Sequence[str]) -> Path:
@@ -76,9 +78,20 @@ def label(family: str, planner: str) -> str:
 
 def specs_for(sel: SearchSelection, out: Path, config_path: str | None = None) -> list[RunSpec]:
     """One run per family x planner x seed; each run's random choices follow its world seed."""
-    return [RunSpec(label(family, planner), FAMILIES[family], f"procedural:{family}", seed,
-                    str(out / family / f"{planner}-{seed}"), config_path, (*PLANNERS[planner], ("llm", "seed", seed)))
-            for family in sel.families for planner in sel.planners for seed in sel.seeds]
+    return [
+        RunSpec(
+            label(family, planner),
+            FAMILIES[family],
+            f"procedural:{family}",
+            seed,
+            str(out / family / f"{planner}-{seed}"),
+            config_path,
+            (*PLANNERS[planner], ("llm", "seed", seed)),
+        )
+        for family in sel.families
+        for planner in sel.planners
+        for seed in sel.seeds
+    ]
 
 
 def _mean(values: list[float], digits: int = 1) -> float | None:
@@ -147,25 +160,42 @@ def _fmt(value: float | None, spec: str) -> str:
     return "-" if value is None else format(value, spec)
 
 
-COLUMNS = ("family", "planner", "success", "mean s", "median s", "PAR-1 s", "×oracle", "×lawnm", "×bound",
-           "recovered", "collisions", "wall s", "errors")
+COLUMNS = (
+    "family",
+    "planner",
+    "success",
+    "mean s",
+    "median s",
+    "PAR-1 s",
+    "×oracle",
+    "×lawnm",
+    "×bound",
+    "recovered",
+    "collisions",
+    "wall s",
+    "errors",
+)
 
 
 def search_table(families: dict[str, dict[str, dict]]) -> str:
     """One line per family x planner, then the first error of each row that had some."""
-    head = (f"{COLUMNS[0]:<18} {COLUMNS[1]:<17} {COLUMNS[2]:>9} {COLUMNS[3]:>7} {COLUMNS[4]:>8} {COLUMNS[5]:>8} "
-            f"{COLUMNS[6]:>7} {COLUMNS[7]:>7} {COLUMNS[8]:>7} {COLUMNS[9]:>9} {COLUMNS[10]:>10} {COLUMNS[11]:>7} "
-            f"{COLUMNS[12]:>6}")
+    head = (
+        f"{COLUMNS[0]:<18} {COLUMNS[1]:<17} {COLUMNS[2]:>9} {COLUMNS[3]:>7} {COLUMNS[4]:>8} {COLUMNS[5]:>8} "
+        f"{COLUMNS[6]:>7} {COLUMNS[7]:>7} {COLUMNS[8]:>7} {COLUMNS[9]:>9} {COLUMNS[10]:>10} {COLUMNS[11]:>7} "
+        f"{COLUMNS[12]:>6}"
+    )
     lines = [head, "-" * len(head)]
     notes = []
     for family, rows in families.items():
         for planner, r in rows.items():
-            lines.append(f"{family:<18} {planner:<17} {r['successes']:>4}/{r['runs']:<4} "
-                         f"{_fmt(r['mean_time_s'], '.0f'):>7} {_fmt(r['median_time_s'], '.0f'):>8} "
-                         f"{_fmt(r['par1_s'], '.0f'):>8} {_fmt(r['par1_vs_oracle'], '.2f'):>7} "
-                         f"{_fmt(r['par1_vs_lawnmower'], '.2f'):>7} {_fmt(r['time_vs_oracle_bound'], '.2f'):>7} "
-                         f"{_fmt(r['recovered_fraction'], '.2f'):>9} {r['collisions']:>10} "
-                         f"{_fmt(r['mean_wall_s'], '.1f'):>7} {len(r['errors']):>6}")
+            lines.append(
+                f"{family:<18} {planner:<17} {r['successes']:>4}/{r['runs']:<4} "
+                f"{_fmt(r['mean_time_s'], '.0f'):>7} {_fmt(r['median_time_s'], '.0f'):>8} "
+                f"{_fmt(r['par1_s'], '.0f'):>8} {_fmt(r['par1_vs_oracle'], '.2f'):>7} "
+                f"{_fmt(r['par1_vs_lawnmower'], '.2f'):>7} {_fmt(r['time_vs_oracle_bound'], '.2f'):>7} "
+                f"{_fmt(r['recovered_fraction'], '.2f'):>9} {r['collisions']:>10} "
+                f"{_fmt(r['mean_wall_s'], '.1f'):>7} {len(r['errors']):>6}"
+            )
             if r["errors"]:
                 first = (r["errors"][0].splitlines() or [""])[0][:200]
                 notes.append(f"  {label(family, planner)}: {len(r['errors'])} errored, first: {first}")

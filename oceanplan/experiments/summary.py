@@ -39,8 +39,9 @@ def summarize(reports: list[dict]) -> dict:
             "mean_time_s": _mean([r["sim_time_s"] for r in done]),
             # penalised mean (PAR-1, as planning competitions score): a run that did not complete the
             # mission - budget spent, wrong target reported - counts the whole budget it had
-            "mean_time_all_s": _mean([r["sim_time_s"] if r.get("success") else r["budget_s"]
-                                      for r in runs if r.get("budget_s") is not None]),
+            "mean_time_all_s": _mean(
+                [r["sim_time_s"] if r.get("success") else r["budget_s"] for r in runs if r.get("budget_s") is not None]
+            ),
             "median_time_s": round(statistics.median([r["sim_time_s"] for r in done]), 1) if done else None,
             "mean_wall_s": _mean([r["wall_time_s"] for r in runs if r.get("wall_time_s") is not None]),
             "collisions": sum(r.get("collisions") or 0 for r in runs),
@@ -52,8 +53,9 @@ def summarize(reports: list[dict]) -> dict:
     full, full_all = (rows.get("full", {}).get(k) for k in ("mean_time_s", "mean_time_all_s"))
     for row in rows.values():
         row["time_ratio_vs_full"] = round(row["mean_time_s"] / full, 2) if full and row["mean_time_s"] else None
-        row["time_ratio_all_vs_full"] = (round(row["mean_time_all_s"] / full_all, 2)
-                                         if full_all and row["mean_time_all_s"] else None)
+        row["time_ratio_all_vs_full"] = (
+            round(row["mean_time_all_s"] / full_all, 2) if full_all and row["mean_time_all_s"] else None
+        )
     return {"variants": rows, "table": table(rows)}
 
 
@@ -72,8 +74,10 @@ def _hint_texts() -> tuple[str, ...]:
 
 def table(rows: dict[str, dict]) -> str:
     """Times: mean of the successful runs, and of all runs (a failed one counts its whole budget)."""
-    head = (f"{'variant':<16} {'success':>9} {'mean time s':>12} {'× full':>7} {'all runs s':>11} {'× full':>7} "
-            f"{'collisions':>10} {'invalid plans':>14} {'cite XML':>9} {'flags 0/1/2/3':>14}")
+    head = (
+        f"{'variant':<16} {'success':>9} {'mean time s':>12} {'× full':>7} {'all runs s':>11} {'× full':>7} "
+        f"{'collisions':>10} {'invalid plans':>14} {'cite XML':>9} {'flags 0/1/2/3':>14}"
+    )
     lines = [head, "-" * len(head)]
     for label, r in rows.items():
         f = r["flags"]
@@ -82,9 +86,11 @@ def table(rows: dict[str, dict]) -> str:
         time = "-" if r["mean_time_s"] is None else f"{r['mean_time_s']:.0f}"
         ratio_all = "-" if r["time_ratio_all_vs_full"] is None else f"{r['time_ratio_all_vs_full']:.2f}"
         time_all = "-" if r["mean_time_all_s"] is None else f"{r['mean_time_all_s']:.0f}"
-        lines.append(f"{label:<16} {r['successes']:>4}/{r['runs']:<4} {time:>12} {ratio:>7} {time_all:>11} "
-                     f"{ratio_all:>7} {r['collisions']:>10} {r['runs_with_invalid_plan']:>8}/{r['runs']:<5} "
-                     f"{r['runs_citing_knowledge']:>4}/{r['runs']:<4} {flags:>14}")
+        lines.append(
+            f"{label:<16} {r['successes']:>4}/{r['runs']:<4} {time:>12} {ratio:>7} {time_all:>11} "
+            f"{ratio_all:>7} {r['collisions']:>10} {r['runs_with_invalid_plan']:>8}/{r['runs']:<5} "
+            f"{r['runs_citing_knowledge']:>4}/{r['runs']:<4} {flags:>14}"
+        )
     return "\n".join(lines)
 
 
@@ -98,12 +104,15 @@ def recovered(situation: str, report: dict) -> bool:
     events = _events(report)
     flags = [e for e in events if e["kind"] == "flag"]
     if situation == "speed_drop":
-        rescued = any(e["kind"] == "action_end" and e["action"].startswith("rescue(") and e["status"] == "success"
-                      for e in events)
+        rescued = any(
+            e["kind"] == "action_end" and e["action"].startswith("rescue(") and e["status"] == "success" for e in events
+        )
         return rescued and any(e["cause"] == "speed_drop" and e["handled_by"] == "task planner" for e in flags)
     if situation == "gust":
-        return any(e["cause"] == "lateral_acceleration" and e["direction"] == "left"
-                   and "turn right" in e["handled_by"] for e in flags)
+        return any(
+            e["cause"] == "lateral_acceleration" and e["direction"] == "left" and "turn right" in e["handled_by"]
+            for e in flags
+        )
     if situation == "obstacle":
         return report.get("collisions") == 0 and any(e["cause"] == "obstacle_ahead" for e in flags)
     raise ValueError(situation)
@@ -133,8 +142,11 @@ def ablation_chart(summary: dict, mission: int, path: Path) -> Path:
     ax_s.set_ylabel("success rate")
     ax_s.set_ylim(0, 1.05)
     paper = PAPER[mission]
-    fig.suptitle(f"Mission {mission} ablation (paper: no-LLM {paper['no-llm time ratio']} time, "
-                 f"no-task-planner {paper['no-task-planner invalid']} invalid)", fontsize=10)
+    fig.suptitle(
+        f"Mission {mission} ablation (paper: no-LLM {paper['no-llm time ratio']} time, "
+        f"no-task-planner {paper['no-task-planner invalid']} invalid)",
+        fontsize=10,
+    )
     for ax in (ax_t, ax_s):
         ax.tick_params(axis="x", labelsize=8)
     fig.tight_layout()

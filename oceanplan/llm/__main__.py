@@ -24,14 +24,24 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     ground = sub.add_parser("ground", help="ground a command into a plan heuristic and s_init/s_goal")
     ground.add_argument("text", metavar="COMMAND", help='a pilot command, e.g. "Search the aborted warship"')
-    ground.add_argument("--seen", action="append", default=[], metavar="'LABEL POSITION'",
-                        help="an object in view, e.g. 'warship center-far' (positions: left-far right-far "
-                             "center-far top-far bottom-far close); repeatable")
-    ground.add_argument("--landscape", action="append", default=[], metavar="'KIND AREA'",
-                        help="a landscape in view, e.g. 'bright plain left' (areas: left right front back); "
-                             "repeatable")
-    ground.add_argument("--explored", action="append", default=[], metavar="AREA",
-                        help="an area explored in earlier phases; repeatable")
+    ground.add_argument(
+        "--seen",
+        action="append",
+        default=[],
+        metavar="'LABEL POSITION'",
+        help="an object in view, e.g. 'warship center-far' (positions: left-far right-far "
+        "center-far top-far bottom-far close); repeatable",
+    )
+    ground.add_argument(
+        "--landscape",
+        action="append",
+        default=[],
+        metavar="'KIND AREA'",
+        help="a landscape in view, e.g. 'bright plain left' (areas: left right front back); repeatable",
+    )
+    ground.add_argument(
+        "--explored", action="append", default=[], metavar="AREA", help="an area explored in earlier phases; repeatable"
+    )
     ground.add_argument("--backend", help="LLM backend (overrides the config): embedded, openai, no-task-planner")
     ground.add_argument("--config", type=Path, help="TOML configuration file")
     ground.add_argument("--log", type=Path, metavar="FILE", help="append the model's prompts and responses here")
@@ -50,10 +60,11 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     if not args.text.strip():
         raise InputError("the command is empty; expected e.g. 'Search the aborted warship'", where="COMMAND")
     config = load_config(args.config)
-    find_backend(args.backend or config.llm.backend,  # before any work, naming where the name came from
-                 where="--backend" if args.backend else f"{args.config or 'config'} [llm]")
-    scene = SceneDescription(tuple(parse_seen(s) for s in args.seen),
-                             tuple(parse_landscape(s) for s in args.landscape))
+    find_backend(
+        args.backend or config.llm.backend,  # before any work, naming where the name came from
+        where="--backend" if args.backend else f"{args.config or 'config'} [llm]",
+    )
+    scene = SceneDescription(tuple(parse_seen(s) for s in args.seen), tuple(parse_landscape(s) for s in args.landscape))
     log = None
     if args.log:
         try:
@@ -66,8 +77,9 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     known = {o.name for o in problem.all_objects if o.type.name == "target"}
     for obs in scene.objects:
         if obs.label not in known:
-            raise InputError(f"unknown object {obs.label!r}; expected one of: {', '.join(sorted(known))}",
-                             where="--seen")
+            raise InputError(
+                f"unknown object {obs.label!r}; expected one of: {', '.join(sorted(known))}", where="--seen"
+            )
     unknown = sorted(set(args.explored) - set(AREAS))
     if unknown:
         raise InputError(f"unknown area {unknown[0]!r}; expected one of: {', '.join(AREAS)}", where="--explored")
@@ -87,11 +99,14 @@ def _places_around(planner, command: str, scene) -> tuple:
     kinds = {d.area: d.kind for d in scene.landscapes}
     weights = planner.prior_weights(command, tuple(dict.fromkeys([*LANDSCAPE_KINDS, *kinds.values()])))
     unseen = sum(weights.values()) / len(weights) if weights else 1.0
+
     def text(area: str) -> str:
         return f"the {kinds[area]} {AREA_PHRASE[area]}" if area in kinds else f"the unexplored area {AREA_PHRASE[area]}"
 
-    places = [Place(area, 0.0, 0.0, "frontier", 0.0, 0.0, 36.0, 0.0, text(area),
-                    weights.get(kinds.get(area, ""), unseen)) for area in AREAS]
+    places = [
+        Place(area, 0.0, 0.0, "frontier", 0.0, 0.0, 36.0, 0.0, text(area), weights.get(kinds.get(area, ""), unseen))
+        for area in AREAS
+    ]
     return tuple(sorted(places, key=lambda p: -p.score))
 
 

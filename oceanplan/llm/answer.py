@@ -31,14 +31,15 @@ class Answer:
 
 
 def _snippet(text: str, at: int = 0) -> str:
-    return text[max(at - 10, 0):at + 30]
+    return text[max(at - 10, 0) : at + 30]
 
 
 def extract_json(text: str) -> dict:
     """The first JSON object in `text`: a fenced block is preferred, else the first '{' that decodes."""
     if not text.strip():
-        raise InputError('the answer is empty; expected {"heuristic": ..., "target": ..., "s_init": ..., '
-                         '"s_goal": ...}', where=WHERE)
+        raise InputError(
+            'the answer is empty; expected {"heuristic": ..., "target": ..., "s_init": ..., "s_goal": ...}', where=WHERE
+        )
     blocks = [m.group(1) for m in _FENCE.finditer(text)]
     decoder = json.JSONDecoder()
     first_error: json.JSONDecodeError | None = None
@@ -55,10 +56,16 @@ def extract_json(text: str) -> dict:
             start = source.find("{", start + 1)
     if first_error is not None:
         doc, pos = first_error.doc, first_error.pos
-        raise InputError(f"invalid JSON at line {first_error.lineno} column {first_error.colno}: {first_error.msg} "
-                         f"(near {_snippet(doc, pos)!r})", where=WHERE)
-    raise InputError(f"no JSON object in the answer {_snippet(text)!r}; expected "
-                     '{"heuristic": ..., "target": ..., "s_init": ..., "s_goal": ...}', where=WHERE)
+        raise InputError(
+            f"invalid JSON at line {first_error.lineno} column {first_error.colno}: {first_error.msg} "
+            f"(near {_snippet(doc, pos)!r})",
+            where=WHERE,
+        )
+    raise InputError(
+        f"no JSON object in the answer {_snippet(text)!r}; expected "
+        '{"heuristic": ..., "target": ..., "s_init": ..., "s_goal": ...}',
+        where=WHERE,
+    )
 
 
 def parse_answer(text: str, problem: Problem) -> Answer:
@@ -73,10 +80,14 @@ def parse_answer(text: str, problem: Problem) -> Answer:
     if data["target"] not in targets:
         raise InputError(f"unknown target {data['target']!r}; expected one of: {', '.join(targets)}", where=WHERE)
     if not data["heuristic"].strip():
-        raise InputError("field 'heuristic' is empty; expected a sentence such as 'Directly survey the warship'",
-                         where=WHERE)
+        raise InputError(
+            "field 'heuristic' is empty; expected a sentence such as 'Directly survey the warship'", where=WHERE
+        )
     task = structured(problem, data["s_init"], data["s_goal"])
     if not any(data["target"] in lit.args for lit in task.s_goal):
-        raise InputError(f"s_goal {data['s_goal']!r} does not mention the target {data['target']!r}; expected e.g. "
-                         f"(reported {data['target']})", where=WHERE)
+        raise InputError(
+            f"s_goal {data['s_goal']!r} does not mention the target {data['target']!r}; expected e.g. "
+            f"(reported {data['target']})",
+            where=WHERE,
+        )
     return Answer(" ".join(data["heuristic"].split()), data["target"], task)

@@ -62,8 +62,11 @@ class EmbeddedPlanner:
         self.encoder = Encoder(self.config.threads)
         self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold)
         self.labels = {t.name: t.label for t in knowledge.targets}
-        self.encoder.prefetch([h.where for t in knowledge.targets for h in t.hints]
-                              + [kind for kind, _ in knowledge.landscapes] + list(self.labels.values()))
+        self.encoder.prefetch(
+            [h.where for t in knowledge.targets for h in t.hints]
+            + [kind for kind, _ in knowledge.landscapes]
+            + list(self.labels.values())
+        )
 
     @property
     def load_s(self) -> float:
@@ -113,27 +116,47 @@ class EmbeddedPlanner:
             goal += f" near the {self.labels[g.reference]}"
         text = f"Search {best.text} for {goal}" + (f": {hint}" if hint and best.kind != "waypoint" else "")
         problem = with_places(self.problem, [p.name for p in semantic_map.places])
-        return Heuristic(text, g.target, structured(problem, s_init, s_goal), best.name, g.reference,
-                         f"{best.kind} place {best.name} holds probability {best.probability:.3f}, "
-                         f"{best.distance_m:.0f} m away (match {score:.2f}); {g}", ranked, self.name)
+        return Heuristic(
+            text,
+            g.target,
+            structured(problem, s_init, s_goal),
+            best.name,
+            g.reference,
+            f"{best.kind} place {best.name} holds probability {best.probability:.3f}, "
+            f"{best.distance_m:.0f} m away (match {score:.2f}); {g}",
+            ranked,
+            self.name,
+        )
 
     def _survey(self, g: Grounding, seen) -> Heuristic:
         label = self.labels[g.target]
         s_init, s_goal = survey_text(g.target, approached=seen.position == "close")
         near = f" near the {self.labels[g.reference]}" if g.reference else ""
-        return Heuristic(f"Directly survey the {label}", g.target, structured(self.problem, s_init, s_goal),
-                         seen.area, g.reference,
-                         f"the {label}{near} is in view ({seen.position}, confidence {seen.confidence:.2f}); {g}",
-                         ((seen.text, 1.0),), self.name)
+        return Heuristic(
+            f"Directly survey the {label}",
+            g.target,
+            structured(self.problem, s_init, s_goal),
+            seen.area,
+            g.reference,
+            f"the {label}{near} is in view ({seen.position}, confidence {seen.confidence:.2f}); {g}",
+            ((seen.text, 1.0),),
+            self.name,
+        )
 
     def _approach(self, g: Grounding, seen) -> Heuristic:
         assert g.reference is not None  # approached only when the reference is in view
         label, ref = self.labels[g.target], self.labels[g.reference]
         s_init, s_goal = approach_text(g.reference, g.target)
-        return Heuristic(f"Approach the {ref} {AREA_PHRASE[seen.area]} to look for the {label} near it", g.target,
-                         structured(self.problem, s_init, s_goal), seen.area, g.reference,
-                         f"the {ref} is in view ({seen.position}, confidence {seen.confidence:.2f}) but no {label} "
-                         f"near it yet; {g}", ((seen.text, 1.0),), self.name)
+        return Heuristic(
+            f"Approach the {ref} {AREA_PHRASE[seen.area]} to look for the {label} near it",
+            g.target,
+            structured(self.problem, s_init, s_goal),
+            seen.area,
+            g.reference,
+            f"the {ref} is in view ({seen.position}, confidence {seen.confidence:.2f}) but no {label} near it yet; {g}",
+            ((seen.text, 1.0),),
+            self.name,
+        )
 
     def _hints(self, g: Grounding) -> list[Hint]:
         """Where to look: the reference itself and its habitat when the command names one, else the target's."""

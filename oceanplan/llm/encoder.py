@@ -41,7 +41,11 @@ class _Worker:
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (_ROOT, os.environ.get("PYTHONPATH")))))
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "oceanplan.llm.encoder_worker", "--threads", str(threads)],
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr, env=env)
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=self._stderr,
+            env=env,
+        )
         assert self.proc.stdin is not None and self.proc.stdout is not None  # both PIPE above
         self._input, self._output = self.proc.stdin, self.proc.stdout
         self.cache: dict[str, np.ndarray] = {}  # shared by the encoders on this worker
@@ -70,8 +74,10 @@ class _Worker:
             self.proc.kill()
             self._stderr.seek(0)
             tail = self._stderr.read().decode(errors="replace").strip().splitlines()[-3:]
-            self._fail(f"the embedded language model's process ended (exit {self.proc.wait()})"
-                       + (": " + " / ".join(tail) if tail else ""))
+            self._fail(
+                f"the embedded language model's process ended (exit {self.proc.wait()})"
+                + (": " + " / ".join(tail) if tail else "")
+            )
         return frame
 
     def _fail(self, message: str) -> None:

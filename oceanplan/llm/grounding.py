@@ -21,8 +21,10 @@ from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.knowledge import Knowledge
 
 _WORD = re.compile(r"[a-z0-9]+(?:['-][a-z0-9]+)*")
-RELATION = re.compile(r"\b(?:near|close to|next to|beside|besides|by|around|alongside|nearby|adjacent to|"
-                       r"beneath|under|above|among|at)\b")
+RELATION = re.compile(
+    r"\b(?:near|close to|next to|beside|besides|by|around|alongside|nearby|adjacent to|"
+    r"beneath|under|above|among|at)\b"
+)
 MAX_SPAN = 3
 
 
@@ -51,7 +53,7 @@ class Grounding:
 
 def spans(text: str) -> list[str]:
     words = _WORD.findall(text.lower())
-    return [" ".join(words[i:i + n]) for n in range(1, MAX_SPAN + 1) for i in range(len(words) - n + 1)]
+    return [" ".join(words[i : i + n]) for n in range(1, MAX_SPAN + 1) for i in range(len(words) - n + 1)]
 
 
 @dataclass(frozen=True)
@@ -117,9 +119,15 @@ class Grounder:
             self._fail(command, max(misses, key=lambda m: m.score) if misses else None)
         if reference is not None and reference.target == target.target:
             reference = None
-        grounding = Grounding(command, target.target, target.span, target.score,
-                              reference.target if reference else None, reference.span if reference else "",
-                              reference.score if reference else 0.0)
+        grounding = Grounding(
+            command,
+            target.target,
+            target.span,
+            target.score,
+            reference.target if reference else None,
+            reference.span if reference else "",
+            reference.score if reference else 0.0,
+        )
         if len(self._cache) > 10_000:
             self._cache.clear()
         self._cache[command] = grounding
@@ -128,13 +136,17 @@ class Grounder:
     def _fail(self, command: str, miss: _Match | None) -> NoReturn:
         known = ", ".join(self.labels[t] for t in self.targets)
         if miss is None:
-            raise UngroundableCommand(f"the command {command!r} has no words to ground; known targets: {known}",
-                                      where="llm")
+            raise UngroundableCommand(
+                f"the command {command!r} has no words to ground; known targets: {known}", where="llm"
+            )
         if miss.rival_score >= miss.score:
-            why = (f"{miss.span!r} is closest to {miss.rival!r} ({miss.rival_score:.2f}), which is not a target "
-                   f"(best target {self.labels[miss.target]!r} only {miss.score:.2f})")
+            why = (
+                f"{miss.span!r} is closest to {miss.rival!r} ({miss.rival_score:.2f}), which is not a target "
+                f"(best target {self.labels[miss.target]!r} only {miss.score:.2f})"
+            )
         else:
-            why = (f"the closest target is {self.labels[miss.target]!r} for {miss.span!r} with similarity "
-                   f"{miss.score:.2f}, below the threshold {self.threshold:.2f}")
-        raise UngroundableCommand(f"cannot ground the command {command!r}: {why}; known targets: {known}",
-                                  where="llm")
+            why = (
+                f"the closest target is {self.labels[miss.target]!r} for {miss.span!r} with similarity "
+                f"{miss.score:.2f}, below the threshold {self.threshold:.2f}"
+            )
+        raise UngroundableCommand(f"cannot ground the command {command!r}: {why}; known targets: {known}", where="llm")

@@ -56,13 +56,22 @@ class Heuristic:
 
     def as_dict(self) -> dict:
         data: dict[str, Any] = {
-            "heuristic": self.text, "target": self.target, "s_init": self.s_init, "s_goal": self.s_goal,
-            "area": self.area, "reference": self.reference, "explanation": self.explanation,
+            "heuristic": self.text,
+            "target": self.target,
+            "s_init": self.s_init,
+            "s_goal": self.s_goal,
+            "area": self.area,
+            "reference": self.reference,
+            "explanation": self.explanation,
             "scores": [{"descriptor": d, "probability": round(p, 4)} for d, p in self.scores],
-            "backend": self.backend}
+            "backend": self.backend,
+        }
         if self.proposal is not None:
-            data["proposal"] = {"plan": str(self.proposal), "valid": self.proposal.valid,
-                                "reason": self.proposal.reason}
+            data["proposal"] = {
+                "plan": str(self.proposal),
+                "valid": self.proposal.valid,
+                "reason": self.proposal.reason,
+            }
         return data
 
 
@@ -74,8 +83,10 @@ def survey_text(target: str, approached: bool = False) -> tuple[str, str]:
 
 def approach_text(reference: str, target: str) -> tuple[str, str]:
     """The reference is in view but not the target near it: go close to the reference, then look again."""
-    return (f"(detected {reference}) (not (approached {reference})) (not (detected {target}))",
-            f"(approached {reference})")
+    return (
+        f"(detected {reference}) (not (approached {reference})) (not (detected {target}))",
+        f"(approached {reference})",
+    )
 
 
 def explore_text(target: str, area: str, explored: tuple[str, ...] = ()) -> tuple[str, str]:

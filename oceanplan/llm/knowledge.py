@@ -60,8 +60,11 @@ class Knowledge:
         text = command.lower()
         first: dict[str, int] = {}
         for t in self.targets:
-            at = [text.find(w) for w in (t.name.replace("_", " "), t.label.lower(), *(s.lower() for s in t.synonyms))
-                  if w in text]
+            at = [
+                text.find(w)
+                for w in (t.name.replace("_", " "), t.label.lower(), *(s.lower() for s in t.synonyms))
+                if w in text
+            ]
             if at:
                 first[t.name] = min(at)
         return tuple(sorted(first, key=first.__getitem__))
@@ -96,8 +99,9 @@ def _target(element: Element, where: str) -> TargetKnowledge:
         elif child.tag == "hint":
             hints.append(Hint(_attr(child, "where", where), _text(child, where)))
         else:
-            raise InputError(f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, "
-                             "hint", where=where)
+            raise InputError(
+                f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, hint", where=where
+            )
     label = element.get("label") or name.replace("_", " ")
     sonar = element.get("sonar_pd")
     try:
@@ -116,8 +120,11 @@ def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
     try:
         root = SafeET.fromstring(data, forbid_dtd=True)
     except defusedxml.DTDForbidden:
-        raise InputError("rejected: the XML declares a DTD; entity declarations are not allowed (they enable "
-                         "entity-expansion bombs and external-entity reads)", where=where) from None
+        raise InputError(
+            "rejected: the XML declares a DTD; entity declarations are not allowed (they enable "
+            "entity-expansion bombs and external-entity reads)",
+            where=where,
+        ) from None
     except defusedxml.DefusedXmlException as exc:
         raise InputError(f"rejected unsafe XML: {exc}", where=where) from None
     except ParseError as exc:
@@ -157,5 +164,7 @@ def check_against(knowledge: Knowledge, targets: tuple[str, ...]) -> None:
     """Every target the file describes must be a `target` object of the planning problem."""
     unknown = [n for n in knowledge.names() if n not in targets]
     if unknown:
-        raise InputError(f"target {unknown[0]!r} is not an object of the domain; expected one of: "
-                         f"{', '.join(targets)}", where=knowledge.source)
+        raise InputError(
+            f"target {unknown[0]!r} is not an object of the domain; expected one of: {', '.join(targets)}",
+            where=knowledge.source,
+        )

@@ -38,8 +38,11 @@ class RandomExplorer:
         """The target (the first class named) and the reference (the next one named, if any)."""
         named = self.knowledge.named_in(command)
         if not named:
-            raise UngroundableCommand(f"no target named in {command!r}; this backend matches names exactly: "
-                                      + ", ".join(sorted(self.knowledge.names())), where="no-llm")
+            raise UngroundableCommand(
+                f"no target named in {command!r}; this backend matches names exactly: "
+                + ", ".join(sorted(self.knowledge.names())),
+                where="no-llm",
+            )
         return named[0], (named[1] if len(named) > 1 else None)
 
     def plan(self, command: str, scene: SceneDescription, semantic_map: SemanticMap) -> Heuristic:
@@ -48,18 +51,29 @@ class RandomExplorer:
         if seen:
             s_init, s_goal = survey_text(target, approached=any(o.position == "close" for o in seen))
             near = f" near the {reference.replace('_', ' ')}" if reference else ""
-            return Heuristic(f"Survey the {target.replace('_', ' ')}{near} in view", target,
-                             structured(self.problem, s_init, s_goal), seen[0].area, reference, backend=self.name,
-                             explanation=f"the target{near} is in view")
+            return Heuristic(
+                f"Survey the {target.replace('_', ' ')}{near} in view",
+                target,
+                structured(self.problem, s_init, s_goal),
+                seen[0].area,
+                reference,
+                backend=self.name,
+                explanation=f"the target{near} is in view",
+            )
         places = semantic_map.unexplored() or semantic_map.places
         if not places:
             raise InputError("the semantic map offers no place to search", where="no-llm")
         place = self.rng.choice(places)
         s_init, s_goal = explore_text(target, place.name, tuple(sorted(semantic_map.explored - {place.name})))
         problem = with_places(self.problem, [p.name for p in semantic_map.places])
-        return Heuristic(f"Explore {place.text} (random direction)", target,
-                         structured(problem, s_init, s_goal), place.name, backend=self.name,
-                         explanation="the target is not in view: a random exploring direction")
+        return Heuristic(
+            f"Explore {place.text} (random direction)",
+            target,
+            structured(problem, s_init, s_goal),
+            place.name,
+            backend=self.name,
+            explanation="the target is not in view: a random exploring direction",
+        )
 
     def prior_weights(self, command: str, classes: tuple[str, ...]) -> dict[str, float]:
         """No language model, no knowledge: every cell alike."""

@@ -111,12 +111,15 @@ class ChatProposer:
         self.problem = problem
 
     def propose(self, heuristic: Heuristic) -> tuple[PlanStep, ...]:
-        actions = ", ".join(f"{a.name}({', '.join(f'{p.name} - {p.type}' for p in a.parameters)})"
-                            for a in self.problem.actions)
+        actions = ", ".join(
+            f"{a.name}({', '.join(f'{p.name} - {p.type}' for p in a.parameters)})" for a in self.problem.actions
+        )
         objects = ", ".join(f"{o.name} - {o.type}" for o in self.problem.all_objects)
-        prompt = (f"An underwater vehicle can perform these actions: {actions}. Objects: {objects}.\n"
-                  f"Plan heuristic: {heuristic.text} (target: {heuristic.target}).\n"
-                  'Give the sequence of actions that achieves it, as JSON: {"plan": ["action(arg, ...)", ...]}.')
+        prompt = (
+            f"An underwater vehicle can perform these actions: {actions}. Objects: {objects}.\n"
+            f"Plan heuristic: {heuristic.text} (target: {heuristic.target}).\n"
+            'Give the sequence of actions that achieves it, as JSON: {"plan": ["action(arg, ...)", ...]}.'
+        )
         return parse_steps(self.chat.complete([{"role": "user", "content": prompt}]), self.problem)
 
 
@@ -148,12 +151,15 @@ class NoTaskPlanner:
             proposal = Proposal(steps, *self.validate(heuristic, steps, problem))
         return dataclasses.replace(heuristic, backend=self.name, proposal=proposal)
 
-    def validate(self, heuristic: Heuristic, steps: tuple[PlanStep, ...],
-                 base: Problem | None = None) -> tuple[bool, str]:
+    def validate(
+        self, heuristic: Heuristic, steps: tuple[PlanStep, ...], base: Problem | None = None
+    ) -> tuple[bool, str]:
         """UP's verdict on the sequence for the heuristic's task: (valid, reason)."""
         problem = with_task(base or self.problem, heuristic.task)
-        plan = SequentialPlan([ActionInstance(problem.action(s.action), [problem.object(a) for a in s.args])
-                               for s in steps], environment=problem.environment)
+        plan = SequentialPlan(
+            [ActionInstance(problem.action(s.action), [problem.object(a) for a in s.args]) for s in steps],
+            environment=problem.environment,
+        )
         verdict = self.validator.validate(problem, plan)
         if verdict.status == ValidationResultStatus.VALID:
             return True, "valid"

@@ -9,8 +9,15 @@ from __future__ import annotations
 from oceanplan.errors import InputError
 from oceanplan.types import LandscapeDescriptor, Observation, object_name
 
-_AREA_WORDS = {"left": "left", "right": "right", "front": "front", "ahead": "front", "center": "front",
-               "back": "back", "behind": "back"}
+_AREA_WORDS = {
+    "left": "left",
+    "right": "right",
+    "front": "front",
+    "ahead": "front",
+    "center": "front",
+    "back": "back",
+    "behind": "back",
+}
 
 
 def parse_seen(text: str, confidence: float = 1.0) -> Observation:

@@ -31,8 +31,15 @@ class OpenAIPlanner:
 
     name = "openai"
 
-    def __init__(self, problem: Problem, knowledge: Knowledge, config: LLMConfig, log: Callable[[str], object],
-                 fallback: Callable[[], object], sleep: Callable[[float], None] = time.sleep) -> None:
+    def __init__(
+        self,
+        problem: Problem,
+        knowledge: Knowledge,
+        config: LLMConfig,
+        log: Callable[[str], object],
+        fallback: Callable[[], object],
+        sleep: Callable[[float], None] = time.sleep,
+    ) -> None:
         self.problem = problem
         self.knowledge = knowledge
         self.config = config
@@ -55,9 +62,14 @@ class OpenAIPlanner:
                     messages = [*messages, {"role": "assistant", "content": content}, prompts.correction(exc)]
                     continue
                 area = next((lit.args[0] for lit in answer.task.s_goal if lit.predicate == "explored"), None)
-                return Heuristic(answer.heuristic, answer.target, answer.task, area,
-                                 explanation=f"answer of model {self.config.remote.model!r} at attempt {attempt + 1}",
-                                 backend=self.name)
+                return Heuristic(
+                    answer.heuristic,
+                    answer.target,
+                    answer.task,
+                    area,
+                    explanation=f"answer of model {self.config.remote.model!r} at attempt {attempt + 1}",
+                    backend=self.name,
+                )
         except TransportError as exc:
             reason = str(exc)
         self.chat.log(f"llm falling back to the embedded backend: {reason}")

@@ -1,10 +1,10 @@
 """The LLM planner's one protocol and its backend registry (name -> factory, imported lazily, and its needs).
 
-    find_backend(config.llm.backend).embeds      # checks the name; whether the model's worker must start
-    planner = make_planner(config.llm, problem)
-    semantic_map = semantic_map.update(scene, explored=areas_navigated_last_phase)   # M_t
-    heuristic = planner.plan("Search the aborted warship", scene, semantic_map)
-    plan = PlanningSession(problem).solve(heuristic.task)
+find_backend(config.llm.backend).embeds      # checks the name; whether the model's worker must start
+planner = make_planner(config.llm, problem)
+semantic_map = semantic_map.update(scene, explored=areas_navigated_last_phase)   # M_t
+heuristic = planner.plan("Search the aborted warship", scene, semantic_map)
+plan = PlanningSession(problem).solve(heuristic.task)
 """
 
 from __future__ import annotations
@@ -108,8 +108,7 @@ def find_backend(name: str, where: str = "llm") -> Backend:
     try:
         return BACKENDS[name]
     except KeyError:
-        raise InputError(f"unknown LLM backend {name!r}; expected one of: {', '.join(BACKENDS)}",
-                         where=where) from None
+        raise InputError(f"unknown LLM backend {name!r}; expected one of: {', '.join(BACKENDS)}", where=where) from None
 
 
 def default_problem() -> Problem:
@@ -119,11 +118,16 @@ def default_problem() -> Problem:
     return pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
 
 
-def make_planner(config: LLMConfig | None = None, problem: Problem | None = None,
-                 log: Callable[[str], object] | None = None, backend: str | None = None) -> LLMPlanner:
+def make_planner(
+    config: LLMConfig | None = None,
+    problem: Problem | None = None,
+    log: Callable[[str], object] | None = None,
+    backend: str | None = None,
+) -> LLMPlanner:
     """Build the configured backend (or `backend`, overriding the config) over `problem`."""
     config = config or LLMConfig()
     entry = find_backend(backend or config.backend)
-    ctx = PlannerContext(problem or default_problem(), load_knowledge(config.knowledge or None), config,
-                         log or LOG.info)
+    ctx = PlannerContext(
+        problem or default_problem(), load_knowledge(config.knowledge or None), config, log or LOG.info
+    )
     return entry.build(ctx)

@@ -42,16 +42,26 @@ def _answer(heuristic: str, target: str, texts: tuple[str, str]) -> str:
 
 
 EXAMPLES = (
-    ("Command: Search the aborted warship\nObjects in view: a warship center-far\nLandscapes in view: none",
-     _answer("Directly survey the warship", "warship", survey_text("warship"))),
-    ("Command: Search the coral reef\nObjects in view: none\n"
-     "Landscapes in view: a bright plain on the left; a dark rocky hill on the right",
-     _answer("Explore the bright plain on the left: coral reefs grow on bright shallow plains with ample sunlight",
-             "coral_reef", explore_text("coral_reef", "left"))),
-    ("Command: Search the glider near coral reef\nObjects in view: a warship right-far; a glider right-far\n"
-     "Landscapes in view: none",
-     _answer("Search the left area for the other glider near the coral reef", "glider",
-             explore_text("glider", "left"))),
+    (
+        "Command: Search the aborted warship\nObjects in view: a warship center-far\nLandscapes in view: none",
+        _answer("Directly survey the warship", "warship", survey_text("warship")),
+    ),
+    (
+        "Command: Search the coral reef\nObjects in view: none\n"
+        "Landscapes in view: a bright plain on the left; a dark rocky hill on the right",
+        _answer(
+            "Explore the bright plain on the left: coral reefs grow on bright shallow plains with ample sunlight",
+            "coral_reef",
+            explore_text("coral_reef", "left"),
+        ),
+    ),
+    (
+        "Command: Search the glider near coral reef\nObjects in view: a warship right-far; a glider right-far\n"
+        "Landscapes in view: none",
+        _answer(
+            "Search the left area for the other glider near the coral reef", "glider", explore_text("glider", "left")
+        ),
+    ),
 )
 
 
@@ -75,8 +85,9 @@ def user_prompt(command: str, scene: SceneDescription, semantic_map: SemanticMap
     return f"Command: {command}\nObjects in view: {objects}\nLandscapes in view: {landscapes}\n{semantic_map}"
 
 
-def messages(problem: Problem, knowledge: Knowledge, command: str, scene: SceneDescription,
-             semantic_map: SemanticMap) -> list[ChatCompletionMessageParam]:
+def messages(
+    problem: Problem, knowledge: Knowledge, command: str, scene: SceneDescription, semantic_map: SemanticMap
+) -> list[ChatCompletionMessageParam]:
     out: list[ChatCompletionMessageParam] = [{"role": "system", "content": system_prompt(problem, knowledge)}]
     for query, response in EXAMPLES:
         out += [{"role": "user", "content": query}, {"role": "assistant", "content": response}]
@@ -85,5 +96,8 @@ def messages(problem: Problem, knowledge: Knowledge, command: str, scene: SceneD
 
 
 def correction(error: Exception) -> ChatCompletionUserMessageParam:
-    return {"role": "user", "content": f"That answer was rejected: {error}. Reply again with only the JSON object, "
-                                       "using only the predicates and objects listed."}
+    return {
+        "role": "user",
+        "content": f"That answer was rejected: {error}. Reply again with only the JSON object, "
+        "using only the predicates and objects listed.",
+    }

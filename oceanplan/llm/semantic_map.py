@@ -31,8 +31,10 @@ class Sighting:
     def __str__(self) -> str:
         where = self.position or AREA_PHRASE[self.area]
         heading = "" if self.heading_deg is None else f", heading {self.heading_deg:.0f} deg"
-        return f"phase {self.phase}: {self.kind} {self.name.replace('_', ' ')} {where} " \
-               f"(confidence {self.confidence:.2f}{heading})"
+        return (
+            f"phase {self.phase}: {self.kind} {self.name.replace('_', ' ')} {where} "
+            f"(confidence {self.confidence:.2f}{heading})"
+        )
 
 
 @dataclass(frozen=True)
@@ -46,15 +48,28 @@ class SemanticMap:
     places: tuple[Place, ...] = ()
     """Candidate places (PDDL area objects of this phase), best first by the search strategy."""
 
-    def update(self, scene: SceneDescription, places: Iterable[Place] = (),
-               explored: Iterable[str] = ()) -> SemanticMap:
+    def update(
+        self, scene: SceneDescription, places: Iterable[Place] = (), explored: Iterable[str] = ()
+    ) -> SemanticMap:
         """The map after one more phase: the scene's sightings appended, this phase's places and those explored."""
         phase = self.phase + 1
-        new = [Sighting(phase, "object", o.label, o.area, o.confidence,
-                        scene.heading_deg if o.heading_deg is None else o.heading_deg, o.position)
-               for o in scene.objects]
-        new += [Sighting(phase, "landscape", d.kind, d.area, d.confidence, scene.heading_deg)
-                for d in scene.landscapes if d.distance_m == 0.0]  # remembered ones are sightings already
+        new = [
+            Sighting(
+                phase,
+                "object",
+                o.label,
+                o.area,
+                o.confidence,
+                scene.heading_deg if o.heading_deg is None else o.heading_deg,
+                o.position,
+            )
+            for o in scene.objects
+        ]
+        new += [
+            Sighting(phase, "landscape", d.kind, d.area, d.confidence, scene.heading_deg)
+            for d in scene.landscapes
+            if d.distance_m == 0.0
+        ]  # remembered ones are sightings already
         return SemanticMap(self.sightings + tuple(new), frozenset(explored), phase, tuple(places))
 
     def objects(self, name: str | None = None) -> tuple[Sighting, ...]:
@@ -76,10 +91,12 @@ class SemanticMap:
         """'A glider is near the warship on the right': objects seen together in one area and phase."""
         lines = []
         for i, a in enumerate(self.sightings):
-            for b in self.sightings[i + 1:]:
+            for b in self.sightings[i + 1 :]:
                 if a.kind == b.kind == "object" and a.phase == b.phase and a.area == b.area and a.name != b.name:
-                    lines.append(f"A {b.name.replace('_', ' ')} is near the {a.name.replace('_', ' ')} "
-                                 f"{AREA_PHRASE[a.area]} (phase {a.phase})")
+                    lines.append(
+                        f"A {b.name.replace('_', ' ')} is near the {a.name.replace('_', ' ')} "
+                        f"{AREA_PHRASE[a.area]} (phase {a.phase})"
+                    )
         return tuple(dict.fromkeys(lines))
 
     def __str__(self) -> str:

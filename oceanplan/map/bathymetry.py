@@ -26,8 +26,16 @@ def _sigmoid(z: np.ndarray) -> np.ndarray:
 class Bathymetry:
     """Mean seabed height (z, m, negative down) per cell of a square grid, and its depth trend."""
 
-    def __init__(self, n: int, cell_m: float, *, trend_radius_m: float = 400.0, trend_reach_m: float = 150.0,
-                 level_m: float = 3.0, trend_scale_m: float = 1.5) -> None:
+    def __init__(
+        self,
+        n: int,
+        cell_m: float,
+        *,
+        trend_radius_m: float = 400.0,
+        trend_reach_m: float = 150.0,
+        level_m: float = 3.0,
+        trend_scale_m: float = 1.5,
+    ) -> None:
         self.n, self.cell_m = n, float(cell_m)
         self.trend_radius_m, self.trend_reach_m = trend_radius_m, trend_reach_m
         self.level_m, self.trend_scale_m = level_m, trend_scale_m
@@ -52,7 +60,7 @@ class Bathymetry:
                 return
         if self._n_track == len(self._track):
             grown = np.zeros((max(64, 2 * self._n_track), 3))
-            grown[:self._n_track] = self._track[:self._n_track]
+            grown[: self._n_track] = self._track[: self._n_track]
             self._track = grown
         self._track[self._n_track] = (x, y, seabed_z)
         self._n_track += 1
@@ -76,7 +84,7 @@ class Bathymetry:
     def soundings(self) -> np.ndarray:
         """(m, 3) rows of (x, y, seabed z): the track's samples, then the swath's per-cell means."""
         iy, ix = np.nonzero(self.count)
-        return np.concatenate([self._track[:self._n_track], self.total[iy, ix] / self.count[iy, ix, None]])
+        return np.concatenate([self._track[: self._n_track], self.total[iy, ix] / self.count[iy, ix, None]])
 
     def trend(self, x: float, y: float) -> np.ndarray:
         """(n, n, 3) P(deeper, shallower, level seabed | cell) than the median of all soundings so far (a
@@ -108,7 +116,8 @@ class Bathymetry:
             fade = np.exp(-np.maximum(np.sqrt(cx * cx + cy * cy) - reach, 0) / reach)
             p_deep, p_shallow = _sigmoid((deeper - lv) / sc), _sigmoid((-deeper - lv) / sc)
             rest = (1 - fade) / 3
-            out = np.stack([fade * p_deep + rest, fade * p_shallow + rest, fade * (1 - p_deep - p_shallow) + rest],
-                           axis=2)
+            out = np.stack(
+                [fade * p_deep + rest, fade * p_shallow + rest, fade * (1 - p_deep - p_shallow) + rest], axis=2
+            )
         self._trend = (key, out)
         return out

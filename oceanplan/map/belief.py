@@ -71,11 +71,21 @@ class Sighting:
 class BeliefMap:
     """Coverage, landscape and depth belief, sightings and the target posterior over one mission square."""
 
-    def __init__(self, size_m: float, cell_m: float = 5.0, kinds: tuple[str, ...] = LANDSCAPE_KINDS,
-                 pd: float = 0.8, *, recovered_after_s: float = 120.0, landscape_spread_m: float = 60.0,
-                 trend_radius_m: float = 400.0, trend_reach_m: float = 150.0, level_m: float = 3.0,
-                 trend_scale_m: float = 1.5,
-                 prior_floor: float = 0.05) -> None:
+    def __init__(
+        self,
+        size_m: float,
+        cell_m: float = 5.0,
+        kinds: tuple[str, ...] = LANDSCAPE_KINDS,
+        pd: float = 0.8,
+        *,
+        recovered_after_s: float = 120.0,
+        landscape_spread_m: float = 60.0,
+        trend_radius_m: float = 400.0,
+        trend_reach_m: float = 150.0,
+        level_m: float = 3.0,
+        trend_scale_m: float = 1.5,
+        prior_floor: float = 0.05,
+    ) -> None:
         if not (size_m > 0 and cell_m > 0 and cell_m <= size_m):
             raise InputError(f"a map of {size_m!r} m with {cell_m!r} m cells", where="belief map")
         if not 0.0 < pd < 1.0:
@@ -108,8 +118,14 @@ class BeliefMap:
         self._sweep = np.full((n, n), -1, np.int64)
         self._sweep_ids: dict[Hashable, int] = {}
         self.landscape = Landscape(n, cell_m, self.kinds, landscape_spread_m)
-        self.bathymetry = Bathymetry(n, cell_m, trend_radius_m=trend_radius_m, trend_reach_m=trend_reach_m,
-                                     level_m=level_m, trend_scale_m=trend_scale_m)
+        self.bathymetry = Bathymetry(
+            n,
+            cell_m,
+            trend_radius_m=trend_radius_m,
+            trend_reach_m=trend_reach_m,
+            level_m=level_m,
+            trend_scale_m=trend_scale_m,
+        )
         self.sightings: tuple[Sighting, ...] = ()
         self.n_looks = 0
         """Frames that covered some cell."""
@@ -133,9 +149,20 @@ class BeliefMap:
         return min(max(int(y // c), 0), top), min(max(int(x // c), 0), top)
 
     # ---- evidence in -------------------------------------------------------------------------------
-    def look(self, x: float, y: float, heading_rad: float, fov_deg: float, range_m: float,
-             landscape: Mapping[str, float] | None = None, time_s: float = 0.0, *,
-             sweep: Hashable | None = None, near_m: float = 0.0, pd: float | None = None) -> int:
+    def look(
+        self,
+        x: float,
+        y: float,
+        heading_rad: float,
+        fov_deg: float,
+        range_m: float,
+        landscape: Mapping[str, float] | None = None,
+        time_s: float = 0.0,
+        *,
+        sweep: Hashable | None = None,
+        near_m: float = 0.0,
+        pd: float | None = None,
+    ) -> int:
         """One camera frame's seabed footprint (the sector of half-angle fov/2 about `heading_rad`, ENU: 0 =
         east, counter-clockwise, from `near_m` out to the horizontal `range_m`) looked at, seeing nothing of
         the target. Frames with the same `sweep` key count one look per cell: overlapping views of one
@@ -174,8 +201,7 @@ class BeliefMap:
             self.landscape.add(win, mask, landscape)
         return count
 
-    def _searched(self, win: tuple[slice, slice], mask: np.ndarray, miss: np.ndarray, time_s: float,
-                  pd: float) -> None:
+    def _searched(self, win: tuple[slice, slice], mask: np.ndarray, miss: np.ndarray, time_s: float, pd: float) -> None:
         """Book cells `mask` of window `win` as covered, and `miss` of them as an independent look that saw
         nothing of the target (detecting it with probability `pd`)."""
         first = self.first_look[win]
@@ -184,8 +210,16 @@ class BeliefMap:
         self.survival[win][miss] *= np.float32(1.0 - pd)
         self._posterior = None
 
-    def look_swath(self, x0: float, y0: float, x1: float, y1: float, time_s: float, pd: float,
-                   clear: tuple[tuple[float, float], ...] = ()) -> int:
+    def look_swath(
+        self,
+        x0: float,
+        y0: float,
+        x1: float,
+        y1: float,
+        time_s: float,
+        pd: float,
+        clear: tuple[tuple[float, float], ...] = (),
+    ) -> int:
         """One sonar ping's swath: the seabed strip from (x0, y0) to (x1, y1) (its outermost returns) looked
         at, the target not seen there, except within CONTACT_RADIUS_M of the points in `clear` (what the
         ping saw standing off the seabed: the contact's own evidence, :meth:`contact`). Returns the cells."""
@@ -222,9 +256,15 @@ class BeliefMap:
             if math.hypot(old.x - x, old.y - y) <= CONTACT_MERGE_M:
                 old_pings = old.pings
                 k, again = old.pings, time_s != old.last_s
-                new = Contact((k * old.x + x) / (k + 1), (k * old.y + y) / (k + 1), max(old.height_m, height_m),
-                              old.time_s, k + again, time_s)
-                self.contacts = (*self.contacts[:i], new, *self.contacts[i + 1:])
+                new = Contact(
+                    (k * old.x + x) / (k + 1),
+                    (k * old.y + y) / (k + 1),
+                    max(old.height_m, height_m),
+                    old.time_s,
+                    k + again,
+                    time_s,
+                )
+                self.contacts = (*self.contacts[:i], new, *self.contacts[i + 1 :])
                 break
         else:
             new = Contact(float(x), float(y), float(height_m), float(time_s), 1, float(time_s))
@@ -315,8 +355,9 @@ class BeliefMap:
         for empty weights. Recomputed each phase from the current beliefs; the looks are kept."""
         unknown = sorted(set(weights) - set(self.classes))
         if unknown:
-            raise InputError(f"unknown class {unknown[0]!r}; expected one of: {', '.join(self.classes)}",
-                             where="belief map prior")
+            raise InputError(
+                f"unknown class {unknown[0]!r}; expected one of: {', '.join(self.classes)}", where="belief map prior"
+            )
         bad = [k for k, v in weights.items() if not (math.isfinite(v) and v >= 0)]
         if bad:
             raise InputError(f"weight of {bad[0]!r} is {weights[bad[0]]!r}; expected >= 0", where="belief map prior")
@@ -336,8 +377,9 @@ class BeliefMap:
         """A prior given cell by cell (from elsewhere, or a test's), normalised; the looks are kept."""
         prior = np.asarray(prior, float)
         if prior.shape != (self.n, self.n) or not np.isfinite(prior).all() or prior.min() < 0 or prior.sum() <= 0:
-            raise InputError(f"a cell prior must be ({self.n}, {self.n}), finite, >= 0 and not all 0",
-                             where="belief map prior")
+            raise InputError(
+                f"a cell prior must be ({self.n}, {self.n}), finite, >= 0 and not all 0", where="belief map prior"
+            )
         self._prior = prior / prior.sum()
         self._posterior = None
 
@@ -383,13 +425,15 @@ class BeliefMap:
         p = self.probability
         nz = p[p > 0]
         survive = self.survival
-        return {"covered_ha": round(float(self.covered.sum()) * self.cell_m**2 / 1e4, 2),
-                "track_m": round(self.track_m, 1),
-                "recovered_fraction": round(self.recovered_fraction, 3),
-                "entropy_bits": round(float(-(nz * np.log2(nz)).sum()), 2),
-                "max_probability": float(f"{float(p.max()):.3g}"),
-                "pod": round(float(1.0 - (self._prior * survive).sum()), 4),
-                "sightings": len(self.sightings),
-                "contacts": sum(c.confirmed for c in self.contacts),
-                "contacts_pending": len(self.pending()),
-                "looks": self.n_looks}
+        return {
+            "covered_ha": round(float(self.covered.sum()) * self.cell_m**2 / 1e4, 2),
+            "track_m": round(self.track_m, 1),
+            "recovered_fraction": round(self.recovered_fraction, 3),
+            "entropy_bits": round(float(-(nz * np.log2(nz)).sum()), 2),
+            "max_probability": float(f"{float(p.max()):.3g}"),
+            "pod": round(float(1.0 - (self._prior * survive).sum()), 4),
+            "sightings": len(self.sightings),
+            "contacts": sum(c.confirmed for c in self.contacts),
+            "contacts_pending": len(self.pending()),
+            "looks": self.n_looks,
+        }

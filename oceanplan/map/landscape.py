@@ -42,8 +42,9 @@ class Landscape:
         not named ({'narrow canyon': 0.7} leaves 0.15 to each of two others)."""
         unknown = sorted(set(landscape) - set(self.kinds))
         if unknown:
-            raise InputError(f"unknown landscape {unknown[0]!r}; expected one of: {', '.join(self.kinds)}",
-                             where="belief map")
+            raise InputError(
+                f"unknown landscape {unknown[0]!r}; expected one of: {', '.join(self.kinds)}", where="belief map"
+            )
         p = np.array([max(float(landscape.get(k, 0.0)), 0.0) for k in self.kinds])
         missing = [i for i, k in enumerate(self.kinds) if k not in landscape]
         if missing:
@@ -74,8 +75,9 @@ class Landscape:
         fine = []
         for i in range(k):
             coarse = np.bincount(where, obs[:, i], nc * nc).astype(np.float32).reshape(nc, nc) / (f * f)
-            fine.append(cv2.remap(cv2.GaussianBlur(coarse, (0, 0), sigma), self._grid[1], self._grid[2],
-                                  cv2.INTER_LINEAR))
+            fine.append(
+                cv2.remap(cv2.GaussianBlur(coarse, (0, 0), sigma), self._grid[1], self._grid[2], cv2.INTER_LINEAR)
+            )
         # the observed share nearby is the sum of the spread beliefs (each observed cell's sums to 1)
         weight = sum(fine) + np.float32(LANDSCAPE_PSEUDO)
         belief = np.stack([(p + np.float32(LANDSCAPE_PSEUDO / k)) / weight for p in fine], axis=2)

@@ -50,15 +50,32 @@ def landscape_evidence(scene: SceneDescription, kinds: Sequence[str]) -> dict[st
     return None if total <= 0 else {k: w / total for k, w in weights.items()}
 
 
-def observe_views(belief: BeliefMap, views: Sequence, x: float, y: float, altitude_m: float,
-                  visibility_m: float, fov_deg: float, time_s: float) -> None:
+def observe_views(
+    belief: BeliefMap,
+    views: Sequence,
+    x: float,
+    y: float,
+    altitude_m: float,
+    visibility_m: float,
+    fov_deg: float,
+    time_s: float,
+) -> None:
     """Fold one sense sweep into the map: footprints, landscape evidence and sightings."""
     reach = reach_m(altitude_m, visibility_m) or MIN_REACH_M  # beyond the visibility: looked at, seen nothing
     pd = detection(belief.pd, altitude_m, visibility_m)
     third = math.radians(fov_deg) / 3
     for view in views:
-        belief.look(x, y, view.heading, fov_deg, reach, landscape_evidence(view.scene, belief.kinds), time_s,
-                    sweep=time_s, pd=pd)  # overlapping views of one sweep are one look per cell
+        belief.look(
+            x,
+            y,
+            view.heading,
+            fov_deg,
+            reach,
+            landscape_evidence(view.scene, belief.kinds),
+            time_s,
+            sweep=time_s,
+            pd=pd,
+        )  # overlapping views of one sweep are one look per cell
         for obs in view.scene.objects:
             r = CLOSE_RANGE_M if obs.position == "close" else 0.5 * reach
             bearing = view.heading + THIRD_RAD.get(obs.position, 0.0) * third

@@ -72,9 +72,15 @@ def _outline(img: np.ndarray, covered: np.ndarray, s: int, dx: int) -> None:
     cv2.drawContours(img, contours, -1, (200, 200, 200), 1, offset=(dx, 0))
 
 
-def save_picture(belief_map: BeliefMap, path: str | Path, *, track: Iterable[tuple[float, float]] | None = None,
-                 places: Sequence[Place] = (), chosen: Place | str | None = None,
-                 truth: Truth | None = None) -> Path:
+def save_picture(
+    belief_map: BeliefMap,
+    path: str | Path,
+    *,
+    track: Iterable[tuple[float, float]] | None = None,
+    places: Sequence[Place] = (),
+    chosen: Place | str | None = None,
+    truth: Truth | None = None,
+) -> Path:
     """Write the picture as a PNG; `track` defaults to the map's own dead-reckoned track. Returns the path."""
     bm, s = belief_map, scale(belief_map)
     side = bm.n * s
@@ -96,8 +102,16 @@ def save_picture(belief_map: BeliefMap, path: str | Path, *, track: Iterable[tup
             centre = pix(x, y, dx)
             cv2.circle(img, centre, radius, colour, thick, cv2.LINE_AA)
             if label:
-                cv2.putText(img, label, (centre[0] + radius + 2, centre[1] + 4), cv2.FONT_HERSHEY_SIMPLEX, 0.35,
-                            colour, 1, cv2.LINE_AA)
+                cv2.putText(
+                    img,
+                    label,
+                    (centre[0] + radius + 2, centre[1] + 4),
+                    cv2.FONT_HERSHEY_SIMPLEX,
+                    0.35,
+                    colour,
+                    1,
+                    cv2.LINE_AA,
+                )
 
     for dx in (0, side):
         _outline(img, bm.covered, s, dx)

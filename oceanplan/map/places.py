@@ -33,8 +33,7 @@ SURE = 0.55
 MAX_SIGHTINGS = 2
 """Sightings take at most this many of the k places (the newest, one per label)."""
 COMPASS = ("north", "north-east", "east", "south-east", "south", "south-west", "west", "north-west")
-TREND_WORDS = {"deeper seabed": "deepening seabed", "shallower seabed": "rising seabed",
-               "level seabed": "level seabed"}
+TREND_WORDS = {"deeper seabed": "deepening seabed", "shallower seabed": "rising seabed", "level seabed": "level seabed"}
 _NAME = re.compile(r"region_(\d+)_(\d+)")
 
 
@@ -152,8 +151,9 @@ def _ha(area_m2: float) -> str:
     return f"{ha:.2g} ha" if ha < 10 else f"{ha:.0f} ha"
 
 
-def _make(blocks: Blocks, members: np.ndarray, kind: str, x: float, y: float, pd: float,
-          speed_mps: float, look_s: float) -> Place:
+def _make(
+    blocks: Blocks, members: np.ndarray, kind: str, x: float, y: float, pd: float, speed_mps: float, look_s: float
+) -> Place:
     """The place of a patch (boolean block mask): its best block to visit by rate, named by that block."""
     mass = blocks.mass[members]
     bj_all, bi_all = np.nonzero(members)
@@ -179,8 +179,17 @@ def _patches(mask: np.ndarray, octant: np.ndarray, key: np.ndarray | None = None
     return out
 
 
-def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_mps: float = 1.5,
-               look_s: float = LOOK_S, revisit: bool = False, block_m: float = BLOCK_M) -> tuple[Place, ...]:
+def candidates(
+    belief_map: BeliefMap,
+    x: float,
+    y: float,
+    *,
+    k: int = 6,
+    speed_mps: float = 1.5,
+    look_s: float = LOOK_S,
+    revisit: bool = False,
+    block_m: float = BLOCK_M,
+) -> tuple[Place, ...]:
     """Up to k places, best first by probability found per second. Explored blocks are offered only
     with `revisit` (everything seen: look again where the target is still most probable)."""
     blocks = Blocks(belief_map, block_m)
@@ -191,8 +200,9 @@ def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_m
     land = blocks.landscape
     sure = ~blocks.explored & ~frontier & (land.max(axis=2) >= SURE)
     places = [_make(blocks, m, "frontier", x, y, pd, speed_mps, look_s) for m in _patches(frontier, octant)]
-    places += [_make(blocks, m, "landscape", x, y, pd, speed_mps, look_s)
-               for m in _patches(sure, octant, land.argmax(axis=2))]
+    places += [
+        _make(blocks, m, "landscape", x, y, pd, speed_mps, look_s) for m in _patches(sure, octant, land.argmax(axis=2))
+    ]
     # the richest blocks anywhere (a far, rich place can win) and the best by rate, each on its own
     taken = frontier | sure
     open_ = ~taken if revisit else ~taken & ~blocks.explored
@@ -206,10 +216,11 @@ def candidates(belief_map: BeliefMap, x: float, y: float, *, k: int = 6, speed_m
             one[bj, bi] = True
             places.append(_make(blocks, one, "landscape", x, y, pd, speed_mps, look_s))
     places.sort(key=lambda p: -p.score)
-    sightings = _sightings(blocks, x, y, speed_mps, look_s) + contact_places(belief_map, x, y, speed_mps=speed_mps,
-                                                                             look_s=look_s, blocks=blocks)
+    sightings = _sightings(blocks, x, y, speed_mps, look_s) + contact_places(
+        belief_map, x, y, speed_mps=speed_mps, look_s=look_s, blocks=blocks
+    )
     names = {p.name for p in sightings}
-    chosen = sightings + [p for p in places if p.name not in names][:max(k - len(sightings), 0)]
+    chosen = sightings + [p for p in places if p.name not in names][: max(k - len(sightings), 0)]
     return tuple(sorted(chosen, key=lambda p: -p.score)[:k])
 
 
@@ -221,23 +232,51 @@ def _sightings(blocks: Blocks, x: float, y: float, speed_mps: float, look_s: flo
         latest[s.label] = s
     out: list[Place] = []
     for s in sorted(latest.values(), key=lambda s: -s.time_s)[:MAX_SIGHTINGS]:
-        p = place_at(bm, s.x, s.y, x, y, "sighting", f"the {s.label.replace('_', ' ')} seen (confidence "
-                     f"{s.confidence:.2f})", speed_mps=speed_mps, look_s=look_s, blocks=blocks)
+        p = place_at(
+            bm,
+            s.x,
+            s.y,
+            x,
+            y,
+            "sighting",
+            f"the {s.label.replace('_', ' ')} seen (confidence {s.confidence:.2f})",
+            speed_mps=speed_mps,
+            look_s=look_s,
+            blocks=blocks,
+        )
         if p.name not in {q.name for q in out}:
             out.append(p)
     return out
 
 
-def contact_places(belief_map: BeliefMap, x: float, y: float, *, speed_mps: float = 1.5, look_s: float = LOOK_S,
-                   block_m: float = BLOCK_M, blocks: Blocks | None = None) -> list[Place]:
+def contact_places(
+    belief_map: BeliefMap,
+    x: float,
+    y: float,
+    *,
+    speed_mps: float = 1.5,
+    look_s: float = LOOK_S,
+    block_m: float = BLOCK_M,
+    blocks: Blocks | None = None,
+) -> list[Place]:
     """The sonar contacts no camera has looked at, best first, at most MAX_SIGHTINGS, one per block. A
     contact's probability is the posterior mass on its spot, its score that mass found per second (a
     camera at the spot sees all of it, unlike a block's visit, scored by the ground around it)."""
     blocks = blocks or Blocks(belief_map, block_m)
     out: dict[str, Place] = {}
     for c in belief_map.pending():
-        p = place_at(belief_map, c.x, c.y, x, y, "contact", f"a sonar contact standing {c.height_m:.0f} m off the "
-                     f"seabed, not looked at yet:", speed_mps=speed_mps, look_s=look_s, blocks=blocks)
+        p = place_at(
+            belief_map,
+            c.x,
+            c.y,
+            x,
+            y,
+            "contact",
+            f"a sonar contact standing {c.height_m:.0f} m off the seabed, not looked at yet:",
+            speed_mps=speed_mps,
+            look_s=look_s,
+            blocks=blocks,
+        )
         mass = belief_map.mass_near(c.x, c.y, CONTACT_RADIUS_M)
         p = replace(p, probability=mass, score=belief_map.pd * mass / (p.distance_m / speed_mps + look_s))
         if p.name not in out or p.score > out[p.name].score:
@@ -250,9 +289,20 @@ def block_rate(place: Place, pd: float, speed_mps: float = 1.5, look_s: float = 
     return pd * place.probability / (place.distance_m / speed_mps + look_s)
 
 
-def place_at(belief_map: BeliefMap, tx: float, ty: float, x: float, y: float, kind: str, text: str = "", *,
-             speed_mps: float = 1.5, look_s: float = LOOK_S, block_m: float = BLOCK_M,
-             blocks: Blocks | None = None) -> Place:
+def place_at(
+    belief_map: BeliefMap,
+    tx: float,
+    ty: float,
+    x: float,
+    y: float,
+    kind: str,
+    text: str = "",
+    *,
+    speed_mps: float = 1.5,
+    look_s: float = LOOK_S,
+    block_m: float = BLOCK_M,
+    blocks: Blocks | None = None,
+) -> Place:
     """A place at a given point (a pattern's waypoint, a sighting), named by the block holding it, seen
     from the vehicle at (x, y); `text` leads its words."""
     blocks = blocks or Blocks(belief_map, block_m)
@@ -263,12 +313,14 @@ def place_at(belief_map: BeliefMap, tx: float, ty: float, x: float, y: float, ki
     mass = float(blocks.mass[bj, bi])
     lead = text or blocks.words(bj, bi)
     rate = belief_map.pd * float(blocks.reach[bj, bi]) / (d / speed_mps + look_s)
-    return Place(name_of(bi, bj), tx, ty, kind, float(blocks.area[bj, bi]), mass, d, b,
-                 f"{lead} {where_words(d, b)}", rate)
+    return Place(
+        name_of(bi, bj), tx, ty, kind, float(blocks.area[bj, bi]), mass, d, b, f"{lead} {where_words(d, b)}", rate
+    )
 
 
-def explored_blocks(belief_map: BeliefMap, *, block_m: float = BLOCK_M, threshold: float = EXPLORED_AT
-                    ) -> tuple[str, ...]:
+def explored_blocks(
+    belief_map: BeliefMap, *, block_m: float = BLOCK_M, threshold: float = EXPLORED_AT
+) -> tuple[str, ...]:
     """Names of the blocks whose coverage share reached `threshold`."""
     blocks = Blocks(belief_map, block_m)
     bj, bi = np.nonzero(blocks.coverage >= threshold)

@@ -42,8 +42,11 @@ class SonarSettings:
 
     def __post_init__(self) -> None:
         if not (0.0 < self.pd < 1.0 and 0.0 < self.false_rate < self.pd and self.standing_m > 0.0):
-            raise InputError(f"sonar_pd {self.pd!r} must lie in (0, 1), contact_false_rate {self.false_rate!r} in "
-                             f"(0, sonar_pd) and contact_m {self.standing_m!r} be > 0", where="[search]")
+            raise InputError(
+                f"sonar_pd {self.pd!r} must lie in (0, 1), contact_false_rate {self.false_rate!r} in "
+                f"(0, sonar_pd) and contact_m {self.standing_m!r} be > 0",
+                where="[search]",
+            )
 
     @property
     def gain(self) -> float:
@@ -57,8 +60,9 @@ def swath_m(half_angle_deg: float, altitude_m: float, reach_m: float = REACH_M, 
     return (1.0 - overlap) * 2.0 * min(reach_m, altitude_m * math.tan(math.radians(half_angle_deg)))
 
 
-def seabed_points(angles: np.ndarray, ranges: np.ndarray, below_m: float, x: float, y: float, z: float,
-                  heading: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def seabed_points(
+    angles: np.ndarray, ranges: np.ndarray, below_m: float, x: float, y: float, z: float, heading: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(across, x, y, z) of the beams that returned, ordered from starboard to port (across + to port)."""
     ok = np.isfinite(ranges)
     a, r = angles[ok], ranges[ok]
@@ -84,8 +88,16 @@ def standing(across: np.ndarray, pz: np.ndarray, window_m: float = WINDOW_M, rou
     return height
 
 
-def observe_ping(belief: BeliefMap, ping: MultibeamPing, x: float, y: float, z: float, heading: float, time_s: float,
-                 settings: SonarSettings) -> tuple[Contact, ...]:
+def observe_ping(
+    belief: BeliefMap,
+    ping: MultibeamPing,
+    x: float,
+    y: float,
+    z: float,
+    heading: float,
+    time_s: float,
+    settings: SonarSettings,
+) -> tuple[Contact, ...]:
     """Fold one ping taken at the dead-reckoned (x, y, z) and compass `heading` into the map; returns the
     contacts it added to or made."""
     across, px, py, pz = seabed_points(ping.angles, ping.ranges, ping.below_m, x, y, z, heading)
@@ -103,7 +115,7 @@ def observe_ping(belief: BeliefMap, ping: MultibeamPing, x: float, y: float, z: 
         end = k
         while end + 1 < len(up) and up[end + 1]:
             end += 1
-        top = k + int(np.argmax(height[k:end + 1]))
+        top = k + int(np.argmax(height[k : end + 1]))
         if k == 0 or end == len(up) - 1 or height[top] > MAX_CONTACT_M:  # a rise or a wall, not an object
             k = end + 1
             continue
@@ -112,6 +124,13 @@ def observe_ping(belief: BeliefMap, ping: MultibeamPing, x: float, y: float, z: 
         tops.append(top)
         k = end + 1
     found = tuple(belief.contact(float(px[i]), float(py[i]), float(height[i]), time_s, settings.gain) for i in tops)
-    belief.look_swath(float(px[0]), float(py[0]), float(px[-1]), float(py[-1]), time_s, settings.pd,
-                      clear=tuple((c.x, c.y) for c in found))
+    belief.look_swath(
+        float(px[0]),
+        float(py[0]),
+        float(px[-1]),
+        float(py[-1]),
+        time_s,
+        settings.pd,
+        clear=tuple((c.x, c.y) for c in found),
+    )
     return found

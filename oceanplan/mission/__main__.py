@@ -48,8 +48,15 @@ def check_names(config: Config, source: str = "config") -> None:
     find_strategy(config.search.strategy, where=f"{source} [search]")
 
 
-def run_mission(command: str, scenario: str, config_path: Path | None = None, seed: int | None = None,
-                out: Path | None = None, console: Console | None = None, config: Config | None = None) -> dict:
+def run_mission(
+    command: str,
+    scenario: str,
+    config_path: Path | None = None,
+    seed: int | None = None,
+    out: Path | None = None,
+    console: Console | None = None,
+    config: Config | None = None,
+) -> dict:
     """Run one mission and write its outputs; returns the report."""
     started = time.perf_counter()
     source = str(config_path) if config is None and config_path else "config"
@@ -66,8 +73,9 @@ def run_mission(command: str, scenario: str, config_path: Path | None = None, se
     try:
         outcome = mission.run()
         first = (mission.first_heuristic_at - started) if mission.first_heuristic_at else None
-        report = build_report(mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s,
-                              first_heuristic_s=first)
+        report = build_report(
+            mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s, first_heuristic_s=first
+        )
         write_media(mission, report)
     finally:
         mission.close()
@@ -91,11 +99,18 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(report, indent=2, sort_keys=True))
     else:
-        verdict = ("DONE" if report["success"] else "REPORTED, BUT NOT VERIFIED AGAINST GROUND TRUTH"
-                   if report["reported"] else f"ENDED ({report['end']})")
-        print(f"{verdict}: sim {report['sim_time_s']:.0f} s, wall {report['wall_time_s']:.1f} s, "
-              f"{report['distance_m']:.0f} m, {report['collisions']} collisions, replans {report['replans']}; "
-              f"outputs in {report['out_dir']}")
+        verdict = (
+            "DONE"
+            if report["success"]
+            else "REPORTED, BUT NOT VERIFIED AGAINST GROUND TRUTH"
+            if report["reported"]
+            else f"ENDED ({report['end']})"
+        )
+        print(
+            f"{verdict}: sim {report['sim_time_s']:.0f} s, wall {report['wall_time_s']:.1f} s, "
+            f"{report['distance_m']:.0f} m, {report['collisions']} collisions, replans {report['replans']}; "
+            f"outputs in {report['out_dir']}"
+        )
     return 0 if report["success"] else 1
 
 

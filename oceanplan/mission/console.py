@@ -37,8 +37,9 @@ class Console:
             if self.bar is not None:
                 self.bar.set_postfix_str(f"sim {t:.0f} s, {event['action']}")
         elif kind == "flag":
-            self._print(f"[{t:7.1f} s] flag {event['flag']} ({event['cause']}): {event['detail']} "
-                        f"→ {event['handled_by']}")
+            self._print(
+                f"[{t:7.1f} s] flag {event['flag']} ({event['cause']}): {event['detail']} → {event['handled_by']}"
+            )
         elif kind == "end":
             self._print(f"[{t:7.1f} s] end: {'success' if event['success'] else event['cause']}")
 

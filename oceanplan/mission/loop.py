@@ -86,8 +86,15 @@ class _Stages:
 class Mission:
     """A whole mission on one simulated world; `run()` returns the report's raw material."""
 
-    def __init__(self, command: str, scenario: str, config: Config, seed: int | None, out_dir: Path,
-                 on_event: Callable[[dict], None] | None = None) -> None:
+    def __init__(
+        self,
+        command: str,
+        scenario: str,
+        config: Config,
+        seed: int | None,
+        out_dir: Path,
+        on_event: Callable[[dict], None] | None = None,
+    ) -> None:
         self.command, self.config, self.out_dir = command, config, Path(out_dir)
         if config.mission.torch_threads > 0:
             torch.set_num_threads(config.mission.torch_threads)
@@ -112,17 +119,23 @@ class Mission:
             named = knowledge.named_in(command)
             self.command_target = named[0] if named else ""
             """The target class the command names word for word: what the oracle heads for, the report times."""
-            self.belief = BeliefMap(self.world.scenario.size_m, config.search.cell_m,
-                                    tuple(kind for kind, _ in knowledge.landscapes), config.search.pd)
+            self.belief = BeliefMap(
+                self.world.scenario.size_m,
+                config.search.cell_m,
+                tuple(kind for kind, _ in knowledge.landscapes),
+                config.search.pd,
+            )
             search = config.search
             known = knowledge.target(self.command_target).sonar_pd if self.command_target else None
-            self.sonar = SonarSettings(known or search.sonar_pd, search.contact_false_rate, search.contact_m) \
-                if search.multibeam else None
+            self.sonar = (
+                SonarSettings(known or search.sonar_pd, search.contact_false_rate, search.contact_m)
+                if search.multibeam
+                else None
+            )
             self.strategy = make_strategy(self._search_setup())
             self._pinged_at = -math.inf
         self.startup_stages = clock.seconds
-        self.context = dataclasses.replace(self.context, monitor=self._monitor,
-                                           describer=self.perception.describe)
+        self.context = dataclasses.replace(self.context, monitor=self._monitor, describer=self.perception.describe)
         self.replanner = Replanner(config.replan, clock=lambda: self.world.time)
         self.map = SemanticMap()
         self.track: list[tuple[float, float, float]] = []
@@ -152,8 +165,14 @@ class Mission:
         """Count and log a flag as handled by its owner; `how` says what a corrective control did."""
         self.flags[str(trigger.flag)] += 1
         owner = trigger.flag.owner
-        self.log("flag", flag=str(trigger.flag), cause=trigger.cause, detail=trigger.detail,
-                 direction=trigger.direction, handled_by=f"{owner}: {how}" if how else owner)
+        self.log(
+            "flag",
+            flag=str(trigger.flag),
+            cause=trigger.cause,
+            detail=trigger.detail,
+            direction=trigger.direction,
+            handled_by=f"{owner}: {how}" if how else owner,
+        )
 
     def _end(self, trigger: Trigger) -> Outcome:
         """Log a flag that ends the phase and hand it to its owner: on 0 the mission ends, on 1 the
@@ -189,14 +208,31 @@ class Mission:
         swath = 2 * min(self.world.scenario.visibility_m, MIN_REACH_M)
         if self.sonar is not None:  # the pattern's lanes as wide as the sonar sweeps at the start's altitude
             swath = max(swath, swath_m(self.world.multibeam_spec.half_angle_deg, self.world.dvl().altitude_m))
-        return SearchSetup(cfg.search, (start.x, start.y), start.heading, cfg.mission.max_sim_time_s, swath,
-                           cfg.motion.navigate_distance_m, SPEED, cfg.llm.seed, target)
+        return SearchSetup(
+            cfg.search,
+            (start.x, start.y),
+            start.heading,
+            cfg.mission.max_sim_time_s,
+            swath,
+            cfg.motion.navigate_distance_m,
+            SPEED,
+            cfg.llm.seed,
+            target,
+        )
 
     def _observe(self, views) -> None:
         """A sense sweep into the belief map (footprints, landscapes, sightings)."""
         x, y, _ = self.context.estimator.position
-        observe_views(self.belief, views, x, y, self.world.dvl().altitude_m, self.world.scenario.visibility_m,
-                      self.config.vlm.fov_deg, self.world.time)
+        observe_views(
+            self.belief,
+            views,
+            x,
+            y,
+            self.world.dvl().altitude_m,
+            self.world.scenario.visibility_m,
+            self.config.vlm.fov_deg,
+            self.world.time,
+        )
 
     def _places(self, x: float, y: float, heading: float):
         """This phase's places (best first) and the problem holding them as its area objects."""
@@ -209,8 +245,13 @@ class Mission:
 
     # ---- the loop --------------------------------------------------------------------------------
     def run(self) -> Outcome:
-        self.log("mission", command=self.command, scenario=self.world.scenario.name, seed=self.world.seed,
-                 config_hash=self.config.digest())
+        self.log(
+            "mission",
+            command=self.command,
+            scenario=self.world.scenario.name,
+            seed=self.world.seed,
+            config_hash=self.config.digest(),
+        )
         cfg = self.config.mission
         views = self._sweep()
         outcome = Outcome(Trigger(Flag.NONE, "start"))
@@ -241,15 +282,20 @@ class Mission:
         described = [(math.remainder(v.heading - heading, 2 * math.pi), v.scene) for v in views]
         scene = fold(described, math.degrees(heading), self.config.vlm.fov_deg)
         places, problem = self._places(x, y, heading)
-        explored = {p.name for p in places  # a contact stays unexplored until a camera looked at it
-                    if p.kind != "contact" and self.belief.explored(p.x, p.y, self.config.search.cell_m * 4)}
+        explored = {
+            p.name
+            for p in places  # a contact stays unexplored until a camera looked at it
+            if p.kind != "contact" and self.belief.explored(p.x, p.y, self.config.search.cell_m * 4)
+        }
         # Facts about targets persist; what is about the vehicle's surroundings (places explored, having
         # navigated or sensed here, being close to something) starts afresh each phase, from the scene
         # and the belief map.
-        self.state = {lit for lit in self.state if lit.predicate in LASTING} | {
-            Literal("detected", (o.label,)) for o in scene.objects} | {
-            Literal("approached", (o.label,)) for o in scene.objects if o.position == "close"} | {
-            Literal("explored", (a,)) for a in explored}
+        self.state = (
+            {lit for lit in self.state if lit.predicate in LASTING}
+            | {Literal("detected", (o.label,)) for o in scene.objects}
+            | {Literal("approached", (o.label,)) for o in scene.objects if o.position == "close"}
+            | {Literal("explored", (a,)) for a in explored}
+        )
         self.map = self.map.update(scene, places, explored)
         heuristic = self.llm.plan(self.command, scene, self.map)
         self.first_heuristic_at = self.first_heuristic_at or time.perf_counter()
@@ -258,26 +304,46 @@ class Mission:
         self.target = heuristic.target
         self.context = dataclasses.replace(self.context, places={p.name: (p.x, p.y) for p in places})
         self._phase_problem = problem
-        self.log("phase", phase=phase, heuristic=heuristic.text, target=heuristic.target,
-                 s_init=heuristic.s_init, s_goal=heuristic.s_goal, explanation=heuristic.explanation,
-                 scene=[o.text for o in scene.objects] + [d.text for d in scene.landscapes],
-                 places=[p.text for p in places], chosen=heuristic.area, belief=self.belief.state(),
-                 semantic_map=str(self.map))
+        self.log(
+            "phase",
+            phase=phase,
+            heuristic=heuristic.text,
+            target=heuristic.target,
+            s_init=heuristic.s_init,
+            s_goal=heuristic.s_goal,
+            explanation=heuristic.explanation,
+            scene=[o.text for o in scene.objects] + [d.text for d in scene.landscapes],
+            places=[p.text for p in places],
+            chosen=heuristic.area,
+            belief=self.belief.state(),
+            semantic_map=str(self.map),
+        )
         self._last_views = ()
         if heuristic.proposal is not None:  # the no-task-planner ablation: the model's own sequence
             self.proposals += 1
             self.invalid_plans += not heuristic.proposal.valid
-            self.log("proposal", plan=str(heuristic.proposal), valid=heuristic.proposal.valid,
-                     reason=heuristic.proposal.reason)
+            self.log(
+                "proposal",
+                plan=str(heuristic.proposal),
+                valid=heuristic.proposal.valid,
+                reason=heuristic.proposal.reason,
+            )
             plan = Plan(heuristic.proposal.steps, self.llm.name, heuristic.proposal.valid)
         else:
             try:
                 plan = self.session.solve(heuristic.task, base=problem)
             except NoPlanError as exc:
                 return self._end(self.replanner.no_plan(exc))
-        self.phases.append({"phase": phase, "heuristic": heuristic.text, "s_init": heuristic.s_init,
-                            "s_goal": heuristic.s_goal, "plan": [str(s) for s in plan.steps],
-                            "start_s": round(self.world.time, 1)})
+        self.phases.append(
+            {
+                "phase": phase,
+                "heuristic": heuristic.text,
+                "s_init": heuristic.s_init,
+                "s_goal": heuristic.s_goal,
+                "plan": [str(s) for s in plan.steps],
+                "start_s": round(self.world.time, 1),
+            }
+        )
         return self._execute(plan, heuristic.task)
 
     def _execute(self, plan: Plan, task: PlanningTask) -> Outcome:
@@ -297,8 +363,9 @@ class Mission:
                 if escalated is not None:
                     return Outcome(escalated)
                 try:
-                    steps = list(self.session.solve(PlanningTask(tuple(self.state), task.s_goal),
-                                                    base=self._phase_problem).steps)
+                    steps = list(
+                        self.session.solve(PlanningTask(tuple(self.state), task.s_goal), base=self._phase_problem).steps
+                    )
                 except NoPlanError as exc:
                     return Outcome(self.replanner.no_plan(exc))
                 self.log("plan", plan=[str(s) for s in steps], planner=self.session.planner, cause=violated.cause)
@@ -364,4 +431,3 @@ class Mission:
         self.session.close()
         self.world.close()
         self.events.close()
-

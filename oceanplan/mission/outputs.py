@@ -10,8 +10,18 @@ from pathlib import Path
 
 import numpy as np
 
-VERSIONED = ("oceanplan", "unified-planning", "up-pyperplan", "pybullet", "torch", "gymnasium",
-             "stable-baselines3", "opencv-python-headless", "sentence-transformers", "numpy")
+VERSIONED = (
+    "oceanplan",
+    "unified-planning",
+    "up-pyperplan",
+    "pybullet",
+    "torch",
+    "gymnasium",
+    "stable-baselines3",
+    "opencv-python-headless",
+    "sentence-transformers",
+    "numpy",
+)
 
 
 class FrameRecorder:

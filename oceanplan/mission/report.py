@@ -56,26 +56,30 @@ def command_reference(command: str) -> str | None:
     return min(hits)[2] if hits else None
 
 
-def build_report(mission, outcome, wall_time_s: float, startup_s: float,
-                 first_heuristic_s: float | None) -> dict:
+def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_heuristic_s: float | None) -> dict:
     world, estimator = mission.world, mission.context.estimator
     traj = world.trajectory
     truth = {o.name: o for o in world.ground_truth().objects}
     kinds = {o.name: o.kind for o in world.ground_truth().objects}
     targets: dict[str, dict[str, Any]] = {}
     for name, (x, y, z) in estimator.targets.items():
-        nearest = min((o for o in truth.values() if o.kind == name), default=None,
-                      key=lambda o: math.hypot(o.x - x, o.y - y))
+        nearest = min(
+            (o for o in truth.values() if o.kind == name), default=None, key=lambda o: math.hypot(o.x - x, o.y - y)
+        )
         error = None if nearest is None else round(math.hypot(nearest.x - x, nearest.y - y), 2)
-        targets[name] = {"estimate": [round(x, 2), round(y, 2), round(z, 2)], "error_m": error,
-                         "nearest_object": None if nearest is None else nearest.name}
+        targets[name] = {
+            "estimate": [round(x, 2), round(y, 2), round(z, 2)],
+            "error_m": error,
+            "nearest_object": None if nearest is None else nearest.name,
+        }
     found = targets.get(mission.target, {}).get("error_m")
     verified = found is not None and found <= VERIFY_RADIUS_M
     reference = command_reference(mission.command)
     if verified and reference is not None:
         obj = truth[targets[mission.target]["nearest_object"]]
-        verified = any(o.kind == reference and math.hypot(o.x - obj.x, o.y - obj.y) <= VERIFY_RADIUS_M
-                       for o in truth.values())
+        verified = any(
+            o.kind == reference and math.hypot(o.x - obj.x, o.y - obj.y) <= VERIFY_RADIUS_M for o in truth.values()
+        )
     return {
         "command": mission.command,
         "scenario": world.scenario.name,
@@ -91,14 +95,16 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float,
         "wall_time_s": round(wall_time_s, 2),
         "startup_s": round(startup_s, 2),
         # what the set-up stages did not take is the loop's imports and the config
-        "startup_stages_s": {"imports and config": round(startup_s - sum(mission.startup_stages.values()), 3),
-                             **mission.startup_stages},
+        "startup_stages_s": {
+            "imports and config": round(startup_s - sum(mission.startup_stages.values()), 3),
+            **mission.startup_stages,
+        },
         # the first sweep runs while the language model may still be loading: its first answer came then
         "first_heuristic_s": None if first_heuristic_s is None else round(first_heuristic_s, 2),
         "distance_m": round(distance_m(traj), 2),
         "energy_wh": round(energy_wh(traj), 3),
         "energy_model": f"{HOTEL_W:.0f} W hotel + propulsion {PROPULSION_W_AT_CRUISE:.0f} W at "
-                        f"{CRUISE_MPS} m/s, scaling with speed cubed (estimate)",
+        f"{CRUISE_MPS} m/s, scaling with speed cubed (estimate)",
         "collisions": world.collisions,
         "replans": {flag: n for flag, n in mission.flags.items() if flag != "∅"},
         "phases": mission.phases,
@@ -128,10 +134,15 @@ def search_figures(mission, truth: dict) -> dict:
         t, x, y = np.asarray(mission.track).T
         drift = np.hypot(x - np.interp(t, traj[:, 0], traj[:, 1]), y - np.interp(t, traj[:, 0], traj[:, 2]))
     belief = mission.belief.state()
-    return {"strategy": mission.config.search.strategy, "prior": mission.config.search.prior,
-            "recovered_fraction": round(mission.belief.recovered_fraction, 4), "oracle_s": oracle_s,
-            "map_drift_max_m": round(float(drift.max()), 2) if drift.size else None,
-            "map_drift_end_m": round(float(drift[-1]), 2) if drift.size else None, "belief": belief}
+    return {
+        "strategy": mission.config.search.strategy,
+        "prior": mission.config.search.prior,
+        "recovered_fraction": round(mission.belief.recovered_fraction, 4),
+        "oracle_s": oracle_s,
+        "map_drift_max_m": round(float(drift.max()), 2) if drift.size else None,
+        "map_drift_end_m": round(float(drift[-1]), 2) if drift.size else None,
+        "belief": belief,
+    }
 
 
 def write_media(mission, report: dict) -> None:
@@ -143,9 +154,16 @@ def write_media(mission, report: dict) -> None:
         x1, y1 = traj[:, 1].max(), traj[:, 2].max()
         pad = max(40.0, 0.15 * max(x1 - x0, y1 - y0))
         save_png(out / "trajectory.png", map_image(mission.world, 800, (x0 - pad, y0 - pad, x1 + pad, y1 + pad)))
-    truth = Truth(tuple((float(x), float(y)) for x, y in traj[::20, 1:3]),
-                  tuple((o.kind, o.x, o.y) for o in mission.world.ground_truth().objects))
-    save_picture(mission.belief, out / "map.png", places=mission.map.places,
-                 chosen=mission.map.places[0].name if mission.map.places else None, truth=truth)
+    truth = Truth(
+        tuple((float(x), float(y)) for x, y in traj[::20, 1:3]),
+        tuple((o.kind, o.x, o.y) for o in mission.world.ground_truth().objects),
+    )
+    save_picture(
+        mission.belief,
+        out / "map.png",
+        places=mission.map.places,
+        chosen=mission.map.places[0].name if mission.map.places else None,
+        truth=truth,
+    )
     if mission.frames.frames:
         save_video(out / "camera.gif", mission.frames.frames, fps=8.0, scale=2)

@@ -31,8 +31,9 @@ def _in_vehicle_frame(obs: Observation, offset: float) -> Observation | None:
     return replace(obs, position=f"{area}-far")
 
 
-def fold(views: Sequence[tuple[float, SceneDescription]], heading_deg: float,
-         fov_deg: float = 80.0) -> SceneDescription:
+def fold(
+    views: Sequence[tuple[float, SceneDescription]], heading_deg: float, fov_deg: float = 80.0
+) -> SceneDescription:
     """One scene from (offset, description) pairs: objects in the vehicle's frame (the most confident
     sighting of each class and area), and per area the landscape that the image thirds looking into
     it report most (each third votes with its confidence at its own direction: the view's offset plus

@@ -34,8 +34,9 @@ EXECUTORS: dict[str, Callable[..., Executor]] = {
 """PDDL action name -> factory ``(args, **options) -> Executor`` (rescue takes ``cause=``)."""
 
 
-def make_context(world: OceanWorld, detector: Detector, output_dir: Path | str,
-                 config: MotionConfig | None = None) -> ExecutionContext:
+def make_context(
+    world: OceanWorld, detector: Detector, output_dir: Path | str, config: MotionConfig | None = None
+) -> ExecutionContext:
     """Resources for a mission: dead reckoning from the launch point, the configured navigate policy."""
     config = config or MotionConfig()
     start = world.scenario.start
@@ -44,5 +45,15 @@ def make_context(world: OceanWorld, detector: Detector, output_dir: Path | str,
     return ExecutionContext(world, detector, estimator, Path(output_dir), policy, config, cruise_z=-start.depth_m)
 
 
-__all__ = ["CORRECTIONS", "EXECUTORS", "DeadReckoner", "Detector", "ExecutionContext", "Executor", "Status",
-           "avoid_obstacle", "counter_lateral_acceleration", "make_context"]
+__all__ = [
+    "CORRECTIONS",
+    "EXECUTORS",
+    "DeadReckoner",
+    "Detector",
+    "ExecutionContext",
+    "Executor",
+    "Status",
+    "avoid_obstacle",
+    "counter_lateral_acceleration",
+    "make_context",
+]

@@ -29,8 +29,9 @@ def lateral_disturbance(imu: ImuReading, forward_speed: float) -> float:
     return imu.linear_accel[1] - GRAVITY * math.sin(roll) * math.cos(pitch) - forward_speed * imu.angular_rate[2]
 
 
-def counter_lateral_acceleration(imu: ImuReading, dvl: DvlReading, course: float | None = None,
-                                 forward_speed: float = CRUISE_MPS) -> Control:
+def counter_lateral_acceleration(
+    imu: ImuReading, dvl: DvlReading, course: float | None = None, forward_speed: float = CRUISE_MPS
+) -> Control:
     """Restore the track over ground to ``course`` (default: the current heading) after a push.
 
     The DVL's body-frame velocity gives the track; the IMU's unexplained lateral acceleration adds
@@ -54,8 +55,11 @@ def avoid_obstacle(laser: LaserReading, imu: ImuReading, course: float | None = 
     sign = -1.0 if side == "right" else 1.0
     # A moving obstacle (the gliding glider of Situation 3) may cross the way the vehicle turns:
     # climbing and nearly stopping as well lets it pass below and ahead.
-    return Control(yaw + sign * AVOID_TURN_RAD * (0.5 + 0.5 * near), AVOID_PITCH_RAD * min(1.0, 2.0 * near),
-                   CRUISE_MPS * max(0.2, 1.0 - 1.2 * near))
+    return Control(
+        yaw + sign * AVOID_TURN_RAD * (0.5 + 0.5 * near),
+        AVOID_PITCH_RAD * min(1.0, 2.0 * near),
+        CRUISE_MPS * max(0.2, 1.0 - 1.2 * near),
+    )
 
 
 def back_away(imu: ImuReading, side: str = "left") -> Control:

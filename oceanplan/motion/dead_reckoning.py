@@ -14,8 +14,7 @@ from dataclasses import dataclass, field
 from sim.sensors import DepthReading, DvlReading, GpsFix, ImuReading
 
 
-def body_to_world(v: tuple[float, float, float], roll: float, pitch: float, yaw: float
-                  ) -> tuple[float, float, float]:
+def body_to_world(v: tuple[float, float, float], roll: float, pitch: float, yaw: float) -> tuple[float, float, float]:
     """Body FLU vector into world ENU (the inverse of ``sim.sensors.to_body``)."""
     x2, y1, z2 = v[0], v[1], v[2]
     cr, sr = math.cos(roll), math.sin(roll)

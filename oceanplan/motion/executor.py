@@ -81,16 +81,18 @@ class ExecutionContext:
         """Compass heading (rad) from the IMU's AHRS."""
         return self.world.imu().attitude[2]
 
-    def look(self, heading_offset: float = 0.0, size: int | None = None,
-             pitch_offset: float = 0.0) -> tuple[np.ndarray, tuple[Observation, ...]]:
+    def look(
+        self, heading_offset: float = 0.0, size: int | None = None, pitch_offset: float = 0.0
+    ) -> tuple[np.ndarray, tuple[Observation, ...]]:
         """A camera frame turned by ``heading_offset`` and pitched by ``pitch_offset`` from the nose, and what
         the detector finds in it."""
         n = size or self.config.detect_size
         rgb = self.world.camera(n, n, heading_offset=heading_offset, pitch_offset=pitch_offset).rgb
         return rgb, tuple(self.detector(rgb, heading_offset, pitch_offset))
 
-    def describe_view(self, heading_offset: float, heading_deg: float) -> tuple[np.ndarray, np.ndarray,
-                                                                               SceneDescription]:
+    def describe_view(
+        self, heading_offset: float, heading_deg: float
+    ) -> tuple[np.ndarray, np.ndarray, SceneDescription]:
         """A sense view turned by ``heading_offset`` from the nose (compass ``heading_deg``): its level
         frame, its seabed frame (pitched by ``seabed_pitch_deg``) and what perception makes of both."""
         pitch = math.radians(self.config.seabed_pitch_deg)
@@ -147,8 +149,10 @@ class Executor:
         """Flag 3: drive the corrective control for ``cause`` (a key of CORRECTIONS) from the sensors now;
         returns the control applied. The action resumes on the next ``step()``."""
         if cause not in CORRECTIONS:
-            raise InputError(f"unknown correction {cause!r}; expected one of: {', '.join(CORRECTIONS)}",
-                             where=f"{self.action}.correct")
+            raise InputError(
+                f"unknown correction {cause!r}; expected one of: {', '.join(CORRECTIONS)}",
+                where=f"{self.action}.correct",
+            )
         control = CORRECTIONS[cause](self.ctx.world.sensors(), self.course())
         self.ctx.drive(control, self.ctx.config.correction_s)
         return control

@@ -110,8 +110,11 @@ class NavigateExecutor(Executor):
         offset = round(wrap(self.heading_cmd - self.direction) / TURN_RAD)
         w, h = policy.image_size
         q = policy.q_values(self.ctx.world.camera(w, h).rgb)[0]
-        allowed = [a for a in range(4) if not ((a == 0 and offset >= MAX_OFFSET_TURNS)
-                                               or (a == 1 and offset <= -MAX_OFFSET_TURNS))]
+        allowed = [
+            a
+            for a in range(4)
+            if not ((a == 0 and offset >= MAX_OFFSET_TURNS) or (a == 1 and offset <= -MAX_OFFSET_TURNS))
+        ]
         action = max(allowed, key=lambda a: q[a])
         wanted = self._line_of_sight()
         if action == FORWARD and offset != wanted and not (laser.hit and laser.range_m < CLEAR_M):
@@ -153,8 +156,9 @@ class NavigateExecutor(Executor):
         control, self.heading_cmd = action_control(self._action(), self.heading_cmd, self._depth_hold)
         self.ctx.drive(control, ACTION_S)
         self.policy_steps += 1
-        self.result = NavigateResult(self.area, self.direction, self.made_good(), self.policy_steps,
-                                     self.ctx.world.collisions - self.collisions0)
+        self.result = NavigateResult(
+            self.area, self.direction, self.made_good(), self.policy_steps, self.ctx.world.collisions - self.collisions0
+        )
         if self.result.distance_m >= self.leg_m:
             return Status.SUCCESS
         return Status.FAILURE if self.policy_steps >= cfg.navigate_max_steps else Status.RUNNING

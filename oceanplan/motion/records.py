@@ -96,8 +96,10 @@ def write_json(path: Path, record: dict) -> Path:
 
 
 def stamp(executor: Executor) -> dict:
-    return {"mission_time_s": round(executor.ctx.world.time, 1),
-            "written_utc": dt.datetime.now(dt.UTC).isoformat(timespec="seconds")}
+    return {
+        "mission_time_s": round(executor.ctx.world.time, 1),
+        "written_utc": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+    }
 
 
 class ReportExecutor(Executor):
@@ -116,10 +118,13 @@ class ReportExecutor(Executor):
                 return Status.FAILURE
             out = Path(self.ctx.output_dir)
             target = self.ctx.estimator.targets.get(self.label)
-            record = {"target": self.label,
-                      "photos": sorted(str(p.relative_to(out)) for p in photo_dir(out).glob(f"{self.label}_*.png")),
-                      "target_position": None if target is None else dict(zip("xyz", (round(v, 2) for v in target))),
-                      "vehicle_fix": fix, **stamp(self)}
+            record = {
+                "target": self.label,
+                "photos": sorted(str(p.relative_to(out)) for p in photo_dir(out).glob(f"{self.label}_*.png")),
+                "target_position": None if target is None else dict(zip("xyz", (round(v, 2) for v in target))),
+                "vehicle_fix": fix,
+                **stamp(self),
+            }
             self.result = write_json(out / f"report_{self.label}.json", record)
             return Status.RUNNING
         self.ctx.world.dive(self.depth_m)
@@ -135,8 +140,11 @@ class RescueExecutor(Executor):
     def _tick(self) -> Status:
         fix = surface_fix(self)
         est = self.ctx.estimator
-        record = {"signal": "rescue", "cause": self.options.get("cause", "unspecified"),
-                  "position": fix or {"x": round(est.x, 2), "y": round(est.y, 2), "source": "dead reckoning"},
-                  **stamp(self)}
+        record = {
+            "signal": "rescue",
+            "cause": self.options.get("cause", "unspecified"),
+            "position": fix or {"x": round(est.x, 2), "y": round(est.y, 2), "source": "dead reckoning"},
+            **stamp(self),
+        }
         self.result = write_json(Path(self.ctx.output_dir) / "rescue.json", record)
         return Status.SUCCESS if fix is not None else Status.FAILURE

@@ -31,15 +31,21 @@ class Perception(Protocol):
 
     name: str
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
-                 seabed_pitch_deg: float | None = None) -> SceneDescription:
+    def describe(
+        self,
+        rgb: np.ndarray,
+        heading_deg: float | None = None,
+        seabed: np.ndarray | None = None,
+        seabed_pitch_deg: float | None = None,
+    ) -> SceneDescription:
         """Objects in `rgb` (a view at compass `heading_deg`) and below it in `seabed` (the same view pitched
         by `seabed_pitch_deg`, looking down at the seabed), and the landscapes in its thirds, read from
         `seabed` when given."""
         ...
 
-    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
-               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
+    def detect(
+        self, rgb: np.ndarray, heading_offset: float = 0.0, pitch_offset: float = 0.0
+    ) -> tuple[Observation, ...]:
         """Objects in `rgb`, a frame taken now turned by `heading_offset` and pitched by `pitch_offset` (rad)
         from the nose: pixel backends read only the pixels, the oracle the ground truth of that view."""
         ...
@@ -62,8 +68,9 @@ def _embedded(ctx: PerceptionContext) -> EmbeddedPerception:
 
 def _oracle(ctx: PerceptionContext) -> Perception:
     if ctx.world is None:
-        raise InputError("the oracle backend reads the simulator's ground truth and needs the world",
-                         where="vlm.backend")
+        raise InputError(
+            "the oracle backend reads the simulator's ground truth and needs the world", where="vlm.backend"
+        )
     from oceanplan.perception.oracle import GroundTruthPerception
 
     return GroundTruthPerception(ctx.world, ctx.config)
@@ -87,11 +94,13 @@ def find_backend(name: str, where: str = "vlm.backend") -> Callable[[PerceptionC
     try:
         return BACKENDS[name]
     except KeyError:
-        raise InputError(f"unknown perception backend {name!r}; expected one of: {', '.join(BACKENDS)}",
-                         where=where) from None
+        raise InputError(
+            f"unknown perception backend {name!r}; expected one of: {', '.join(BACKENDS)}", where=where
+        ) from None
 
 
-def make_perception(config: VLMConfig, world: object | None = None,
-                    log: Callable[[str], object] = LOG.info) -> Perception:
+def make_perception(
+    config: VLMConfig, world: object | None = None, log: Callable[[str], object] = LOG.info
+) -> Perception:
     """The configured backend (its name checked by `find_backend`)."""
     return find_backend(config.backend)(PerceptionContext(config, world, log))

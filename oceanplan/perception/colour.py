@@ -88,13 +88,13 @@ class WaterBasis:
         d_along, d1, d2 = self._split(x - background)
         b_along = background @ self.water
         contrast = np.sqrt(d_along**2 + d1**2 + d2**2) / (b_along + 8.0)
-        diff = _index(np.arctan2(d2, d1), np.arctan2(d_along, np.hypot(d1, d2) + 1.0) / math.pi + 0.5, contrast,
-                      1.0, 0.8)
+        diff = _index(
+            np.arctan2(d2, d1), np.arctan2(d_along, np.hypot(d1, d2) + 1.0) / math.pi + 0.5, contrast, 1.0, 0.8
+        )
         return PixelFeatures(own, diff, texture, sat, along / bright, contrast)
 
 
-def _index(angle: np.ndarray, second: np.ndarray, third: np.ndarray, second_max: float,
-           third_max: float) -> np.ndarray:
+def _index(angle: np.ndarray, second: np.ndarray, third: np.ndarray, second_max: float, third_max: float) -> np.ndarray:
     a = np.minimum(((angle + math.pi) * (BINS[0] / (2 * math.pi))).astype(np.int32), BINS[0] - 1)
     # square-root scales: faint colours and contrasts, those of far objects, get finer bins
     s = np.clip((np.sqrt(np.maximum(second, 0.0) / second_max) * BINS[1]).astype(np.int32), 0, BINS[1] - 1)
@@ -111,8 +111,9 @@ class ColourModel:
     """(feature, label, bin) log-likelihoods."""
 
     @classmethod
-    def from_references(cls, refs: References, floor: float = 1e-5, noise: float = CAMERA_NOISE,
-                        copies: int = 2) -> ColourModel:
+    def from_references(
+        cls, refs: References, floor: float = 1e-5, noise: float = CAMERA_NOISE, copies: int = 2
+    ) -> ColourModel:
         """`floor` is added to every bin's probability, the same for all labels, so a colour no reference
         showed is decided by the priors (that is, 'none') rather than by which class has fewer pixels.
         The references are noise-free; each is learnt from `copies` seeded copies with the camera's noise."""

@@ -36,8 +36,12 @@ WARSHIP_FILL = 0.12
 """Least share of its box a warship's pixels fill: grey specks strewn over far seabed fill less."""
 
 
-PART_OF = {("coral_reef", "warship"): 0.0, ("glider", "coral_reef"): 0.0, ("coral_reef", "glider"): 0.0,
-           ("glider", "warship"): 0.12}
+PART_OF = {
+    ("coral_reef", "warship"): 0.0,
+    ("glider", "coral_reef"): 0.0,
+    ("coral_reef", "glider"): 0.0,
+    ("glider", "warship"): 0.12,
+}
 """(smaller, bigger) classes where a smaller detection is taken for a part of a bigger one when more than
 this share of the ring around it shows the bigger one: a wreck's rust is reef- or glider-coloured, a
 reef's orange blobs glider-coloured, a glider's shaded tail reef-coloured. A glider must be mostly
@@ -79,14 +83,18 @@ def _box_area(bbox: tuple[int, int, int, int]) -> int:
 class Detector:
     """Colour-model pixel classifier + connected components; build once, call per frame."""
 
-    def __init__(self, refs: References, config: VLMConfig, verifier: Check | None = None,
-                 fitted: tuple[ColourModel, CloseModel] | None = None) -> None:
+    def __init__(
+        self,
+        refs: References,
+        config: VLMConfig,
+        verifier: Check | None = None,
+        fitted: tuple[ColourModel, CloseModel] | None = None,
+    ) -> None:
         """Fits the colour and close models on `refs`, unless `fitted` brings them (perception/fitted.py
         keeps them fitted with this config and verifier)."""
         self.config = config
         self.verifier = verifier
-        self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)],
-                                          np.float32))[:, None, None]
+        self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)], np.float32))[:, None, None]
         self.close_model: CloseModel | None = None  # calibration runs the detector before it has one
         if fitted is not None:
             self.model, self.close_model = fitted
@@ -131,15 +139,19 @@ class Detector:
         features = self.model.basis.features(rgb)
         label, ratio = self._labels(features)
         min_px = max(3, round(self.config.min_area * h * w))
-        candidates = sorted((c for k in range(len(LABELS) - 1) if (c := self._components(label == k, min_px, k))),
-                            key=lambda c: -c[1].sum())
+        candidates = sorted(
+            (c for k in range(len(LABELS) - 1) if (c := self._components(label == k, min_px, k))),
+            key=lambda c: -c[1].sum(),
+        )
         kept: list[tuple[int, np.ndarray]] = []
         found = []
         for k, core, whole in candidates:
             # a part of a bigger object in another class's colours: a wreck's rust, a reef's orange blob
             ring = (cv2.dilate(core.astype(np.uint8), _KERNEL, iterations=2) > 0) & ~core
-            if any(np.count_nonzero(ring & other) > PART_OF.get((LABELS[k], LABELS[j]), 1.0) * np.count_nonzero(ring)
-                   for j, other in kept):
+            if any(
+                np.count_nonzero(ring & other) > PART_OF.get((LABELS[k], LABELS[j]), 1.0) * np.count_nonzero(ring)
+                for j, other in kept
+            ):
                 continue
             core_px = int(core.sum())
             evidence = 1.0 - math.exp(-float(ratio[core].mean()))
@@ -148,20 +160,26 @@ class Detector:
             if confidence < (CANDIDATE_CONFIDENCE if self.verifier else self.config.min_confidence):
                 continue
             bbox, pixels = _box(whole), int(whole.sum())
-            cues = CloseModel.features(pixels, bbox, float(np.median(features.sat[core])),
-                                       float(np.percentile(features.brightness[core], 90)),
-                                       float(np.median(features.contrast[core])), (w, h), self.config.fov_deg)
+            cues = CloseModel.features(
+                pixels,
+                bbox,
+                float(np.median(features.sat[core])),
+                float(np.percentile(features.brightness[core], 90)),
+                float(np.median(features.contrast[core])),
+                (w, h),
+                self.config.fov_deg,
+            )
             if self.verifier is not None:
                 confidence = self.verifier(Candidate(kind, confidence, pixels, bbox, (w, h), cues))
                 if confidence is None:
                     continue
-            elif kind == "warship" and (core_px < WARSHIP_FILL * _box_area(_box(core))
-                                        or core_px < WARSHIP_AREA * h * w):
+            elif kind == "warship" and (
+                core_px < WARSHIP_FILL * _box_area(_box(core)) or core_px < WARSHIP_AREA * h * w
+            ):
                 continue
             kept.append((k, whole))
             close = self.close_model is not None and self.close_model.close(kind, cues)
-            found.append((Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))),
-                          cues))
+            found.append((Detection(kind, bbox, pixels, confidence, "close" if close else sector(bbox, (w, h))), cues))
         return found
 
     @staticmethod

@@ -31,17 +31,26 @@ class EmbeddedPerception:
         self.landscape = fitted.landscape
         self.seabed = dataclasses.replace(fitted.seabed, background=self.detector.background)
 
-    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
-               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
+    def detect(
+        self, rgb: np.ndarray, heading_offset: float = 0.0, pitch_offset: float = 0.0
+    ) -> tuple[Observation, ...]:
         """Objects in `rgb`, from its pixels only (where the frame looks is not read)."""
         return self.detector.observations(rgb)
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
-                 seabed_pitch_deg: float | None = None) -> SceneDescription:
+    def describe(
+        self,
+        rgb: np.ndarray,
+        heading_deg: float | None = None,
+        seabed: np.ndarray | None = None,
+        seabed_pitch_deg: float | None = None,
+    ) -> SceneDescription:
         """Objects from `rgb` and, below its field of view, from `seabed` (the view's frame looking down);
         landscapes from `seabed` when there is one (a level frame shows mostly water), else from `rgb`."""
         objects = self.detector.observations(rgb, heading_deg)
         if seabed is None:
             return SceneDescription(objects, self.landscape.describe(rgb), heading_deg)
-        return SceneDescription(seen_below(objects, self.detector.observations(seabed, heading_deg)),
-                                self.seabed.describe(seabed), heading_deg)
+        return SceneDescription(
+            seen_below(objects, self.detector.observations(seabed, heading_deg)),
+            self.seabed.describe(seabed),
+            heading_deg,
+        )

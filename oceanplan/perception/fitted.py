@@ -60,8 +60,10 @@ def cache_dir() -> Path:
 def digest(folder: Path, config: VLMConfig) -> str:
     """sha256 of everything the fit reads (see the module docstring)."""
     h = hashlib.sha256()
-    for path in [*sorted(p for p in Path(folder).iterdir() if p.is_file()),
-                 *sorted(Path(__file__).parent.glob("*.py"))]:
+    for path in [
+        *sorted(p for p in Path(folder).iterdir() if p.is_file()),
+        *sorted(Path(__file__).parent.glob("*.py")),
+    ]:
         h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     h.update(repr(dataclasses.asdict(config)).encode())
     h.update(f"{platform.python_version()} {np.__version__} {cv2.__version__} {torch.__version__}".encode())
@@ -72,8 +74,12 @@ def fit(refs: References, config: VLMConfig, verifier: Check | None) -> Fitted:
     detector = Detector(refs, config, verifier)
     assert detector.close_model is not None  # fitted by the constructor (None only while it calibrates)
     seabed = SeabedModel.from_references(refs, detector.model.basis, detector.background)
-    return Fitted(detector.model, detector.close_model, LandscapeModel.from_references(refs, detector.model.basis),
-                  dataclasses.replace(seabed, background=None))
+    return Fitted(
+        detector.model,
+        detector.close_model,
+        LandscapeModel.from_references(refs, detector.model.basis),
+        dataclasses.replace(seabed, background=None),
+    )
 
 
 def load_or_fit(folder: Path, refs: References, config: VLMConfig, verifier: Check | None) -> Fitted:

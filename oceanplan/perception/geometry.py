@@ -55,8 +55,11 @@ def seen_below(level: tuple[Observation, ...], down: tuple[Observation, ...]) ->
     of view: far, it is placed 'bottom-far' whatever its place in that frame (the approach looks down for
     it); close (the close model reads its apparent size in any frame), it stays 'close'."""
     labels = {o.label for o in level}
-    return level + tuple(o if o.position == "close" else Observation(o.label, "bottom-far", o.confidence, o.heading_deg)
-                         for o in trusted_below(down) if o.label not in labels)
+    return level + tuple(
+        o if o.position == "close" else Observation(o.label, "bottom-far", o.confidence, o.heading_deg)
+        for o in trusted_below(down)
+        if o.label not in labels
+    )
 
 
 def apparent_deg(pixels: int, frame: tuple[int, int], fov_deg: float) -> float:
@@ -84,10 +87,24 @@ class CloseModel:
     """kind -> (feature mean, feature scale, coefficients with the bias last)."""
 
     @staticmethod
-    def features(pixels: int, bbox: tuple[int, int, int, int], sat: float, bright: float, contrast: float,
-                 frame: tuple[int, int], fov_deg: float) -> np.ndarray:
-        return np.array([math.log(apparent_deg(pixels, frame, fov_deg)), math.log(box_deg(bbox, frame, fov_deg)),
-                         sat, bright, contrast])
+    def features(
+        pixels: int,
+        bbox: tuple[int, int, int, int],
+        sat: float,
+        bright: float,
+        contrast: float,
+        frame: tuple[int, int],
+        fov_deg: float,
+    ) -> np.ndarray:
+        return np.array(
+            [
+                math.log(apparent_deg(pixels, frame, fov_deg)),
+                math.log(box_deg(bbox, frame, fov_deg)),
+                sat,
+                bright,
+                contrast,
+            ]
+        )
 
     @classmethod
     def fit(cls, samples: dict[str, list[tuple[bool, np.ndarray]]], l2: float = 0.01, steps: int = 500) -> CloseModel:

@@ -53,8 +53,12 @@ def cues(rgb: np.ndarray, basis: WaterBasis) -> np.ndarray:
     for k in range(3):
         cols = slice(k * w // 3, (k + 1) * w // 3)
         low = (slice(h // 2, h), cols)
-        out[k] = (float(along[low].mean()) / 255.0, float(warm[low].mean()), float(texture[low].mean()),
-                  float(seabed[:, cols].mean()))
+        out[k] = (
+            float(along[low].mean()) / 255.0,
+            float(warm[low].mean()),
+            float(texture[low].mean()),
+            float(seabed[:, cols].mean()),
+        )
     return out
 
 
@@ -74,24 +78,43 @@ def seabed_cues(rgb: np.ndarray, basis: WaterBasis, background: np.ndarray | Non
     out = np.zeros((3, 16), np.float32)
     for k in range(3):
         third = np.zeros((h, w), bool)
-        third[:, k * w // 3:(k + 1) * w // 3] = True
+        third[:, k * w // 3 : (k + 1) * w // 3] = True
         sel = third & keep if np.count_nonzero(third & keep) >= np.count_nonzero(third) / 3 else third
         near, far = sel & near_rows, sel & ~near_rows
         if not near.any() or not far.any():
             near = far = sel
         a = along[sel]
         # one median call per pixel set: these medians are most of the seabed model's fit at startup
-        m, chroma1, chroma2, tex, rg, gb, g = np.median(np.stack([
-            a, p1[sel] / (a + 8.0), p2[sel] / (a + 8.0), texture[sel], red_green[sel], green_blue[sel], green[sel]]),
-            axis=1)
-        near_along, near_rg, near_gb, near_g = np.median(np.stack([along[near], red_green[near], green_blue[near],
-                                                                   green[near]]), axis=1)
+        m, chroma1, chroma2, tex, rg, gb, g = np.median(
+            np.stack(
+                [a, p1[sel] / (a + 8.0), p2[sel] / (a + 8.0), texture[sel], red_green[sel], green_blue[sel], green[sel]]
+            ),
+            axis=1,
+        )
+        near_along, near_rg, near_gb, near_g = np.median(
+            np.stack([along[near], red_green[near], green_blue[near], green[near]]), axis=1
+        )
         far_along, far_g = np.median(np.stack([along[far], green[far]]), axis=1)
         m = float(m)
         q10, q25, q75, q90 = np.percentile(a, (10, 25, 75, 90))
-        out[k] = (m / 255.0, np.log(m + 8.0), chroma1, chroma2, tex, q90 / 255.0, q10 / 255.0,
-                  (near_along - far_along) / (m + 8.0), (q75 - q25) / (m + 8.0), rg, gb, near_rg, near_gb,
-                  np.percentile(red_green[sel], 75), g, near_g - far_g)
+        out[k] = (
+            m / 255.0,
+            np.log(m + 8.0),
+            chroma1,
+            chroma2,
+            tex,
+            q90 / 255.0,
+            q10 / 255.0,
+            (near_along - far_along) / (m + 8.0),
+            (q75 - q25) / (m + 8.0),
+            rg,
+            gb,
+            near_rg,
+            near_gb,
+            np.percentile(red_green[sel], 75),
+            g,
+            near_g - far_g,
+        )
     return out
 
 
@@ -152,9 +175,15 @@ class SeabedModel:
     """Frame -> pixels no object claims (the detector's): a reef or a wreck below is not the landscape."""
 
     @classmethod
-    def from_references(cls, refs: References, basis: WaterBasis,
-                        background: Callable[[np.ndarray], np.ndarray] | None = None, copies: int = 2,
-                        l2: float = 0.001, steps: int = 2000) -> SeabedModel:
+    def from_references(
+        cls,
+        refs: References,
+        basis: WaterBasis,
+        background: Callable[[np.ndarray], np.ndarray] | None = None,
+        copies: int = 2,
+        l2: float = 0.001,
+        steps: int = 2000,
+    ) -> SeabedModel:
         """Gradient descent on the softmax loss over the seabed references' thirds, each reference in `copies`
         seeded noisy copies (the camera's noise, halved: a 64-pixel frame area-resized to SEABED_EDGE)."""
         kinds = tuple(dict.fromkeys(kind for kind, _ in refs.seabed))

@@ -46,8 +46,16 @@ def views(kind: str) -> list[tuple[float, float, float, float, float]]:
     """Fixed, evenly spread views of a class: (range m, side deg, image offset right deg, up deg, height m)."""
     rng = np.random.default_rng(sum(map(ord, kind)))
     near, far = RANGES_M[kind]
-    return [(near + (far - near) * (k + rng.uniform()) / VIEWS_PER_LANDSCAPE, 360.0 * k / VIEWS_PER_LANDSCAPE,
-             rng.uniform(-30, 30), rng.uniform(-22, 22), rng.uniform(0.5, 4.0)) for k in range(VIEWS_PER_LANDSCAPE)]
+    return [
+        (
+            near + (far - near) * (k + rng.uniform()) / VIEWS_PER_LANDSCAPE,
+            360.0 * k / VIEWS_PER_LANDSCAPE,
+            rng.uniform(-30, 30),
+            rng.uniform(-22, 22),
+            rng.uniform(0.5, 4.0),
+        )
+        for k in range(VIEWS_PER_LANDSCAPE)
+    ]
 
 
 _PNG = [cv2.IMWRITE_PNG_COMPRESSION, 9]
@@ -55,8 +63,15 @@ TARGET_HEIGHT_M = {"glider": 0.0, "coral_reef": 1.0, "warship": 2.5}
 """Height above an object's origin that the camera aims at (the glider's origin is its axis)."""
 
 
-def aim(world: OceanWorld, target: tuple[float, float, float], range_m: float, side_deg: float,
-        right_deg: float = 0.0, up_deg: float = 0.0, height_m: float = 1.0) -> None:
+def aim(
+    world: OceanWorld,
+    target: tuple[float, float, float],
+    range_m: float,
+    side_deg: float,
+    right_deg: float = 0.0,
+    up_deg: float = 0.0,
+    height_m: float = 1.0,
+) -> None:
     """Put the camera `range_m` from `target` (horizontally, on the side at azimuth `side_deg`, `height_m`
     above it) so that the target appears `right_deg` right of and `up_deg` above the image centre."""
     tx, ty, tz = target
@@ -79,9 +94,19 @@ def reference_world(kind: str | None, landscape: str, seed: int = 5) -> OceanWor
     object renders the same pixels exactly where the object is not, and noise-free PNGs stay small (the
     colour models add the camera's noise when they learn)."""
     objects = () if kind is None else (ObjectSpec(kind, kind, 200.0, 200.0, yaw=0.3),)
-    return OceanWorld(Scenario(name=f"reference-{kind}-{landscape}", seed=seed, size_m=400.0,
-                               start=Start(120.0, 120.0, 1.0), regions=(RegionDisc(landscape, 200.0, 200.0, 900.0),),
-                               objects=objects, noise=NO_NOISE, camera_size=FRAME, camera_fov_deg=FOV_DEG))
+    return OceanWorld(
+        Scenario(
+            name=f"reference-{kind}-{landscape}",
+            seed=seed,
+            size_m=400.0,
+            start=Start(120.0, 120.0, 1.0),
+            regions=(RegionDisc(landscape, 200.0, 200.0, 900.0),),
+            objects=objects,
+            noise=NO_NOISE,
+            camera_size=FRAME,
+            camera_fov_deg=FOV_DEG,
+        )
+    )
 
 
 def object_sheet(kind: str) -> tuple[np.ndarray, list[dict]]:
@@ -102,10 +127,18 @@ def object_sheet(kind: str) -> tuple[np.ndarray, list[dict]]:
                 if not seen:  # a far glider can fall between pixels: that cell stays blank, unrecorded
                     continue
                 mask = np.any(rgb != empty, axis=2) & _box_mask(seen, FRAME)
-                sheet[row * h:(row + 1) * h, col * w:(col + 1) * w] = np.dstack([rgb, 255 * mask.astype(np.uint8)])
-                records.append({"kind": kind, "landscape": landscape, "row": row, "col": col,
-                                "distance_m": round(seen[0].distance_m, 2), "bbox": list(seen[0].bbox),
-                                "pixels": int(mask.sum())})
+                sheet[row * h : (row + 1) * h, col * w : (col + 1) * w] = np.dstack([rgb, 255 * mask.astype(np.uint8)])
+                records.append(
+                    {
+                        "kind": kind,
+                        "landscape": landscape,
+                        "row": row,
+                        "col": col,
+                        "distance_m": round(seen[0].distance_m, 2),
+                        "bbox": list(seen[0].bbox),
+                        "pixels": int(mask.sum()),
+                    }
+                )
         finally:
             world.close()
             bare.close()
@@ -117,7 +150,7 @@ def _box_mask(seen, frame: tuple[int, int]) -> np.ndarray:
     mask = np.zeros((frame[1], frame[0]), bool)
     for v in seen:
         x0, y0, x1, y1 = v.bbox
-        mask[y0:y1 + 1, x0:x1 + 1] = True
+        mask[y0 : y1 + 1, x0 : x1 + 1] = True
     return mask
 
 
@@ -152,7 +185,7 @@ def landscape_sheet(seabed_pitch_deg: float | None = None, views: int = LANDSCAP
                     else:
                         world.set_pose(x, y, z, yaw, 0.0)
                         rgb = world.camera(pitch_offset=math.radians(seabed_pitch_deg)).rgb
-                    sheet[row * h:(row + 1) * h, col * w:(col + 1) * w] = rgb
+                    sheet[row * h : (row + 1) * h, col * w : (col + 1) * w] = rgb
             finally:
                 world.close()
     return sheet
@@ -174,16 +207,24 @@ def _spot(world: OceanWorld, rng: np.random.Generator, cruise: bool) -> tuple[fl
 def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASSES) -> dict:
     """Write `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` into `out`; returns the record."""
     out.mkdir(parents=True, exist_ok=True)
-    record: dict[str, Any] = {"frame": list(FRAME), "fov_deg": FOV_DEG, "landscapes": list(LANDSCAPES),
-                              "seabed_pitch_deg": SEABED_PITCH_DEG, "objects": []}
+    record: dict[str, Any] = {
+        "frame": list(FRAME),
+        "fov_deg": FOV_DEG,
+        "landscapes": list(LANDSCAPES),
+        "seabed_pitch_deg": SEABED_PITCH_DEG,
+        "objects": [],
+    }
     for kind in classes:
         sheet, seen = object_sheet(kind)
         cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA), _PNG)
         record["objects"] += seen
     cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR), _PNG)
     seabed = landscape_sheet(SEABED_PITCH_DEG, SEABED_VIEWS)
-    seabed = cv2.resize(seabed, (seabed.shape[1] * SEABED_EDGE // FRAME[0], seabed.shape[0] * SEABED_EDGE // FRAME[1]),
-                        interpolation=cv2.INTER_AREA)
+    seabed = cv2.resize(
+        seabed,
+        (seabed.shape[1] * SEABED_EDGE // FRAME[0], seabed.shape[0] * SEABED_EDGE // FRAME[1]),
+        interpolation=cv2.INTER_AREA,
+    )
     cv2.imwrite(str(out / "seabed.png"), cv2.cvtColor(seabed, cv2.COLOR_RGB2BGR), _PNG)
     (out / "references.json").write_text(json.dumps(record, indent=1) + "\n")
     return record

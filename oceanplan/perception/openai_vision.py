@@ -32,8 +32,13 @@ class OpenAIVision:
 
     name = "openai"
 
-    def __init__(self, config: VLMConfig, log: Callable[[str], object], fallback: Callable[[], EmbeddedPerception],
-                 sleep: Callable[[float], None] = time.sleep) -> None:
+    def __init__(
+        self,
+        config: VLMConfig,
+        log: Callable[[str], object],
+        fallback: Callable[[], EmbeddedPerception],
+        sleep: Callable[[float], None] = time.sleep,
+    ) -> None:
         self.config = config
         self.refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
         self._fallback_factory = fallback
@@ -42,8 +47,13 @@ class OpenAIVision:
         self.log = self.chat.log
         self.last_source = ""
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
-                 seabed_pitch_deg: float | None = None) -> SceneDescription:
+    def describe(
+        self,
+        rgb: np.ndarray,
+        heading_deg: float | None = None,
+        seabed: np.ndarray | None = None,
+        seabed_pitch_deg: float | None = None,
+    ) -> SceneDescription:
         """The model's answer on `rgb` (and its `seabed` frame, for the landscapes), validated; the embedded
         backend's description when the endpoint fails or its answers stay invalid."""
         messages = vision_prompt.messages(self.refs, rgb, self.config.image_size, seabed)
@@ -68,6 +78,7 @@ class OpenAIVision:
         self.last_source = f"embedded (fallback from openai: {reason})"
         return self._fallback.describe(rgb, heading_deg, seabed, seabed_pitch_deg)
 
-    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
-               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
+    def detect(
+        self, rgb: np.ndarray, heading_offset: float = 0.0, pitch_offset: float = 0.0
+    ) -> tuple[Observation, ...]:
         return self.describe(rgb).objects

@@ -32,8 +32,13 @@ def seabed_kinds(world, yaw: float, pitch: float, reach_m: float) -> tuple[str |
 
     x, y, z, _, vpitch, vyaw = world.ground_truth().pose
     half = 0.5 * world.params.length_m
-    eye = np.array([x + half * math.cos(vpitch) * math.cos(vyaw), y + half * math.cos(vpitch) * math.sin(vyaw),
-                    z + half * math.sin(vpitch)])
+    eye = np.array(
+        [
+            x + half * math.cos(vpitch) * math.cos(vyaw),
+            y + half * math.cos(vpitch) * math.sin(vyaw),
+            z + half * math.sin(vpitch),
+        ]
+    )
     fwd, right, _ = (np.array(v) for v in Camera.frame(yaw, pitch))
     t = math.tan(math.radians(world.scenario.camera_fov_deg) / 2.0)
     out = []
@@ -60,8 +65,9 @@ class GroundTruthPerception:
         self.world = world
         self.config = config
 
-    def detect(self, rgb: np.ndarray, heading_offset: float = 0.0,
-               pitch_offset: float = 0.0) -> tuple[Observation, ...]:
+    def detect(
+        self, rgb: np.ndarray, heading_offset: float = 0.0, pitch_offset: float = 0.0
+    ) -> tuple[Observation, ...]:
         """The objects a frame of this size taken now, turned by `heading_offset` and pitched by `pitch_offset`
         (rad) from the nose, shows, as ground truth."""
         h, w = rgb.shape[:2]
@@ -91,14 +97,20 @@ class GroundTruthPerception:
         out = []
         for (area, phrase), offset in zip(THIRDS, (half, 0.0, -half)):
             a = yaw + offset
-            kind = REGION_KINDS[int(self.world.terrain.region(x + LOOK_AHEAD_M * math.cos(a),
-                                                              y + LOOK_AHEAD_M * math.sin(a)))]
+            kind = REGION_KINDS[
+                int(self.world.terrain.region(x + LOOK_AHEAD_M * math.cos(a), y + LOOK_AHEAD_M * math.sin(a)))
+            ]
             words = KIND_WORDS[kind]
             out.append(LandscapeDescriptor(words, area, f"a {words} {phrase} (ground truth)", 1.0))
         return tuple(out)
 
-    def describe(self, rgb: np.ndarray, heading_deg: float | None = None, seabed: np.ndarray | None = None,
-                 seabed_pitch_deg: float | None = None) -> SceneDescription:
+    def describe(
+        self,
+        rgb: np.ndarray,
+        heading_deg: float | None = None,
+        seabed: np.ndarray | None = None,
+        seabed_pitch_deg: float | None = None,
+    ) -> SceneDescription:
         """Ground truth of the view at `heading_deg` and, when `seabed` is given, of the same view pitched by
         `seabed_pitch_deg` below it; like `rgb`'s, the seabed frame's pixels are never read."""
         offset = self._offset(heading_deg)

@@ -50,8 +50,9 @@ class References:
 def _read(path: Path, flags: int) -> np.ndarray:
     image = cv2.imread(str(path), flags)
     if image is None:
-        raise InputError("missing or unreadable reference image; run python -m oceanplan.perception.make_references",
-                         where=str(path))
+        raise InputError(
+            "missing or unreadable reference image; run python -m oceanplan.perception.make_references", where=str(path)
+        )
     return image
 
 
@@ -67,9 +68,17 @@ def load_references(folder: Path = REFERENCE_DIR) -> References:
     for kind in CLASSES:
         sheet = cv2.cvtColor(_read(folder / f"{kind}.png", cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
         for item in (o for o in record["objects"] if o["kind"] == kind):
-            cell = sheet[item["row"] * h:(item["row"] + 1) * h, item["col"] * w:(item["col"] + 1) * w]
-            views.append(ReferenceView(kind, item["landscape"], np.ascontiguousarray(cell[..., :3]), cell[..., 3] > 0,
-                                       float(item["distance_m"]), tuple(item["bbox"])))
+            cell = sheet[item["row"] * h : (item["row"] + 1) * h, item["col"] * w : (item["col"] + 1) * w]
+            views.append(
+                ReferenceView(
+                    kind,
+                    item["landscape"],
+                    np.ascontiguousarray(cell[..., :3]),
+                    cell[..., 3] > 0,
+                    float(item["distance_m"]),
+                    tuple(item["bbox"]),
+                )
+            )
     landscapes = _cells(_read(folder / "landscapes.png", cv2.IMREAD_COLOR), record["landscapes"])
     seabed = _cells(_read(folder / "seabed.png", cv2.IMREAD_COLOR), record["landscapes"])
     return References(tuple(views), landscapes, seabed, (w, h), float(record["fov_deg"]))
@@ -79,5 +88,8 @@ def _cells(bgr: np.ndarray, kinds: list[str]) -> tuple[tuple[str, np.ndarray], .
     """(kind, RGB cell) of a sheet with one row of square cells per kind."""
     sheet = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
     e = sheet.shape[0] // len(kinds)
-    return tuple((kind, np.ascontiguousarray(sheet[r * e:(r + 1) * e, c * e:(c + 1) * e]))
-                 for r, kind in enumerate(kinds) for c in range(sheet.shape[1] // e))
+    return tuple(
+        (kind, np.ascontiguousarray(sheet[r * e : (r + 1) * e, c * e : (c + 1) * e]))
+        for r, kind in enumerate(kinds)
+        for c in range(sheet.shape[1] // e)
+    )

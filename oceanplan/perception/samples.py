@@ -52,8 +52,15 @@ def frames(count: int, seeds: range, rng: np.random.Generator, scenarios: tuple[
                 else:
                     o = objects[k % len(objects)]
                     reach = world.scenario.visibility_m + 0.6 * o.radius_m
-                    aim(world, target_point(world, o.name), rng.uniform(1.5 + 0.2 * o.radius_m, reach),
-                        rng.uniform(0, 360), rng.uniform(-36, 36), rng.uniform(-30, 30), rng.uniform(0.3, 4.0))
+                    aim(
+                        world,
+                        target_point(world, o.name),
+                        rng.uniform(1.5 + 0.2 * o.radius_m, reach),
+                        rng.uniform(0, 360),
+                        rng.uniform(-36, 36),
+                        rng.uniform(-30, 30),
+                        rng.uniform(0.3, 4.0),
+                    )
                 seen = world.objects_in_view(size, size)
                 if seen and seen[0].distance_m < STANDOFF_M:
                     continue
@@ -89,8 +96,10 @@ def sense_views(count: int, seeds: range, rng: np.random.Generator, scenarios: t
                 world.set_pose(x, y, -CRUISE_Z_M, rng.uniform(-math.pi, math.pi), 0.0)
                 size = SIZES[k % len(SIZES)]
                 least = max(3, round(VLMConfig().min_area * size * size))
-                level, below = ({v.kind for v in world.objects_in_view(size, size, pitch_offset=pitch)
-                                 if v.pixels >= least} for pitch in (0.0, SEABED_PITCH))
+                level, below = (
+                    {v.kind for v in world.objects_in_view(size, size, pitch_offset=pitch) if v.pixels >= least}
+                    for pitch in (0.0, SEABED_PITCH)
+                )
                 rgb, seabed = world.camera(size, size).rgb, world.camera(size, size, pitch_offset=SEABED_PITCH).rgb
                 yield rgb, seabed, level, below
                 k += 1
@@ -111,7 +120,10 @@ def beyond(world: OceanWorld) -> set[str]:
         bearing = abs(math.remainder(math.atan2(dy, dx) - yaw, 2 * math.pi))
         elevation = abs(math.atan2(dz, math.hypot(dx, dy)) - pitch)
         margin = math.atan2(o.radius_m, max(dist, 1e-6))
-        if (dist - o.radius_m < 2 * world.scenario.visibility_m and bearing < fov / 2 + margin
-                and elevation < fov / 2 + margin):
+        if (
+            dist - o.radius_m < 2 * world.scenario.visibility_m
+            and bearing < fov / 2 + margin
+            and elevation < fov / 2 + margin
+        ):
             kinds.add(o.kind)
     return kinds

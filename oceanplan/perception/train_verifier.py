@@ -116,8 +116,10 @@ def collect(cfg: TrainConfig) -> list[Frame]:
 def rows(data: list[Frame]) -> tuple[np.ndarray, np.ndarray]:
     """Features and labels of the candidates whose class is not left out."""
     kept = [(c, c.kind in f.visible) for f in data for c in f.candidates if c.kind not in f.ignored]
-    return (np.stack([c.features() for c, _ in kept]).astype(np.float32),
-            np.array([float(label) for _, label in kept], np.float32))
+    return (
+        np.stack([c.features() for c, _ in kept]).astype(np.float32),
+        np.array([float(label) for _, label in kept], np.float32),
+    )
 
 
 def scores(verifier: Verifier, data: list[Frame], threshold: float) -> dict:
@@ -134,8 +136,14 @@ def scores(verifier: Verifier, data: list[Frame], threshold: float) -> dict:
                 fn += kind not in accepted
             elif kind in accepted and kind not in f.ignored:
                 fp += 1
-    return {"threshold": round(threshold, 3), "precision": round(tp / max(1, tp + fp), 4),
-            "recall": round(tp / max(1, tp + fn), 4), "tp": tp, "fp": fp, "fn": fn}
+    return {
+        "threshold": round(threshold, 3),
+        "precision": round(tp / max(1, tp + fp), 4),
+        "recall": round(tp / max(1, tp + fn), 4),
+        "tp": tp,
+        "fp": fp,
+        "fn": fn,
+    }
 
 
 def train(cfg: TrainConfig) -> tuple[Verifier, dict]:
@@ -162,10 +170,16 @@ def train(cfg: TrainConfig) -> tuple[Verifier, dict]:
     sweep = [scores(verifier, val, th) for th in np.linspace(0.05, 0.95, 19)]
     best = max(sweep, key=lambda s: (min(s["precision"], s["recall"]), s["precision"]))
     verifier = Verifier(net, mean, scale, best["threshold"])
-    record = {"config": dataclasses.asdict(cfg), "candidates": {"train": len(y), "positive": int(y.sum())},
-              "frames": {"train": len(fit), "validation": len(val)}, "loss_curve": curve,
-              "validation": best, "validation_sweep": sweep, "train": scores(verifier, fit, best["threshold"]),
-              "wall_s": round(time.perf_counter() - t0, 1)}
+    record = {
+        "config": dataclasses.asdict(cfg),
+        "candidates": {"train": len(y), "positive": int(y.sum())},
+        "frames": {"train": len(fit), "validation": len(val)},
+        "loss_curve": curve,
+        "validation": best,
+        "validation_sweep": sweep,
+        "train": scores(verifier, fit, best["threshold"]),
+        "wall_s": round(time.perf_counter() - t0, 1),
+    }
     return verifier, record
 
 
@@ -176,8 +190,9 @@ def main(argv: list[str] | None = None) -> int:
         ap.add_argument("--" + f.name.replace("_", "-"), type=type(f.default), default=None)
     args = ap.parse_args(argv)
     values: dict[str, Any] = {**(PRESETS["smoke"] if args.smoke else {})}
-    values.update({f.name: getattr(args, f.name) for f in dataclasses.fields(TrainConfig)
-                   if getattr(args, f.name) is not None})
+    values.update(
+        {f.name: getattr(args, f.name) for f in dataclasses.fields(TrainConfig) if getattr(args, f.name) is not None}
+    )
     cfg = TrainConfig(**values)
     verifier, record = train(cfg)
     out = Path(cfg.out) if cfg.out else REFERENCE_DIR

@@ -25,8 +25,25 @@ from oceanplan.errors import InputError
 from oceanplan.perception.colour import LABELS
 
 CLASSES = LABELS[:-1]
-FEATURES = ("coral_reef", "glider", "warship", "confidence", "log_area", "fill", "log_aspect", "box_x", "box_y",
-            "box_w", "box_h", "size", "log_apparent", "log_box", "saturation", "brightness", "contrast")
+FEATURES = (
+    "coral_reef",
+    "glider",
+    "warship",
+    "confidence",
+    "log_area",
+    "fill",
+    "log_aspect",
+    "box_x",
+    "box_y",
+    "box_w",
+    "box_h",
+    "size",
+    "log_apparent",
+    "log_box",
+    "saturation",
+    "brightness",
+    "contrast",
+)
 WEIGHTS, META = "verifier.pt", "verifier.json"
 
 
@@ -48,14 +65,28 @@ class Candidate:
         w, h = self.frame
         bw, bh = x1 - x0 + 1, y1 - y0 + 1
         onehot = [float(self.kind == c) for c in CLASSES]
-        return np.array([*onehot, self.confidence, math.log(self.pixels / (w * h)), self.pixels / (bw * bh),
-                         math.log(bw / bh), (x0 + x1 + 1) / (2 * w), (y0 + y1 + 1) / (2 * h), bw / w, bh / h,
-                         w / 128.0, *self.cues], np.float32)
+        return np.array(
+            [
+                *onehot,
+                self.confidence,
+                math.log(self.pixels / (w * h)),
+                self.pixels / (bw * bh),
+                math.log(bw / bh),
+                (x0 + x1 + 1) / (2 * w),
+                (y0 + y1 + 1) / (2 * h),
+                bw / w,
+                bh / h,
+                w / 128.0,
+                *self.cues,
+            ],
+            np.float32,
+        )
 
 
 def network(hidden: int) -> nn.Sequential:
-    return nn.Sequential(nn.Linear(len(FEATURES), hidden), nn.ReLU(), nn.Linear(hidden, hidden), nn.ReLU(),
-                         nn.Linear(hidden, 1))
+    return nn.Sequential(
+        nn.Linear(len(FEATURES), hidden), nn.ReLU(), nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, 1)
+    )
 
 
 class Verifier:
@@ -78,21 +109,32 @@ class Verifier:
     def save(self, folder: Path, record: dict) -> None:
         """The weights and, beside them, the scaling, threshold and `record` (training config and figures)."""
         torch.save(self.net.state_dict(), folder / WEIGHTS)
-        meta = {"features": list(FEATURES), "hidden": self.net[0].out_features, "threshold": self.threshold,
-                "mean": self.mean.tolist(), "scale": self.scale.tolist(), **record}
+        meta = {
+            "features": list(FEATURES),
+            "hidden": self.net[0].out_features,
+            "threshold": self.threshold,
+            "mean": self.mean.tolist(),
+            "scale": self.scale.tolist(),
+            **record,
+        }
         (folder / META).write_text(json.dumps(meta, indent=2) + "\n")
 
     @classmethod
     def load(cls, folder: Path) -> Verifier:
         meta_path, weights = folder / META, folder / WEIGHTS
         if not meta_path.exists() or not weights.exists():
-            raise InputError(f"no detection verifier in {folder} (expected {META} and {WEIGHTS}); train one with "
-                             "`python -m oceanplan.perception.train_verifier` or set vlm.verifier = \"rules\"",
-                             where="vlm.verifier")
+            raise InputError(
+                f"no detection verifier in {folder} (expected {META} and {WEIGHTS}); train one with "
+                '`python -m oceanplan.perception.train_verifier` or set vlm.verifier = "rules"',
+                where="vlm.verifier",
+            )
         meta = json.loads(meta_path.read_text())
         if meta.get("features") != list(FEATURES):
-            raise InputError(f"{meta_path}: trained on features {meta.get('features')}, this version reads "
-                             f"{list(FEATURES)}; train it again", where="vlm.verifier")
+            raise InputError(
+                f"{meta_path}: trained on features {meta.get('features')}, this version reads "
+                f"{list(FEATURES)}; train it again",
+                where="vlm.verifier",
+            )
         net = network(int(meta["hidden"]))
         net.load_state_dict(torch.load(weights, weights_only=True))
         return cls(net, np.array(meta["mean"]), np.array(meta["scale"]), meta["threshold"])

@@ -50,12 +50,15 @@ def data_url(rgb: np.ndarray, size: int) -> str:
     return "data:image/png;base64," + base64.b64encode(png.tobytes()).decode()
 
 
-SEABED_NOTE = ("The second image is the same view looking down at the seabed: describe the landscapes in its "
-               "left, front and right thirds, and report an object only it shows as bottom-far (it lies below).")
+SEABED_NOTE = (
+    "The second image is the same view looking down at the seabed: describe the landscapes in its "
+    "left, front and right thirds, and report an object only it shows as bottom-far (it lies below)."
+)
 
 
-def _user(rgb: np.ndarray, size: int, text: str = QUESTION, seabed: np.ndarray | None = None
-          ) -> ChatCompletionUserMessageParam:
+def _user(
+    rgb: np.ndarray, size: int, text: str = QUESTION, seabed: np.ndarray | None = None
+) -> ChatCompletionUserMessageParam:
     """A question on one frame, or on a frame and its seabed frame (then the landscapes come from that)."""
     frames = [rgb] if seabed is None else [rgb, seabed]
     text = text if seabed is None else f"{text} {SEABED_NOTE}"
@@ -73,18 +76,27 @@ def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceVi
     return chosen
 
 
-def messages(refs: References, rgb: np.ndarray, size: int, seabed: np.ndarray | None = None
-             ) -> list[ChatCompletionMessageParam]:
+def messages(
+    refs: References, rgb: np.ndarray, size: int, seabed: np.ndarray | None = None
+) -> list[ChatCompletionMessageParam]:
     """System prompt, one question-answer pair per reference example, then the question on `rgb` (and on its
     `seabed` frame, when given, for the landscapes)."""
     out: list[ChatCompletionMessageParam] = [{"role": "system", "content": SYSTEM}]
     for view in reference_examples(refs):
-        answer = {"objects": [{"label": view.kind.replace("_", " "),
-                               "position": category(view.kind, view.bbox, refs.frame, view.distance_m),
-                               "confidence": 1.0}],
-                  "landscapes": [{"kind": KIND_WORDS[view.landscape], "area": a} for a in ("left", "front", "right")]}
-        out += [_user(view.rgb, size, f"Reference image. {QUESTION}"),
-                {"role": "assistant", "content": json.dumps(answer)}]
+        answer = {
+            "objects": [
+                {
+                    "label": view.kind.replace("_", " "),
+                    "position": category(view.kind, view.bbox, refs.frame, view.distance_m),
+                    "confidence": 1.0,
+                }
+            ],
+            "landscapes": [{"kind": KIND_WORDS[view.landscape], "area": a} for a in ("left", "front", "right")],
+        }
+        out += [
+            _user(view.rgb, size, f"Reference image. {QUESTION}"),
+            {"role": "assistant", "content": json.dumps(answer)},
+        ]
     out.append(_user(rgb, size, seabed=seabed))
     return out
 
@@ -140,19 +152,25 @@ def parse_answer(text: str, heading_deg: float | None = None) -> SceneDescriptio
     for item in _items(answer, "objects"):
         label = object_name(str(item.get("label", "")))
         if label not in CLASSES:
-            raise InputError(f"unknown object label {item.get('label')!r}; expected one of: {', '.join(CLASSES)}",
-                             where="vision answer")
+            raise InputError(
+                f"unknown object label {item.get('label')!r}; expected one of: {', '.join(CLASSES)}",
+                where="vision answer",
+            )
         position = str(item.get("position", "")).lower()
         if position not in POSITIONS:
-            raise InputError(f"unknown position {item.get('position')!r}; expected one of: {', '.join(POSITIONS)}",
-                             where="vision answer")
+            raise InputError(
+                f"unknown position {item.get('position')!r}; expected one of: {', '.join(POSITIONS)}",
+                where="vision answer",
+            )
         objects.setdefault(label, Observation(label, position, _confidence(item), heading_deg))
     landscapes = []
     for item in _items(answer, "landscapes"):
         kind = _KINDS.get(str(item.get("kind", "")).lower().strip())
         if kind is None:
-            raise InputError(f"unknown landscape {item.get('kind')!r}; expected one of: "
-                             f"{', '.join(KIND_WORDS.values())}", where="vision answer")
+            raise InputError(
+                f"unknown landscape {item.get('kind')!r}; expected one of: {', '.join(KIND_WORDS.values())}",
+                where="vision answer",
+            )
         area = _AREA_WORDS.get(str(item.get("area", "")).lower())
         if area is None:
             raise InputError(f"unknown area {item.get('area')!r}; expected left, front or right", where="vision answer")

@@ -44,8 +44,11 @@ def ground(problem: Problem, step: PlanStep) -> Grounded:
     action = problem.action(step.action)
     binding = {em.ParameterExp(p): em.ObjectExp(problem.object(a)) for p, a in zip(action.parameters, step.args)}
     pre = tuple(lit for c in action.preconditions for lit in _literals(subst.substitute(c, binding)))
-    eff = tuple(lit for e in action.effects
-                for lit in _literals(subst.substitute(e.fluent, binding), e.value.bool_constant_value()))
+    eff = tuple(
+        lit
+        for e in action.effects
+        for lit in _literals(subst.substitute(e.fluent, binding), e.value.bool_constant_value())
+    )
     return Grounded(pre, eff)
 
 

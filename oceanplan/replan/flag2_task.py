@@ -41,12 +41,16 @@ def speed_drop(history: Sequence[Feedback], cfg: ReplanConfig) -> Trigger | None
     onset = len(history) - len(window)
     while onset > 0 and _slow(history[onset - 1], cfg):
         onset -= 1
-    if any(impact(f, cfg) for f in list(history)[max(0, onset - 2):]):
+    if any(impact(f, cfg) for f in list(history)[max(0, onset - 2) :]):
         return None
     last = window[-1]
-    return Trigger(Flag.TASK, "speed_drop",
-                   f"speed {last.speed_mps:.2f} m/s < {cfg.speed_drop_ratio:.0%} of the commanded "
-                   f"{last.commanded_speed_mps:.2f} m/s for {cfg.speed_drop_sustain_s:.0f} s", now)
+    return Trigger(
+        Flag.TASK,
+        "speed_drop",
+        f"speed {last.speed_mps:.2f} m/s < {cfg.speed_drop_ratio:.0%} of the commanded "
+        f"{last.commanded_speed_mps:.2f} m/s for {cfg.speed_drop_sustain_s:.0f} s",
+        now,
+    )
 
 
 def precondition_violated(problem: Problem, step: PlanStep, state: Set[Literal], time_s: float) -> Trigger | None:

@@ -19,8 +19,13 @@ def impact(sample: Feedback, cfg: ReplanConfig) -> Trigger | None:
     """A collision: a deceleration along the hull sharper than thrust loss can cause."""
     if sample.longitudinal_accel > -cfg.impact_decel_mps2:
         return None
-    return Trigger(Flag.MOTION, "impact", f"deceleration {-sample.longitudinal_accel:.1f} m/s^2 "
-                   f"(> {cfg.impact_decel_mps2:.1f}): the vehicle ran into something", sample.time_s)
+    return Trigger(
+        Flag.MOTION,
+        "impact",
+        f"deceleration {-sample.longitudinal_accel:.1f} m/s^2 "
+        f"(> {cfg.impact_decel_mps2:.1f}): the vehicle ran into something",
+        sample.time_s,
+    )
 
 
 def lateral_push(sample: Feedback, cfg: ReplanConfig) -> Trigger | None:
@@ -29,9 +34,13 @@ def lateral_push(sample: Feedback, cfg: ReplanConfig) -> Trigger | None:
     if abs(a) <= cfg.lateral_accel_mps2:
         return None
     side = "left" if a > 0 else "right"  # body frame y points left
-    return Trigger(Flag.MOTION, "lateral_acceleration",
-                   f"radical {side}ward acceleration {abs(a):.2f} m/s^2 (> {cfg.lateral_accel_mps2:.2f})",
-                   sample.time_s, direction=side)
+    return Trigger(
+        Flag.MOTION,
+        "lateral_acceleration",
+        f"radical {side}ward acceleration {abs(a):.2f} m/s^2 (> {cfg.lateral_accel_mps2:.2f})",
+        sample.time_s,
+        direction=side,
+    )
 
 
 def obstacle_ahead(sample: Feedback, cfg: ReplanConfig, approaching: bool = False) -> Trigger | None:
@@ -39,6 +48,10 @@ def obstacle_ahead(sample: Feedback, cfg: ReplanConfig, approaching: bool = Fals
     approach controller's own laser stop is in charge)."""
     if approaching or not sample.laser_hit or sample.laser_range_m >= cfg.obstacle_range_m:
         return None
-    return Trigger(Flag.MOTION, "obstacle_ahead",
-                   f"forward laser return at {sample.laser_range_m:.1f} m (< {cfg.obstacle_range_m:.1f} m)",
-                   sample.time_s, direction="ahead")
+    return Trigger(
+        Flag.MOTION,
+        "obstacle_ahead",
+        f"forward laser return at {sample.laser_range_m:.1f} m (< {cfg.obstacle_range_m:.1f} m)",
+        sample.time_s,
+        direction="ahead",
+    )

@@ -55,8 +55,11 @@ class Replanner:
         drop = flag2_task.speed_drop(list(self.history), self.cfg)
         if drop is not None:  # rescue is itself the answer to a speed drop: it is not raised again
             return None if action == "rescue" else drop
-        checks = (lambda f: flag3_motion.impact(f, self.cfg), lambda f: flag3_motion.lateral_push(f, self.cfg),
-                  lambda f: flag3_motion.obstacle_ahead(f, self.cfg, approaching=action == "approach"))
+        checks = (
+            lambda f: flag3_motion.impact(f, self.cfg),
+            lambda f: flag3_motion.lateral_push(f, self.cfg),
+            lambda f: flag3_motion.obstacle_ahead(f, self.cfg, approaching=action == "approach"),
+        )
         for check in checks:
             raised = [t for t in map(check, fresh) if t is not None]
             if raised:

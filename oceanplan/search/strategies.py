@@ -108,8 +108,9 @@ class BeliefSearch:
 class PatternSearch:
     """Fly a fixed list of waypoints in order; each one reached (or passed) moves the pattern on."""
 
-    def __init__(self, name: str, waypoints: list[tuple[float, float]], describe: Callable[[int], str],
-                 inspect: bool = True) -> None:
+    def __init__(
+        self, name: str, waypoints: list[tuple[float, float]], describe: Callable[[int], str], inspect: bool = True
+    ) -> None:
         self.name = name
         self.inspect = inspect
         """Break off for the sonar's contacts (not the oracle: it knows where to go)."""
@@ -153,9 +154,14 @@ def lawnmower(setup: SearchSetup) -> PatternSearch:
         xs = (x0, x0 + side) if k % 2 == 0 else (x0 + side, x0)
         corners += [(xs[0], y), (xs[1], y)]
     points = _densify(corners, ARRIVE_M)
-    return PatternSearch("lawnmower", points,
-                         lambda i: f"the next point of the lawnmower over a {side:.0f} m box "
-                                   f"(lane {min(lanes, 1 + i * lanes // max(1, len(points))):d} of {lanes})")
+    return PatternSearch(
+        "lawnmower",
+        points,
+        lambda i: (
+            f"the next point of the lawnmower over a {side:.0f} m box "
+            f"(lane {min(lanes, 1 + i * lanes // max(1, len(points))):d} of {lanes})"
+        ),
+    )
 
 
 def expanding_square(setup: SearchSetup) -> PatternSearch:
@@ -172,8 +178,9 @@ def expanding_square(setup: SearchSetup) -> PatternSearch:
         heading += math.pi / 2
         k += 1
     points = _densify(corners, ARRIVE_M)
-    return PatternSearch("expanding-square", points[1:],
-                         lambda i: f"the next point of the expanding square ({spacing:.0f} m legs)")
+    return PatternSearch(
+        "expanding-square", points[1:], lambda i: f"the next point of the expanding square ({spacing:.0f} m legs)"
+    )
 
 
 def oracle(setup: SearchSetup) -> PatternSearch:
@@ -222,8 +229,9 @@ def find_strategy(name: str, where: str = "search.strategy") -> Callable[[Search
     try:
         return STRATEGIES[name]
     except KeyError:
-        raise InputError(f"unknown search strategy {name!r}; expected one of: {', '.join(STRATEGIES)}",
-                         where=where) from None
+        raise InputError(
+            f"unknown search strategy {name!r}; expected one of: {', '.join(STRATEGIES)}", where=where
+        ) from None
 
 
 def make_strategy(setup: SearchSetup) -> SearchStrategy:

@@ -49,8 +49,13 @@ def survey_targets(base: Problem, task: PlanningTask, planner: str = "pyperplan"
         t1 = time.perf_counter()
         full = with_task(base, task)
         session.check(full, _instances(full, steps))
-    return Plan(tuple(steps), planner, True, Timings(0.0, compile_s, search_s, time.perf_counter() - t1),
-                tuple(f"mission({t})" for t in targets))
+    return Plan(
+        tuple(steps),
+        planner,
+        True,
+        Timings(0.0, compile_s, search_s, time.perf_counter() - t1),
+        tuple(f"mission({t})" for t in targets),
+    )
 
 
 def _rename(literal: Literal, target: str, slot: str) -> Literal:
@@ -58,5 +63,7 @@ def _rename(literal: Literal, target: str, slot: str) -> Literal:
 
 
 def _instances(problem: Problem, steps: Sequence[PlanStep]) -> SequentialPlan:
-    return SequentialPlan([ActionInstance(problem.action(s.action), [problem.object(a) for a in s.args])
-                           for s in steps], environment=problem.environment)
+    return SequentialPlan(
+        [ActionInstance(problem.action(s.action), [problem.object(a) for a in s.args]) for s in steps],
+        environment=problem.environment,
+    )

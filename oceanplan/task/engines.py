@@ -44,10 +44,20 @@ def _incremental_pyperplan(**options: str) -> Callable[[], Engine]:
 
 
 ENGINES: dict[str, EngineSpec] = {
-    "pyperplan": EngineSpec("pyperplan", "up_pyperplan", "", summary="weighted A* with h_add, in process (default)",
-                            factory=_incremental_pyperplan()),
-    "pyperplan-opt": EngineSpec("pyperplan-opt", "up_pyperplan", "", summary="A* with LM-cut, optimal",
-                                factory=_incremental_pyperplan(search="astar", heuristic="lmcut")),
+    "pyperplan": EngineSpec(
+        "pyperplan",
+        "up_pyperplan",
+        "",
+        summary="weighted A* with h_add, in process (default)",
+        factory=_incremental_pyperplan(),
+    ),
+    "pyperplan-opt": EngineSpec(
+        "pyperplan-opt",
+        "up_pyperplan",
+        "",
+        summary="A* with LM-cut, optimal",
+        factory=_incremental_pyperplan(search="astar", heuristic="lmcut"),
+    ),
     "fast-downward": EngineSpec("fast-downward", "up_fast_downward", "fast-downward", summary="LAMA-style, subprocess"),
     "fast-downward-opt": EngineSpec("fast-downward-opt", "up_fast_downward", "fast-downward", summary="optimal FD"),
     "aries": EngineSpec("aries", "up_aries", "aries", hierarchical=True, summary="CP-based, solves HTNs natively"),

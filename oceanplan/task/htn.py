@@ -68,28 +68,73 @@ def auv_htn(problem: Problem) -> HierarchicalProblem:
         htn.add_task(task)
 
     _method(htn, "mission_recover", mission, ["t"], {"t": "target"}, [lambda p: f["replanned"]()], [(recover, [])])
-    _method(htn, "mission_survey", mission, ["t"], {"t": "target"},
-            [lambda p: not_(f["replanned"]()), lambda p: f["detected"](p["t"])], [(survey, ["t"])])
-    _method(htn, "mission_search", mission, ["t"], {"t": "target"},
-            [lambda p: not_(f["replanned"]()), lambda p: not_(f["detected"](p["t"]))],
-            [(search, ["t"]), (survey, ["t"])])
+    _method(
+        htn,
+        "mission_survey",
+        mission,
+        ["t"],
+        {"t": "target"},
+        [lambda p: not_(f["replanned"]()), lambda p: f["detected"](p["t"])],
+        [(survey, ["t"])],
+    )
+    _method(
+        htn,
+        "mission_search",
+        mission,
+        ["t"],
+        {"t": "target"},
+        [lambda p: not_(f["replanned"]()), lambda p: not_(f["detected"](p["t"]))],
+        [(search, ["t"]), (survey, ["t"])],
+    )
     _method(htn, "search_seen", search, ["t"], {"t": "target"}, [lambda p: f["detected"](p["t"])])
-    _method(htn, "search_explore", search, ["t"], {"t": "target", "a": "area", "auv": "auv"},
-            [lambda p: not_(f["detected"](p["t"])), lambda p: not_(f["explored"](p["a"]))],
-            [(explore, ["a"]), (a["sense"], ["auv", "t"])])
-    _method(htn, "explore_navigate", explore, ["area"], {"area": "area", "auv": "auv"},
-            [lambda p: not_(f["explored"](p["area"]))], [(a["navigate"], ["auv", "area"])])
+    _method(
+        htn,
+        "search_explore",
+        search,
+        ["t"],
+        {"t": "target", "a": "area", "auv": "auv"},
+        [lambda p: not_(f["detected"](p["t"])), lambda p: not_(f["explored"](p["a"]))],
+        [(explore, ["a"]), (a["sense"], ["auv", "t"])],
+    )
+    _method(
+        htn,
+        "explore_navigate",
+        explore,
+        ["area"],
+        {"area": "area", "auv": "auv"},
+        [lambda p: not_(f["explored"](p["area"]))],
+        [(a["navigate"], ["auv", "area"])],
+    )
     _method(htn, "explore_done", explore, ["area"], {"area": "area"}, [lambda p: f["explored"](p["area"])])
-    _method(htn, "survey_full", survey, ["t"], {"t": "target"}, [lambda p: not_(f["approached"](p["t"]))],
-            [(a["approach"], ["t"]), (a["capture"], ["t"]), (a["report"], ["t"])])
-    _method(htn, "survey_close", survey, ["t"], {"t": "target"},
-            [lambda p: f["approached"](p["t"]), lambda p: not_(f["captured"](p["t"]))],
-            [(a["capture"], ["t"]), (a["report"], ["t"])])
-    _method(htn, "survey_captured", survey, ["t"], {"t": "target"},
-            [lambda p: f["captured"](p["t"]), lambda p: not_(f["reported"](p["t"]))], [(a["report"], ["t"])])
+    _method(
+        htn,
+        "survey_full",
+        survey,
+        ["t"],
+        {"t": "target"},
+        [lambda p: not_(f["approached"](p["t"]))],
+        [(a["approach"], ["t"]), (a["capture"], ["t"]), (a["report"], ["t"])],
+    )
+    _method(
+        htn,
+        "survey_close",
+        survey,
+        ["t"],
+        {"t": "target"},
+        [lambda p: f["approached"](p["t"]), lambda p: not_(f["captured"](p["t"]))],
+        [(a["capture"], ["t"]), (a["report"], ["t"])],
+    )
+    _method(
+        htn,
+        "survey_captured",
+        survey,
+        ["t"],
+        {"t": "target"},
+        [lambda p: f["captured"](p["t"]), lambda p: not_(f["reported"](p["t"]))],
+        [(a["report"], ["t"])],
+    )
     _method(htn, "survey_done", survey, ["t"], {"t": "target"}, [lambda p: f["reported"](p["t"])])
-    _method(htn, "recover_rescue", recover, [], {"auv": "auv"}, [lambda p: f["replanned"]()],
-            [(a["rescue"], ["auv"])])
+    _method(htn, "recover_rescue", recover, [], {"auv": "auv"}, [lambda p: f["replanned"]()], [(a["rescue"], ["auv"])])
 
     tasks = {t.name: t for t in (mission, search, explore, survey, recover)}
     made = []

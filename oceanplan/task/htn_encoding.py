@@ -141,8 +141,10 @@ class HTNEncoding:
         encoded = InstantaneousAction(f"{METHOD_PREFIX}{method.name}", **params, **extra)
         subst = {env.expression_manager.ParameterExp(p): encoded.parameter(p.name) for p in method.parameters}
         here = encoded.parameter("slot_")
-        task_args = [env.substituter.substitute(env.expression_manager.ParameterExp(p), subst)
-                     for p in method.achieved_task.parameters]
+        task_args = [
+            env.substituter.substitute(env.expression_manager.ParameterExp(p), subst)
+            for p in method.achieved_task.parameters
+        ]
         own = self._pending[method.achieved_task.task.name](*task_args, here)
         for pre in method.preconditions:
             encoded.add_precondition(env.substituter.substitute(pre, subst))
@@ -180,7 +182,7 @@ class HTNEncoding:
             name = inst.action.name
             if name.startswith(METHOD_PREFIX):
                 n_slots = sum(1 for p in inst.action.parameters if p.type == self._slot_type)
-                methods.append(f"{name[len(METHOD_PREFIX):]}({', '.join(args[: len(args) - n_slots])})")
+                methods.append(f"{name[len(METHOD_PREFIX) :]}({', '.join(args[: len(args) - n_slots])})")
             else:
                 steps.append(PlanStep(name, args[:-2]))
         return Decoded(tuple(steps), tuple(methods))

@@ -54,8 +54,11 @@ class IncrementalPyperplan(EngineImpl):
         defaults = problem.fluents_defaults
         if any(f in defaults and not defaults[f].is_false() for f in problem.fluents):
             return super()._convert_initial_values(problem)
-        return [Predicate(f.fluent().name, [(a.object().name, self._convert_type(a.object().type)) for a in f.args])
-                for f, v in problem.explicit_initial_values.items() if v.is_true()]
+        return [
+            Predicate(f.fluent().name, [(a.object().name, self._convert_type(a.object().type)) for a in f.args])
+            for f, v in problem.explicit_initial_values.items()
+            if v.is_true()
+        ]
 
     def _convert_string_to_action_instance(self, string, problem):
         if string not in self._actions:

@@ -70,8 +70,9 @@ class _Prepared:
             plan = plan.replace_action_instances(self.map_back)
         if self.encoding is not None:
             decoded = self.encoding.decode(plan)
-            actions = [ActionInstance(original.action(s.action), [original.object(a) for a in s.args])
-                       for s in decoded.steps]
+            actions = [
+                ActionInstance(original.action(s.action), [original.object(a) for a in s.args]) for s in decoded.steps
+            ]
             return SequentialPlan(actions, environment=original.environment), decoded.steps, decoded.methods
         if hasattr(plan, "action_plan"):  # a hierarchical plan from a native HTN engine
             methods = tuple(f"{m.method.name}({', '.join(map(str, m.parameters))})" for _, m in plan.methods())

@@ -134,4 +134,3 @@ def parse_task(s_init: str, s_goal: str, problem: Problem) -> PlanningTask:
     _check_consistent(init, "s_init")
     _check_consistent(goal, "s_goal")
     return PlanningTask(init, goal)
-

@@ -33,21 +33,60 @@ def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):
 
 
 def test_summary_ratios_and_invalid_plan_counts():
-    reports = [{"label": "full", "seed": 1, "success": True, "sim_time_s": 100.0, "budget_s": 1000.0,
-                "wall_time_s": 5.0,
-                "collisions": 0, "replans": {"1": 2}, "invalid_plans": 0},
-               {"label": "no-llm", "seed": 1, "success": True, "sim_time_s": 300.0, "budget_s": 1000.0,
-                "wall_time_s": 9.0,
-                "collisions": 1, "replans": {"1": 7}, "invalid_plans": 0},
-               {"label": "no-task-planner", "seed": 1, "success": False, "sim_time_s": 50.0, "wall_time_s": 2.0,
-                "collisions": 0, "replans": {}, "invalid_plans": 2}]
+    reports = [
+        {
+            "label": "full",
+            "seed": 1,
+            "success": True,
+            "sim_time_s": 100.0,
+            "budget_s": 1000.0,
+            "wall_time_s": 5.0,
+            "collisions": 0,
+            "replans": {"1": 2},
+            "invalid_plans": 0,
+        },
+        {
+            "label": "no-llm",
+            "seed": 1,
+            "success": True,
+            "sim_time_s": 300.0,
+            "budget_s": 1000.0,
+            "wall_time_s": 9.0,
+            "collisions": 1,
+            "replans": {"1": 7},
+            "invalid_plans": 0,
+        },
+        {
+            "label": "no-task-planner",
+            "seed": 1,
+            "success": False,
+            "sim_time_s": 50.0,
+            "wall_time_s": 2.0,
+            "collisions": 0,
+            "replans": {},
+            "invalid_plans": 2,
+        },
+    ]
     # a wrong report ends a run early: it counts its whole budget, not the 90 s it took
-    reports.append({"label": "no-llm", "seed": 2, "success": False, "sim_time_s": 90.0, "budget_s": 900.0,
-                    "collisions": 0})
-    reports.append({"label": "full", "seed": 2, "success": True, "sim_time_s": 100.0, "budget_s": 1000.0,
-                    "collisions": 0,
-                    "phases": [{"heuristic": "Explore the bright plain in front: coral reefs grow on bright shallow "
-                                              "plains with ample sunlight"}]})
+    reports.append(
+        {"label": "no-llm", "seed": 2, "success": False, "sim_time_s": 90.0, "budget_s": 900.0, "collisions": 0}
+    )
+    reports.append(
+        {
+            "label": "full",
+            "seed": 2,
+            "success": True,
+            "sim_time_s": 100.0,
+            "budget_s": 1000.0,
+            "collisions": 0,
+            "phases": [
+                {
+                    "heuristic": "Explore the bright plain in front: coral reefs grow on bright shallow "
+                    "plains with ample sunlight"
+                }
+            ],
+        }
+    )
     rows = summarize(reports)["variants"]
     assert rows["no-llm"]["time_ratio_vs_full"] == 3.0  # successful runs only
     assert rows["no-llm"]["time_ratio_all_vs_full"] == 6.0  # the failed run counts its 900 s budget
@@ -57,8 +96,15 @@ def test_summary_ratios_and_invalid_plan_counts():
 
 def test_mission3_recovery_reads_the_event_log(tmp_path):
     with EventLog(tmp_path / "events.jsonl") as log:
-        log.write("flag", 15.5, flag="3", cause="lateral_acceleration", detail="", direction="left",
-                  handled_by="motion planner: turn right (-35 deg)")
+        log.write(
+            "flag",
+            15.5,
+            flag="3",
+            cause="lateral_acceleration",
+            detail="",
+            direction="left",
+            handled_by="motion planner: turn right (-35 deg)",
+        )
     report = {"out_dir": str(tmp_path), "collisions": 0}
     assert recovered("gust", report)
     assert not recovered("obstacle", report)
@@ -67,8 +113,10 @@ def test_mission3_recovery_reads_the_event_log(tmp_path):
 def test_a_parallel_batch_of_real_missions(tmp_path):
     config = tmp_path / "short.toml"
     config.write_text("[mission]\nmax_phases = 2\nvideo_frames = 0\n")
-    specs = [RunSpec("full", "Search the aborted warship", "tiny", seed, str(tmp_path / str(seed)), str(config))
-             for seed in (1, 2)]
+    specs = [
+        RunSpec("full", "Search the aborted warship", "tiny", seed, str(tmp_path / str(seed)), str(config))
+        for seed in (1, 2)
+    ]
     reports = run_all(specs, jobs=2)
     assert [r["seed"] for r in reports] == [1, 2]
     assert all(r["end"] != "error" for r in reports), [r.get("end_detail") for r in reports]

@@ -35,8 +35,10 @@ def test_selection_defaults_and_refusals():
     sel = selection(None, None, [1])
     assert sel.families == ("wreck",) and sel.planners == tuple(PLANNERS)
     assert selection(["against-knowledge"], ["full", "full,uniform"], [1]).planners == ("full", "uniform")
-    assert specs_for(selection(["against-knowledge"], ["uniform"], [3]), Path("o"))[0].command == \
-        "Search the aborted warship"
+    assert (
+        specs_for(selection(["against-knowledge"], ["uniform"], [3]), Path("o"))[0].command
+        == "Search the aborted warship"
+    )
     with pytest.raises(InputError, match="empty"):
         selection(None, None, [])
     with pytest.raises(InputError, match=r"--planner.*'astar'"):
@@ -64,12 +66,25 @@ def _fake_reports() -> list[dict]:
         _run("wreck/lawnmower", 1, success=True, sim_time_s=600.0, search={"recovered_fraction": 0.0}),
         _run("wreck/lawnmower", 2, success=False, sim_time_s=1000.0, search={"recovered_fraction": 0.2}),
         # the failed run reported the wrong target after 50 s: it counts its whole 1000 s budget
-        _run("wreck/full", 1, success=True, sim_time_s=150.0, collisions=1,
-             search={"oracle_s": 100.0, "recovered_fraction": 0.1}),
+        _run(
+            "wreck/full",
+            1,
+            success=True,
+            sim_time_s=150.0,
+            collisions=1,
+            search={"oracle_s": 100.0, "recovered_fraction": 0.1},
+        ),
         _run("wreck/full", 2, success=False, sim_time_s=50.0, end="reported"),
         # an errored run has no budget in its report: it counts the default one
-        {"label": "glider-reef/full", "seed": 1, "success": False, "end": "error", "end_detail": "boom\nline 2",
-         "sim_time_s": None, "collisions": None},
+        {
+            "label": "glider-reef/full",
+            "seed": 1,
+            "success": False,
+            "end": "error",
+            "end_detail": "boom\nline 2",
+            "sim_time_s": None,
+            "collisions": None,
+        },
         _run("glider-reef/full", 2, success=True, sim_time_s=400.0),
     ]
 
@@ -105,15 +120,23 @@ def _fake_run_all(make):
         for r in reports:
             progress(r)
         return reports
+
     return run_all
 
 
 def test_all_errored_runs_exit_1(tmp_path, capsys, monkeypatch):
-    error = {"success": False, "end": "error", "end_detail": "AttributeError: 'Config' object has no attribute "
-             "'search'", "sim_time_s": None, "collisions": None}
+    error = {
+        "success": False,
+        "end": "error",
+        "end_detail": "AttributeError: 'Config' object has no attribute 'search'",
+        "sim_time_s": None,
+        "collisions": None,
+    }
     monkeypatch.setattr(cli, "run_all", _fake_run_all(lambda s: {"label": s.label, "seed": s.seed, **error}))
-    assert cli.main(["search", "--family", "wreck", "--planner", "full,oracle", "--seeds", "1-2",
-                     "--out", str(tmp_path)]) == 1
+    assert (
+        cli.main(["search", "--family", "wreck", "--planner", "full,oracle", "--seeds", "1-2", "--out", str(tmp_path)])
+        == 1
+    )
     captured = capsys.readouterr()
     assert "all 4 runs errored" in captured.err and "AttributeError" in captured.out
     saved = json.loads((tmp_path / "summary.json").read_text())
@@ -124,8 +147,25 @@ def test_json_output_and_default_out(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     ok = {"success": True, "end": "reported", "sim_time_s": 300.0, "budget_s": 7200.0, "collisions": 0}
     monkeypatch.setattr(cli, "run_all", _fake_run_all(lambda s: {"label": s.label, "seed": s.seed, **ok}))
-    assert cli.main(["search", "--family", "wreck,glider-reef", "--planner", "lawnmower", "--planner", "full",
-                     "--seeds", "3,4", "--json", "--jobs", "1"]) == 0
+    assert (
+        cli.main(
+            [
+                "search",
+                "--family",
+                "wreck,glider-reef",
+                "--planner",
+                "lawnmower",
+                "--planner",
+                "full",
+                "--seeds",
+                "3,4",
+                "--json",
+                "--jobs",
+                "1",
+            ]
+        )
+        == 0
+    )
     printed = json.loads(capsys.readouterr().out)
     assert set(printed["families"]) == {"wreck", "glider-reef"}
     assert printed["families"]["wreck"]["full"]["par1_vs_lawnmower"] == 1.0

@@ -27,8 +27,11 @@ def test_mission1_phase5_is_the_papers_task_and_plan(embedded, session):
     assert h.target == "warship"
     assert h.s_init == "(not (approached warship)) (detected warship) (not (reported warship))"
     assert h.s_goal == "(reported warship)"
-    assert session.solve(h.task).steps == (PlanStep("approach", ("warship",)), PlanStep("capture", ("warship",)),
-                                           PlanStep("report", ("warship",)))
+    assert session.solve(h.task).steps == (
+        PlanStep("approach", ("warship",)),
+        PlanStep("capture", ("warship",)),
+        PlanStep("report", ("warship",)),
+    )
 
 
 def test_close_target_is_already_approached(embedded, session):
@@ -37,27 +40,33 @@ def test_close_target_is_already_approached(embedded, session):
     assert steps(session.solve(h.task)) == ["capture(warship)", "report(warship)"]
 
 
-@pytest.mark.parametrize(("command", "target", "reference"), [
-    ("Search the aborted warship", "warship", None),
-    ("inspect the shipwreck", "warship", None),
-    ("survey the sunken vessel", "warship", None),
-    ("locate the frigate", "warship", None),
-    ("find the underwater glider close to the reef", "glider", "coral_reef"),
-    ("Search the glider near coral reef", "glider", "coral_reef"),
-    ("look for coral", "coral_reef", None),
-    ("photograph the corals beside the wreck", "coral_reef", "warship"),
-])
+@pytest.mark.parametrize(
+    ("command", "target", "reference"),
+    [
+        ("Search the aborted warship", "warship", None),
+        ("inspect the shipwreck", "warship", None),
+        ("survey the sunken vessel", "warship", None),
+        ("locate the frigate", "warship", None),
+        ("find the underwater glider close to the reef", "glider", "coral_reef"),
+        ("Search the glider near coral reef", "glider", "coral_reef"),
+        ("look for coral", "coral_reef", None),
+        ("photograph the corals beside the wreck", "coral_reef", "warship"),
+    ],
+)
 def test_paraphrases_and_synonyms_ground(embedded, command, target, reference):
     g = embedded.ground(command)
     assert (g.target, g.reference) == (target, reference)
 
 
-@pytest.mark.parametrize(("command", "fragment"), [
-    ("find the submarine", "'submarine' is closest to 'submarine'"),
-    ("bake a cake", "cannot ground the command 'bake a cake'"),
-    ("find my keys", "known targets: warship, glider, coral reef"),
-    ("!!!", "has no words to ground"),
-])
+@pytest.mark.parametrize(
+    ("command", "fragment"),
+    [
+        ("find the submarine", "'submarine' is closest to 'submarine'"),
+        ("bake a cake", "cannot ground the command 'bake a cake'"),
+        ("find my keys", "known targets: warship, glider, coral reef"),
+        ("!!!", "has no words to ground"),
+    ],
+)
 def test_unknown_targets_are_reported(embedded, command, fragment):
     with pytest.raises(UngroundableCommand) as err:
         embedded.plan(command, Scene(), EMPTY)
@@ -69,15 +78,20 @@ def _place(name: str, text: str, score: float, kind: str = "frontier") -> Place:
     return Place(name, 100.0, 100.0, kind, 2500.0, 0.1, 80.0, 45.0, text, score)
 
 
-PLACES = (_place("region_4_2", "an unexplored narrow canyon on deepening seabed about 80 m north-east, 2 ha", 3.0),
-          _place("region_1_1", "an unexplored bright plain about 60 m west, 1 ha", 1.0))
+PLACES = (
+    _place("region_4_2", "an unexplored narrow canyon on deepening seabed about 80 m north-east, 2 ha", 3.0),
+    _place("region_1_1", "an unexplored bright plain about 60 m west, 1 ha", 1.0),
+)
 
 
-@pytest.mark.parametrize(("command", "best", "worst"), [
-    ("Search the aborted warship", "narrow canyon", "bright plain"),
-    ("look for coral", "bright plain", "narrow canyon"),
-    ("Search the glider near coral reef", "bright plain", "narrow canyon"),
-])
+@pytest.mark.parametrize(
+    ("command", "best", "worst"),
+    [
+        ("Search the aborted warship", "narrow canyon", "bright plain"),
+        ("look for coral", "bright plain", "narrow canyon"),
+        ("Search the glider near coral reef", "bright plain", "narrow canyon"),
+    ],
+)
 def test_the_knowledge_prior_weighs_the_landscapes_the_hints_point_to(embedded, command, best, worst):
     classes = (*LANDSCAPE_KINDS, *DEPTH_TRENDS)
     w = embedded.prior_weights(command, classes)
@@ -98,8 +112,10 @@ def test_the_best_place_is_searched_through_navigate_then_sense(embedded, sessio
     assert "canyons" in h.text  # the hint the place's description matches
     assert h.s_goal == "(explored region_4_2) (detected warship)"
     problem = with_places(auv_problem, [p.name for p in PLACES])
-    assert steps(session.solve(h.task, base=problem)) == ["navigate(ecomapper, region_4_2)",
-                                                          "sense(ecomapper, warship)"]
+    assert steps(session.solve(h.task, base=problem)) == [
+        "navigate(ecomapper, region_4_2)",
+        "sense(ecomapper, warship)",
+    ]
     assert sum(p for _, p in h.scores) == pytest.approx(1.0)
     assert h.scores[0][0].startswith("region_4_2")
 
@@ -146,5 +162,3 @@ def test_beside_a_close_reference_any_target_in_view_is_near_it(embedded):
     scene = Scene((Obs("coral_reef", "close"), Obs("glider", "left-far")))
     h = embedded.plan("Search the glider near coral reef", scene, EMPTY)
     assert h.text == "Directly survey the glider"
-
-

@@ -19,19 +19,52 @@ from oceanplan.llm.answer import FIELDS, extract_json, parse_answer
 from oceanplan.task.problem import with_task
 
 EXAMPLES = int(os.environ.get("OCEANPLAN_FUZZ_EXAMPLES", "60"))
-FUZZ = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                                                              HealthCheck.too_slow])
+FUZZ = settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 VALID = [
-    {"heuristic": "Directly survey the warship", "target": "warship",
-     "s_init": "(not (approached warship)) (detected warship) (not (reported warship))",
-     "s_goal": "(reported warship)"},
-    {"heuristic": "Explore the bright plain on the left", "target": "coral_reef",
-     "s_init": "(not (detected coral_reef)) (explored front)", "s_goal": "(explored left) (detected coral_reef)"},
-    {"heuristic": "Search the left area for the other glider", "target": "glider",
-     "s_init": "(and (navigated ecomapper) (env_sensed))", "s_goal": "(and (explored left) (detected glider))"},
+    {
+        "heuristic": "Directly survey the warship",
+        "target": "warship",
+        "s_init": "(not (approached warship)) (detected warship) (not (reported warship))",
+        "s_goal": "(reported warship)",
+    },
+    {
+        "heuristic": "Explore the bright plain on the left",
+        "target": "coral_reef",
+        "s_init": "(not (detected coral_reef)) (explored front)",
+        "s_goal": "(explored left) (detected coral_reef)",
+    },
+    {
+        "heuristic": "Search the left area for the other glider",
+        "target": "glider",
+        "s_init": "(and (navigated ecomapper) (env_sensed))",
+        "s_goal": "(and (explored left) (detected glider))",
+    },
 ]
-VOCAB = {"not", "and", "ecomapper", "left", "right", "front", "back", "warship", "glider", "coral_reef", "navigated",
-         "explored", "env_sensed", "detected", "approached", "captured", "reported", "replanned", "rescued"}
+VOCAB = {
+    "not",
+    "and",
+    "ecomapper",
+    "left",
+    "right",
+    "front",
+    "back",
+    "warship",
+    "glider",
+    "coral_reef",
+    "navigated",
+    "explored",
+    "env_sensed",
+    "detected",
+    "approached",
+    "captured",
+    "reported",
+    "replanned",
+    "rescued",
+}
 _SYMBOL = re.compile(r"[^\s()]+")
 _QUOTED = re.compile(r"'(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\"")
 _AT_COLUMN = re.compile(r"('(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\") at column (\d+)")
@@ -68,7 +101,7 @@ def names_bad_token(message: str, text: str) -> bool:
         source = extract_json(text)[role]
         located = _AT_COLUMN.findall(detail)
         if located:
-            return all(source[int(col) - 1:].startswith(ast.literal_eval(tok)) for tok, col in located)
+            return all(source[int(col) - 1 :].startswith(ast.literal_eval(tok)) for tok, col in located)
         if "stated both true and false" in detail:
             return detail.split(")")[0].lstrip("(").split()[0] in source
         return any(key in detail for key in ("unexpected end of text", "the goal is empty"))
@@ -95,7 +128,7 @@ def check(text, problem, must_name=None):
 def test_replaced_symbol_is_named(auv_problem, answer, role, data, token):
     symbols = list(_SYMBOL.finditer(answer[role]))
     m = data.draw(st.sampled_from(symbols))
-    mutated = dict(answer, **{role: answer[role][:m.start()] + token + answer[role][m.end():]})
+    mutated = dict(answer, **{role: answer[role][: m.start()] + token + answer[role][m.end() :]})
     # replacing the keyword 'and'/'not' can leave a structure error first; predicates and objects are named
     must = token if m.group() not in ("and", "not") else None
     assert check(json.dumps(mutated), auv_problem, must) is None
@@ -107,7 +140,7 @@ def test_structural_noise_never_crashes(auv_problem, answer, role, data, junk):
     text = answer[role]
     at = data.draw(st.integers(0, len(text)))
     cut = data.draw(st.integers(0, 3))
-    mutated = dict(answer, **{role: text[:at] + junk + text[at + cut:]})
+    mutated = dict(answer, **{role: text[:at] + junk + text[at + cut :]})
     check(json.dumps(mutated), auv_problem)
 
 
@@ -130,7 +163,7 @@ def test_json_level_damage_is_named(auv_problem, answer, data):
         check(json.dumps(dict(answer, target=token)), auv_problem, must_name=token)
         return
     full = json.dumps(answer)
-    check(full[:data.draw(st.integers(0, len(full) - 1))], auv_problem)
+    check(full[: data.draw(st.integers(0, len(full) - 1))], auv_problem)
 
 
 def _reject(text, problem):
@@ -142,8 +175,12 @@ def _reject(text, problem):
 
 
 @FUZZ
-@given(answer=answers, before=st.text(max_size=40), after=st.text(max_size=40),
-       fence=st.sampled_from(["", "```json\n{}\n```", "```\n{}\n```", "Answer: {}"]))
+@given(
+    answer=answers,
+    before=st.text(max_size=40),
+    after=st.text(max_size=40),
+    fence=st.sampled_from(["", "```json\n{}\n```", "```\n{}\n```", "Answer: {}"]),
+)
 def test_chatter_and_fences_are_tolerated(auv_problem, answer, before, after, fence):
     body = json.dumps(answer)
     wrapped = fence.replace("{}", body) if fence else body

@@ -30,22 +30,32 @@ def test_shipped_knowledge_matches_the_domain(knowledge, auv_problem):
     assert "reef" in reef.synonyms and "sunlight" in reef.hints[0].text
     assert "shipwreck" in knowledge.target("warship").synonyms
     assert knowledge.landscapes and knowledge.others
-    assert knowledge.target("warship").sonar_pd > knowledge.target("coral_reef").sonar_pd > \
-        knowledge.target("glider").sonar_pd  # a sonar sees a wreck far better than a slender glider
+    assert (
+        knowledge.target("warship").sonar_pd
+        > knowledge.target("coral_reef").sonar_pd
+        > knowledge.target("glider").sonar_pd
+    )  # a sonar sees a wreck far better than a slender glider
 
 
-@pytest.mark.parametrize(("text", "fragment"), [
-    (BILLION_LAUGHS, "declares a DTD"),
-    (EXTERNAL, "declares a DTD"),
-    ("<marine_knowledge><target name='warship'>", "not well-formed XML"),
-    ("<knowledge/>", "root element is <knowledge>"),
-    ("<marine_knowledge><target name='warship'><colour>grey</colour></target></marine_knowledge>",
-     "unexpected <colour>"),
-    ("<marine_knowledge><target name='warship'><hint>no where</hint></target></marine_knowledge>",
-     "needs a non-empty 'where' attribute"),
-    ("<marine_knowledge><other>fish</other></marine_knowledge>", "no <target> elements"),
-    ("<marine_knowledge><target name='warship' sonar_pd='high'/></marine_knowledge>", "expected a probability"),
-])
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        (BILLION_LAUGHS, "declares a DTD"),
+        (EXTERNAL, "declares a DTD"),
+        ("<marine_knowledge><target name='warship'>", "not well-formed XML"),
+        ("<knowledge/>", "root element is <knowledge>"),
+        (
+            "<marine_knowledge><target name='warship'><colour>grey</colour></target></marine_knowledge>",
+            "unexpected <colour>",
+        ),
+        (
+            "<marine_knowledge><target name='warship'><hint>no where</hint></target></marine_knowledge>",
+            "needs a non-empty 'where' attribute",
+        ),
+        ("<marine_knowledge><other>fish</other></marine_knowledge>", "no <target> elements"),
+        ("<marine_knowledge><target name='warship' sonar_pd='high'/></marine_knowledge>", "expected a probability"),
+    ],
+)
 def test_bad_xml_is_rejected_naming_the_file(tmp_path, text, fragment):
     path = tmp_path / "knowledge.xml"
     path.write_text(text)

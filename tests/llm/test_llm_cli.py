@@ -14,23 +14,40 @@ def test_mission1_phase5_text_and_json(capsys):
     out = capsys.readouterr().out
     assert "heuristic: Directly survey the warship\ntarget: warship\n" in out
     assert "s_init = (not (approached warship)) (detected warship) (not (reported warship))" in out
-    assert main(["ground", "look for coral", "--landscape", "bright plain left", "--landscape", "dark rocky hill right",
-                 "--explored", "front", "--json"]) == 0
+    assert (
+        main(
+            [
+                "ground",
+                "look for coral",
+                "--landscape",
+                "bright plain left",
+                "--landscape",
+                "dark rocky hill right",
+                "--explored",
+                "front",
+                "--json",
+            ]
+        )
+        == 0
+    )
     data = json.loads(capsys.readouterr().out)
     assert data["target"] == "coral_reef" and data["s_goal"] == "(explored left) (detected coral_reef)"
     assert data["s_init"].endswith("(explored front)")
     assert data["heuristic"].startswith("Search the bright plain on the left")
 
 
-@pytest.mark.parametrize(("argv", "fragment"), [
-    (["ground", "find the submarine"], "cannot ground the command 'find the submarine'"),
-    (["ground", "  "], "the command is empty"),
-    (["ground", "survey the wreck", "--seen", "warship sideways"], "unknown position 'sideways'"),
-    (["ground", "survey the wreck", "--seen", "whale close"], "unknown object 'whale'"),
-    (["ground", "survey the wreck", "--landscape", "plain"], "expected 'KIND AREA'"),
-    (["ground", "survey the wreck", "--explored", "up"], "unknown area 'up'"),
-    (["ground", "survey the wreck", "--backend", "gpt"], "unknown LLM backend 'gpt'"),
-])
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["ground", "find the submarine"], "cannot ground the command 'find the submarine'"),
+        (["ground", "  "], "the command is empty"),
+        (["ground", "survey the wreck", "--seen", "warship sideways"], "unknown position 'sideways'"),
+        (["ground", "survey the wreck", "--seen", "whale close"], "unknown object 'whale'"),
+        (["ground", "survey the wreck", "--landscape", "plain"], "expected 'KIND AREA'"),
+        (["ground", "survey the wreck", "--explored", "up"], "unknown area 'up'"),
+        (["ground", "survey the wreck", "--backend", "gpt"], "unknown LLM backend 'gpt'"),
+    ],
+)
 def test_bad_input_exits_2_with_a_message(capsys, argv, fragment):
     assert main(argv) == 2
     err = capsys.readouterr().err
@@ -45,19 +62,37 @@ def test_bad_config_exits_2(tmp_path, capsys):
 
 
 def test_no_task_planner_backend_prints_its_proposal(capsys):
-    assert main(["ground", "Search the aborted warship", "--seen", "warship center-far",
-                 "--backend", "no-task-planner"]) == 0
+    assert (
+        main(["ground", "Search the aborted warship", "--seen", "warship center-far", "--backend", "no-task-planner"])
+        == 0
+    )
     assert "proposed plan (no task planner): [" in capsys.readouterr().out
 
 
 def test_openai_backend_without_a_server_falls_back_and_logs(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("OCEANPLAN_CLI_KEY", "sk-cli-SECRET")
     config = tmp_path / "c.toml"
-    config.write_text('[llm]\nbackend = "openai"\n[llm.remote]\nbase_url = "http://127.0.0.1:9/v1"\n'
-                      'api_key_env = "OCEANPLAN_CLI_KEY"\nretries = 0\ntimeout_s = 2\n')
+    config.write_text(
+        '[llm]\nbackend = "openai"\n[llm.remote]\nbase_url = "http://127.0.0.1:9/v1"\n'
+        'api_key_env = "OCEANPLAN_CLI_KEY"\nretries = 0\ntimeout_s = 2\n'
+    )
     log = tmp_path / "llm.log"
-    assert main(["ground", "survey the wreck", "--seen", "warship center-far", "--config", str(config),
-                 "--log", str(log), "--json"]) == 0
+    assert (
+        main(
+            [
+                "ground",
+                "survey the wreck",
+                "--seen",
+                "warship center-far",
+                "--config",
+                str(config),
+                "--log",
+                str(log),
+                "--json",
+            ]
+        )
+        == 0
+    )
     data = json.loads(capsys.readouterr().out)
     assert data["backend"].startswith("embedded (fallback from openai: APIConnectionError")
     text = log.read_text()

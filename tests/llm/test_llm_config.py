@@ -10,8 +10,10 @@ from oceanplan.errors import InputError
 
 def test_llm_section_is_read_and_checked(tmp_path):
     path = tmp_path / "c.toml"
-    path.write_text('[llm]\nbackend = "openai"\nground_threshold = 1\n'
-                    '[llm.remote]\nbase_url = "http://127.0.0.1:11434/v1"\nretries = 1\n')
+    path.write_text(
+        '[llm]\nbackend = "openai"\nground_threshold = 1\n'
+        '[llm.remote]\nbase_url = "http://127.0.0.1:11434/v1"\nretries = 1\n'
+    )
     llm = load_config(path).llm
     assert (llm.backend, llm.ground_threshold) == ("openai", 1.0)
     assert llm.remote == RemoteConfig(base_url="http://127.0.0.1:11434/v1", retries=1)

@@ -11,8 +11,10 @@ from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.map.places import Place
 from oceanplan.types import Observation, SceneDescription
 
-AROUND = tuple(Place(f"region_{i}_0", 25.0 + 50 * i, 25.0, "direction", 2500.0, 0.0, 36.0, 0.0, f"the area {words}")
-               for i, words in enumerate(("ahead", "to the left", "to the right", "behind")))
+AROUND = tuple(
+    Place(f"region_{i}_0", 25.0 + 50 * i, 25.0, "direction", 2500.0, 0.0, 36.0, 0.0, f"the area {words}")
+    for i, words in enumerate(("ahead", "to the left", "to the right", "behind"))
+)
 MAP = SemanticMap(places=AROUND)
 
 
@@ -45,8 +47,9 @@ def test_only_exact_names_ground(planner):
 def test_a_target_is_surveyed_only_beside_the_object_the_command_names(planner):
     """Mission 2's decoy: a glider by the warship is not 'the glider near coral reef'."""
     command = "Search the glider near coral reef"
-    by_wreck = SceneDescription((Observation("glider", "left-far"), Observation("warship", "left-far"),
-                                 Observation("coral_reef", "right-far")))
+    by_wreck = SceneDescription(
+        (Observation("glider", "left-far"), Observation("warship", "left-far"), Observation("coral_reef", "right-far"))
+    )
     assert not planner.plan(command, by_wreck, MAP).text.startswith("Survey")
     by_reef = SceneDescription((Observation("glider", "right-far"), Observation("coral_reef", "right-far")))
     h = planner.plan(command, by_reef, SemanticMap())

@@ -11,9 +11,11 @@ from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import Observation, SceneDescription
 
 SCENE = SceneDescription((Observation("warship", "center-far"),))
-PAPERS_WRONG_PLAN = ('{"plan": ["navigate(ecomapper, front)", "sense(ecomapper, warship)", "approach(warship)", '
-                     '"navigate(ecomapper, front)", "sense(ecomapper, warship)", "capture(warship)", '
-                     '"report(warship)"]}')
+PAPERS_WRONG_PLAN = (
+    '{"plan": ["navigate(ecomapper, front)", "sense(ecomapper, warship)", "approach(warship)", '
+    '"navigate(ecomapper, front)", "sense(ecomapper, warship)", "capture(warship)", '
+    '"report(warship)"]}'
+)
 
 
 @pytest.fixture(scope="module")
@@ -34,14 +36,17 @@ def test_validator_accepts_the_task_planners_plan_and_rejects_the_papers_wrong_o
     assert judge.validate(survey, good[:2]) == (False, "the plan ends without reaching the goal")
 
 
-@pytest.mark.parametrize(("text", "fragment"), [
-    ("approach the warship", "no JSON plan in the answer"),
-    ('{"plan": ["survey(warship)"]}', "unknown action 'survey(warship)'"),
-    ('{"plan": ["approach(warship, glider)"]}', "approach takes 1 argument(s)"),
-    ('{"plan": ["approach(left)"]}', "'left' is not a target"),
-    ('{"plan": "approach(warship)"}', "expected a list of action strings"),
-    ('{"plan": [', "invalid JSON"),
-])
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("approach the warship", "no JSON plan in the answer"),
+        ('{"plan": ["survey(warship)"]}', "unknown action 'survey(warship)'"),
+        ('{"plan": ["approach(warship, glider)"]}', "approach takes 1 argument(s)"),
+        ('{"plan": ["approach(left)"]}', "'left' is not a target"),
+        ('{"plan": "approach(warship)"}', "expected a list of action strings"),
+        ('{"plan": [', "invalid JSON"),
+    ],
+)
 def test_unusable_proposals_are_named(auv_problem, text, fragment):
     with pytest.raises(InputError, match=fragment.replace("(", r"\(").replace(")", r"\)")):
         parse_steps(text, auv_problem)

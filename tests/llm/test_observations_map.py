@@ -18,29 +18,38 @@ def test_parse_seen_and_landscape():
     assert (land.kind, land.area, land.text) == ("bright plain", "front", "a bright plain in front")
 
 
-@pytest.mark.parametrize(("call", "fragment"), [
-    (lambda: parse_seen("warship"), "expected 'LABEL POSITION'"),
-    (lambda: parse_seen("warship far-away"), "unknown position 'far-away'"),
-    (lambda: parse_landscape("bright plain upstairs"), "got 'bright plain upstairs'"),
-    (lambda: Observation("warship", "close", confidence=1.5), "confidence 1.5"),
-    (lambda: LandscapeDescriptor("plain", "north"), "unknown area 'north'"),
-])
+@pytest.mark.parametrize(
+    ("call", "fragment"),
+    [
+        (lambda: parse_seen("warship"), "expected 'LABEL POSITION'"),
+        (lambda: parse_seen("warship far-away"), "unknown position 'far-away'"),
+        (lambda: parse_landscape("bright plain upstairs"), "got 'bright plain upstairs'"),
+        (lambda: Observation("warship", "close", confidence=1.5), "confidence 1.5"),
+        (lambda: LandscapeDescriptor("plain", "north"), "unknown area 'north'"),
+    ],
+)
 def test_bad_observations_are_rejected(call, fragment):
     with pytest.raises(InputError, match=fragment):
         call()
 
 
 def test_map_update_records_sightings_relations_and_explored_areas():
-    phase1 = SceneDescription((Observation("warship", "right-far", 0.8), Observation("glider", "right-far", 0.7)),
-                              (LandscapeDescriptor("narrow canyon", "right"),), heading_deg=90.0)
+    phase1 = SceneDescription(
+        (Observation("warship", "right-far", 0.8), Observation("glider", "right-far", 0.7)),
+        (LandscapeDescriptor("narrow canyon", "right"),),
+        heading_deg=90.0,
+    )
     m1 = SemanticMap().update(phase1)
     assert m1.phase == 1 and len(m1.sightings) == 3
     assert m1.relations() == ("A glider is near the warship on the right (phase 1)",)
     assert m1.unexplored() == () and m1.places == ()
-    places = (Place("region_1_2", 75.0, 125.0, "frontier", 2500.0, 0.2, 60.0, 45.0, "an unexplored narrow canyon"),
-              Place("region_2_2", 125.0, 125.0, "frontier", 2500.0, 0.1, 80.0, 90.0, "a partly explored plain"))
-    m2 = m1.update(SceneDescription((), (LandscapeDescriptor("bright plain", "right"),)), places,
-                   explored=["region_2_2"])
+    places = (
+        Place("region_1_2", 75.0, 125.0, "frontier", 2500.0, 0.2, 60.0, 45.0, "an unexplored narrow canyon"),
+        Place("region_2_2", 125.0, 125.0, "frontier", 2500.0, 0.1, 80.0, 90.0, "a partly explored plain"),
+    )
+    m2 = m1.update(
+        SceneDescription((), (LandscapeDescriptor("bright plain", "right"),)), places, explored=["region_2_2"]
+    )
     assert m2.phase == 2 and m2.explored == {"region_2_2"} and m2.unexplored() == places[:1]
     assert m2.landscapes()["right"].name == "bright plain"  # the newest landscape per area wins
     assert m2.objects("glider")[0].phase == 1 and m1.explored == frozenset()  # m1 is unchanged

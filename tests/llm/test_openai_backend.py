@@ -30,16 +30,25 @@ def server(monkeypatch):
 @pytest.fixture()
 def make(server, auv_problem, knowledge, embedded):
     """A planner on the test server; returns it, its log lines and the backoff sleeps it asked for."""
+
     def build(*script, **overrides):
         server.script = list(script)
         logs, sleeps = [], []
-        remote = RemoteConfig(base_url=f"http://127.0.0.1:{server.server_port}/v1", model="replay",
-                              api_key_env="OCEANPLAN_TEST_KEY", timeout_s=overrides.pop("timeout_s", 2.0),
-                              retries=2, backoff_s=0.25, reprompts=1)
+        remote = RemoteConfig(
+            base_url=f"http://127.0.0.1:{server.server_port}/v1",
+            model="replay",
+            api_key_env="OCEANPLAN_TEST_KEY",
+            timeout_s=overrides.pop("timeout_s", 2.0),
+            retries=2,
+            backoff_s=0.25,
+            reprompts=1,
+        )
         config = LLMConfig(backend="openai", remote=remote, **overrides)
-        planner = OpenAIPlanner(auv_problem, knowledge, config, log=logs.append, fallback=lambda: embedded,
-                                sleep=sleeps.append)
+        planner = OpenAIPlanner(
+            auv_problem, knowledge, config, log=logs.append, fallback=lambda: embedded, sleep=sleeps.append
+        )
         return planner, logs, sleeps
+
     return build
 
 
@@ -51,8 +60,12 @@ def plan(planner):
 def test_valid_answers_amid_chatter_are_used(make, server, name):
     planner, logs, sleeps = make(("answer", name))
     h = plan(planner)
-    assert (h.backend, h.text, h.s_init, h.s_goal) == ("openai", "Directly survey the warship", PAPER_INIT,
-                                                       "(reported warship)")
+    assert (h.backend, h.text, h.s_init, h.s_goal) == (
+        "openai",
+        "Directly survey the warship",
+        PAPER_INIT,
+        "(reported warship)",
+    )
     assert len(server.requests) == 1 and sleeps == []
     request = server.requests[0]
     assert request["path"] == "/v1/chat/completions" and request["auth"] == f"Bearer {KEY}"
@@ -113,8 +126,14 @@ def test_client_errors_and_garbage_fall_back_without_retrying(make, server, step
 def test_chat_proposer_plans_are_judged_not_repaired(make, server, auv_problem):
     from oceanplan.llm.no_task_planner import ChatProposer, NoTaskPlanner
 
-    planner, _, _ = make(("answer", "bare_json"), ("answer", "plan_valid"), ("answer", "bare_json"),
-                         ("answer", "plan_paper_wrong"), ("answer", "bare_json"), ("answer", "plan_unknown_action"))
+    planner, _, _ = make(
+        ("answer", "bare_json"),
+        ("answer", "plan_valid"),
+        ("answer", "bare_json"),
+        ("answer", "plan_paper_wrong"),
+        ("answer", "bare_json"),
+        ("answer", "plan_unknown_action"),
+    )
     ablation = NoTaskPlanner(planner, auv_problem, ChatProposer(planner.chat, auv_problem))
     proposals = [plan(ablation).proposal for _ in range(3)]
     assert [p.valid for p in proposals] == [True, False, False]

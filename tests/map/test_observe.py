@@ -30,8 +30,13 @@ def test_detection_fades_as_the_seabed_nears_the_visibility_limit():
 
 
 def test_landscape_evidence_normalises_the_descriptors_of_a_view():
-    scene = SceneDescription((), (LandscapeDescriptor("narrow canyon", "front", confidence=0.6),
-                                  LandscapeDescriptor("bright plain", "front", confidence=0.2)))
+    scene = SceneDescription(
+        (),
+        (
+            LandscapeDescriptor("narrow canyon", "front", confidence=0.6),
+            LandscapeDescriptor("bright plain", "front", confidence=0.2),
+        ),
+    )
     evidence = landscape_evidence(scene, ("bright plain", "dark rocky hill", "narrow canyon"))
     assert evidence == pytest.approx({"bright plain": 0.25, "dark rocky hill": 0.0, "narrow canyon": 0.75})
     assert landscape_evidence(SceneDescription(), ("bright plain",)) is None

@@ -35,7 +35,7 @@ def test_picture_writes_a_png_of_the_right_size(tmp_path):
     s = scale(bm)
     assert s == 7 and img.shape == (bm.n * s, 2 * bm.n * s, 3)
     assert (img[..., 1] > 200).any() and (img[..., 2] > 200).any()  # the truth (green) and the chosen place (red)
-    left, right = img[:, : bm.n * s], img[:, bm.n * s + 1:]
+    left, right = img[:, : bm.n * s], img[:, bm.n * s + 1 :]
     assert not np.array_equal(left, right[:, : left.shape[1]])
 
 

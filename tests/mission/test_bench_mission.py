@@ -10,8 +10,12 @@ BENCH = Path(__file__).parents[2] / "benchmarks" / "bench_mission.py"
 
 
 def test_one_tiny_run_prints_its_startup_stages_and_wall_time():
-    done = subprocess.run([sys.executable, str(BENCH), "--runs", "1", "--scenario", "tiny", "--seed", "3"],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, str(BENCH), "--runs", "1", "--scenario", "tiny", "--seed", "3"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert lines[1].startswith("run 1: startup ") and "first heuristic" in lines[1] and "success True" in lines[1]

@@ -14,8 +14,13 @@ def test_events_are_plain_json_with_sequence_and_time(tmp_path):
     with EventLog(tmp_path / "events.jsonl") as log:
         log.write("phase", 1.5, heuristic="Directly survey the warship", plan=("approach(warship)",))
     (event,) = read_events(tmp_path / "events.jsonl")
-    assert event == {"seq": 0, "kind": "phase", "sim_time_s": 1.5, "heuristic": "Directly survey the warship",
-                     "plan": ["approach(warship)"]}
+    assert event == {
+        "seq": 0,
+        "kind": "phase",
+        "sim_time_s": 1.5,
+        "heuristic": "Directly survey the warship",
+        "plan": ["approach(warship)"],
+    }
 
 
 def test_a_killed_writer_leaves_a_readable_log(tmp_path):

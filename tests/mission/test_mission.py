@@ -53,8 +53,13 @@ def test_tiny_mission_end_to_end(tmp_path):
 
 def test_the_multibeam_widens_what_the_map_covers(tmp_path):
     cameras = run_mission(COMMAND, "tiny", seed=3, out=tmp_path / "cameras", config=short())
-    sonar = run_mission(COMMAND, "tiny", seed=3, out=tmp_path / "sonar",
-                        config=dataclasses.replace(short(), search=SearchConfig(multibeam=True)))
+    sonar = run_mission(
+        COMMAND,
+        "tiny",
+        seed=3,
+        out=tmp_path / "sonar",
+        config=dataclasses.replace(short(), search=SearchConfig(multibeam=True)),
+    )
     assert sonar["end"] != "error" and sonar["config_hash"] != cameras["config_hash"]
     assert sonar["search"]["belief"]["covered_ha"] > cameras["search"]["belief"]["covered_ha"]
 
@@ -69,8 +74,16 @@ def test_same_seed_and_config_give_the_same_report(tmp_path):
 
 def test_recording_the_video_does_not_change_the_mission(tmp_path):
     """The video's frames draw their own noise: with it off, the sensors read exactly the same."""
-    with_video, without = (run_mission(COMMAND, "tiny", seed=5, out=tmp_path / str(n), config=dataclasses.replace(
-        short(), mission=MissionConfig(max_phases=2, video_frames=n))) for n in (20, 0))
+    with_video, without = (
+        run_mission(
+            COMMAND,
+            "tiny",
+            seed=5,
+            out=tmp_path / str(n),
+            config=dataclasses.replace(short(), mission=MissionConfig(max_phases=2, video_frames=n)),
+        )
+        for n in (20, 0)
+    )
     for r in (with_video, without):
         for key in ("wall_time_s", "startup_s", "startup_stages_s", "first_heuristic_s", "out_dir", "config_hash"):
             r.pop(key)
@@ -90,8 +103,10 @@ def test_speed_drop_ends_in_rescue_through_a_re_solve(tmp_path):
 SWAPS = {
     "planner aries": {"planner": dataclasses.replace(Config().planner, engine="aries", htn=True)},
     "planner fast-downward": {"planner": dataclasses.replace(Config().planner, engine="fast-downward")},
-    "llm no-llm": {"llm": dataclasses.replace(Config().llm, backend="no-llm"),
-                   "search": SearchConfig(strategy="random")},
+    "llm no-llm": {
+        "llm": dataclasses.replace(Config().llm, backend="no-llm"),
+        "search": SearchConfig(strategy="random"),
+    },
     "search lawnmower": {"search": SearchConfig(strategy="lawnmower")},
     "search uniform prior": {"search": SearchConfig(prior="uniform")},
     "search oracle": {"search": SearchConfig(strategy="oracle")},
@@ -113,8 +128,11 @@ def test_config_swaps_each_run_a_short_mission(tmp_path, swap):
 
 
 def test_a_killed_mission_leaves_a_readable_log(tmp_path):
-    proc = subprocess.Popen([sys.executable, "-m", "oceanplan.mission", COMMAND, "--scenario", "tiny",
-                             "--out", str(tmp_path), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "oceanplan.mission", COMMAND, "--scenario", "tiny", "--out", str(tmp_path), "--quiet"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     path, deadline = tmp_path / "events.jsonl", time.time() + 120
     while time.time() < deadline and (not path.exists() or len(read_events(path)) < 6):
         time.sleep(0.2)
@@ -125,10 +143,13 @@ def test_a_killed_mission_leaves_a_readable_log(tmp_path):
     assert [e["seq"] for e in events] == list(range(len(events)))
 
 
-@pytest.mark.parametrize(("argv", "fragment"), [
-    ([COMMAND, "--scenario", "atlantis"], "scenario"),
-    (["bake a cake", "--scenario", "tiny"], "cake"),
-])
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        ([COMMAND, "--scenario", "atlantis"], "scenario"),
+        (["bake a cake", "--scenario", "tiny"], "cake"),
+    ],
+)
 def test_bad_input_exits_2_with_a_message(capsys, tmp_path, argv, fragment):
     assert main([*argv, "--out", str(tmp_path), "--quiet"]) == 2
     assert fragment in capsys.readouterr().err

@@ -33,11 +33,14 @@ def oracle_guard(world: OceanWorld) -> Iterator[list[str]]:
         def raising(*args, **kwargs):
             touched.append(name)
             raise OracleTouched(f"OceanWorld.{name} touched during the mission")
+
         return raising
 
     base = type(world)
-    members = {name: property(refuse(name)) if isinstance(getattr(base, name), property) else refuse(name)
-               for name in ORACLE_MEMBERS}
+    members = {
+        name: property(refuse(name)) if isinstance(getattr(base, name), property) else refuse(name)
+        for name in ORACLE_MEMBERS
+    }
     world.__class__ = type(f"Guarded{base.__name__}", (base,), members)
     try:
         yield touched

@@ -7,10 +7,13 @@ import pytest
 from oceanplan.mission.__main__ import run_mission
 
 
-@pytest.mark.parametrize(("command", "scenario", "cue"), [
-    ("Search the aborted warship", "mission1", "narrow canyon"),  # the knowledge: wrecks lie in canyons
-    ("Search the glider near coral reef", "mission2", "bright plain"),  # reefs grow on sunlit plains
-])
+@pytest.mark.parametrize(
+    ("command", "scenario", "cue"),
+    [
+        ("Search the aborted warship", "mission1", "narrow canyon"),  # the knowledge: wrecks lie in canyons
+        ("Search the glider near coral reef", "mission2", "bright plain"),  # reefs grow on sunlit plains
+    ],
+)
 def test_paper_mission_succeeds_following_the_knowledge_cue(tmp_path, command, scenario, cue):
     report = run_mission(command, scenario, out=tmp_path)
     assert report["success"] and report["verified"], report["end_detail"]

@@ -31,5 +31,7 @@ class GroundTruthDetector:
     def __call__(self, rgb, heading_offset: float = 0.0, pitch_offset: float = 0.0):
         self.calls += 1
         h, w = rgb.shape[:2]
-        return tuple(Observation(o.kind, category(o.kind, o.bbox, w, h, o.distance_m))
-                     for o in self.world.objects_in_view(w, h, heading_offset, pitch_offset))
+        return tuple(
+            Observation(o.kind, category(o.kind, o.bbox, w, h, o.distance_m))
+            for o in self.world.objects_in_view(w, h, heading_offset, pitch_offset)
+        )

@@ -11,8 +11,7 @@ from oceanplan.motion import EXECUTORS, Status
 def test_phase5_style_plan_on_the_glider(context, tiny, tmp_path):
     context.world.set_pose(100, 100, -9, math.pi / 2)  # facing north; the glider is to the right
     context.estimator.x, context.estimator.y = 100.0, 100.0
-    plan = [("sense", ("auv", "glider")), ("approach", ("glider",)), ("capture", ("glider",)),
-            ("report", ("glider",))]
+    plan = [("sense", ("auv", "glider")), ("approach", ("glider",)), ("capture", ("glider",)), ("report", ("glider",))]
     for name, args in plan:
         ex = EXECUTORS[name](args)
         ex.start(context)

@@ -44,8 +44,7 @@ def test_left_is_relative_to_the_heading_at_start(context, tiny):
 
 
 def test_navigate_fails_when_the_budget_is_spent(tiny, tmp_path):
-    ctx = make_context(tiny, GroundTruthDetector(tiny), tmp_path, MotionConfig(policy="scripted",
-                                                                                navigate_max_steps=3))
+    ctx = make_context(tiny, GroundTruthDetector(tiny), tmp_path, MotionConfig(policy="scripted", navigate_max_steps=3))
     ex, status = navigate(ctx, "back")
     assert status is Status.FAILURE
     assert ex.result.policy_steps == 3 and ex.result.distance_m < ctx.config.navigate_distance_m

@@ -28,6 +28,11 @@ NAVIGATE_WITH_THE_DQN = textwrap.dedent("""
 
 def test_a_mission_imports_and_runs_the_dqn_without_stable_baselines3(tmp_path):
     """In a subprocess: this test session may have imported SB3 for the training tests."""
-    run = subprocess.run([sys.executable, "-c", NAVIGATE_WITH_THE_DQN, str(tmp_path)], cwd=ROOT,
-                         capture_output=True, text=True, timeout=120)
+    run = subprocess.run(
+        [sys.executable, "-c", NAVIGATE_WITH_THE_DQN, str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert run.returncode == 0, run.stderr[-3000:]

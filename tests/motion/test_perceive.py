@@ -89,8 +89,14 @@ def test_sense_fails_when_the_target_is_nowhere(context):
 
 def approach_context(world, tmp_path, size=64):
     s = world.state
-    return ExecutionContext(world, GroundTruthDetector(world), DeadReckoner(s.x, s.y, s.z, world.time), tmp_path,
-                            None, MotionConfig(policy="scripted", detect_size=size))
+    return ExecutionContext(
+        world,
+        GroundTruthDetector(world),
+        DeadReckoner(s.x, s.y, s.z, world.time),
+        tmp_path,
+        None,
+        MotionConfig(policy="scripted", detect_size=size),
+    )
 
 
 def test_approach_stops_close_without_collisions_in_10_seeded_runs(tiny, tmp_path):
@@ -98,8 +104,12 @@ def test_approach_stops_close_without_collisions_in_10_seeded_runs(tiny, tmp_pat
         rng = np.random.default_rng(seed)
         tiny.reset(seed=seed)
         dist, bearing = rng.uniform(10, 20), rng.uniform(-0.8, 0.8)
-        tiny.set_pose(125 - dist * math.cos(bearing), 100 - dist * math.sin(bearing), -9 + rng.uniform(-2, 2),
-                      bearing + rng.uniform(-0.6, 0.6))
+        tiny.set_pose(
+            125 - dist * math.cos(bearing),
+            100 - dist * math.sin(bearing),
+            -9 + rng.uniform(-2, 2),
+            bearing + rng.uniform(-0.6, 0.6),
+        )
         ctx = approach_context(tiny, tmp_path)
         ex = EXECUTORS["approach"](("glider",))
         assert run(ex, ctx) is Status.SUCCESS, f"seed {seed}"
@@ -155,13 +165,15 @@ def test_approach_gives_up_only_after_looks_in_a_row_without_the_target(tmp_path
     world = OceanWorld(EMPTY)
     try:
         answers = iter([False, False, True] * 3 + [False] * 3)  # the target flickers, then is gone
+
         def detector(rgb, heading_offset=0.0, pitch_offset=0.0):
             shown = heading_offset == 0.0 and pitch_offset == 0.0 and next(answers)
             return (Observation("warship", "left-far", 0.9),) if shown else ()
 
         s = world.state
-        ctx = ExecutionContext(world, detector, DeadReckoner(s.x, s.y, s.z, world.time), tmp_path,
-                               config=MotionConfig(policy="scripted"))
+        ctx = ExecutionContext(
+            world, detector, DeadReckoner(s.x, s.y, s.z, world.time), tmp_path, config=MotionConfig(policy="scripted")
+        )
         ex = EXECUTORS["approach"](("warship",))
         assert run(ex, ctx) is Status.FAILURE
         assert ex.steps == 3 * 3 + ctx.config.approach_search_steps  # each sighting restarted the count

@@ -9,15 +9,17 @@ import numpy as np
 
 from oceanplan.perception.landscape import KIND_WORDS
 
-_spec = importlib.util.spec_from_file_location("bench_perception",
-                                               Path(__file__).parents[2] / "benchmarks" / "bench_perception.py")
+_spec = importlib.util.spec_from_file_location(
+    "bench_perception", Path(__file__).parents[2] / "benchmarks" / "bench_perception.py"
+)
 bench = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(bench)
 
 
 def test_cruise_frames_hold_a_cruise_depth_over_every_landscape():
-    seen = [(a, rgb.shape, truth) for a, rgb, truth in bench.cruise_frames(9, range(200, 201),
-                                                                          np.random.default_rng(0))]
+    seen = [
+        (a, rgb.shape, truth) for a, rgb, truth in bench.cruise_frames(9, range(200, 201), np.random.default_rng(0))
+    ]
     assert len(seen) == 9
     assert all(a >= bench.CRUISE_MIN_ALTITUDE_M for a, _, _ in seen)
     assert {shape for _, shape, _ in seen} == {(s, s, 3) for s in bench.SIZES}

@@ -13,11 +13,16 @@ from oceanplan.perception.geometry import CLOSE_M, category, sector
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import GroundTruthPerception
 
-OFFSETS = {"center-far": (0, 0), "left-far": (-28, 0), "right-far": (28, 0), "top-far": (0, 22),
-           "bottom-far": (0, -22), "close": (0, 0)}
+OFFSETS = {
+    "center-far": (0, 0),
+    "left-far": (-28, 0),
+    "right-far": (28, 0),
+    "top-far": (0, 22),
+    "bottom-far": (0, -22),
+    "close": (0, 0),
+}
 # (range from the object's centre in m, side it is seen from in degrees), far and close
-RANGES = {"glider": ((8.0, 200), (2.5, 200)), "reef": ((13.0, 200), (5.0, 200)),
-          "warship": ((32.0, 10), (13.0, 100))}
+RANGES = {"glider": ((8.0, 200), (2.5, 200)), "reef": ((13.0, 200), (5.0, 200)), "warship": ((32.0, 10), (13.0, 100))}
 KIND = {"glider": "glider", "reef": "coral_reef", "warship": "warship"}
 
 
@@ -58,8 +63,11 @@ def test_mission2_first_view_shows_the_warship_and_the_glider_on_its_right(embed
         glider = next(v.bbox for v in world.objects_in_view(size, size, pitch_offset=pitch) if v.kind == "glider")
     finally:
         world.close()
-    assert {(o.label, o.position) for o in scene.objects} == {(o.label, o.position) for o in truth} == \
-        {("warship", "bottom-far")}
+    assert (
+        {(o.label, o.position) for o in scene.objects}
+        == {(o.label, o.position) for o in truth}
+        == {("warship", "bottom-far")}
+    )
     assert all(o.heading_deg == 90.0 for o in scene.objects)
     assert seabed == {"warship": "top-far", "glider": "right-far"}
     assert glider[0] + glider[2] > 2 * 2 * size / 3  # truly in the right third: the warship's right end
@@ -91,10 +99,18 @@ def test_rejects_what_is_not_an_rgb_frame(embedded):
         embedded.detect(np.zeros((64, 64, 3), np.float32))
 
 
-@pytest.mark.parametrize(("bbox", "expected"), [
-    ((28, 28, 35, 35), "center-far"), ((0, 28, 8, 35), "left-far"), ((56, 28, 63, 35), "right-far"),
-    ((28, 0, 35, 8), "top-far"), ((28, 56, 35, 63), "bottom-far"), ((0, 0, 6, 20), "left-far"),
-    ((0, 0, 20, 6), "top-far")])
+@pytest.mark.parametrize(
+    ("bbox", "expected"),
+    [
+        ((28, 28, 35, 35), "center-far"),
+        ((0, 28, 8, 35), "left-far"),
+        ((56, 28, 63, 35), "right-far"),
+        ((28, 0, 35, 8), "top-far"),
+        ((28, 56, 35, 63), "bottom-far"),
+        ((0, 0, 6, 20), "left-far"),
+        ((0, 0, 20, 6), "top-far"),
+    ],
+)
 def test_sector_geometry(bbox, expected):
     assert sector(bbox, (64, 64)) == expected
 
@@ -126,8 +142,11 @@ def test_seen_below_adds_only_what_the_level_frame_misses():
     from oceanplan.types import Observation
 
     level = (Observation("glider", "left-far", 0.9, 45.0),)
-    down = (Observation("glider", "close", 0.8, 45.0), Observation("warship", "center-far", 0.7, 45.0),
-            Observation("coral_reef", "close", 0.6, 45.0))
+    down = (
+        Observation("glider", "close", 0.8, 45.0),
+        Observation("warship", "center-far", 0.7, 45.0),
+        Observation("coral_reef", "close", 0.6, 45.0),
+    )
     assert seen_below(level, down) == (level[0], Observation("warship", "bottom-far", 0.7, 45.0), down[2])
     assert seen_below((), ()) == ()
     # a seabed frame's faint specks are not trusted

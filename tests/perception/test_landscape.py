@@ -34,8 +34,15 @@ SEABED_PITCH = math.radians(MotionConfig().seabed_pitch_deg)
 
 
 def _world(kind: str, seed: int) -> OceanWorld:
-    return OceanWorld(Scenario(name=f"only-{kind}", seed=seed, size_m=600.0, start=Start(300.0, 300.0, 1.0),
-                               regions=(RegionDisc(kind, 300.0, 300.0, 500.0),)))
+    return OceanWorld(
+        Scenario(
+            name=f"only-{kind}",
+            seed=seed,
+            size_m=600.0,
+            start=Start(300.0, 300.0, 1.0),
+            regions=(RegionDisc(kind, 300.0, 300.0, 500.0),),
+        )
+    )
 
 
 def _seabed_frames(kind: str, seed: int = 32, count: int = 12):
@@ -94,8 +101,11 @@ def test_describe_reads_the_landscapes_from_the_seabed_frame_when_given(embedded
     alone = embedded.describe(level, heading_deg=30.0)
     assert alone.landscapes == embedded.landscape.describe(level)  # no seabed frame: as before
     scene = embedded.describe(level, heading_deg=30.0, seabed=sand)
-    assert [d.text for d in scene.landscapes] == ["a bright plain on the left", "a bright plain ahead",
-                                                  "a bright plain on the right"]
+    assert [d.text for d in scene.landscapes] == [
+        "a bright plain on the left",
+        "a bright plain ahead",
+        "a bright plain on the right",
+    ]
     assert scene.objects == alone.objects and scene.heading_deg == 30.0
     assert all(0.5 < d.confidence <= 1.0 for d in scene.landscapes)
     assert embedded.describe(level, seabed=canyon_floor).landscapes[1].kind == "narrow canyon"
@@ -116,6 +126,9 @@ def test_descriptors_cover_left_front_right_with_the_papers_phrasing(embedded, t
     tiny.set_pose(100.0, 100.0, -9.0, 0.0)
     scene = embedded.describe(tiny.camera().rgb, heading_deg=0.0)
     assert [d.area for d in scene.landscapes] == ["left", "front", "right"]
-    assert [d.text for d in scene.landscapes] == ["a bright plain on the left", "a bright plain ahead",
-                                                  "a bright plain on the right"]
+    assert [d.text for d in scene.landscapes] == [
+        "a bright plain on the left",
+        "a bright plain ahead",
+        "a bright plain on the right",
+    ]
     assert all(0.0 < d.confidence <= 1.0 for d in scene.landscapes)

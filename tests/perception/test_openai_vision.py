@@ -27,8 +27,14 @@ def make(vision_server, monkeypatch, embedded):
     def build(*script, **overrides):
         vision_server.script = list(script)
         logs, sleeps = [], []
-        settings = {"base_url": f"http://127.0.0.1:{vision_server.server_port}/v1", "model": "vision-test",
-                    "api_key_env": "OCEANPLAN_VISION_KEY", "timeout_s": 2.0, "backoff_s": 0.01, **overrides}
+        settings = {
+            "base_url": f"http://127.0.0.1:{vision_server.server_port}/v1",
+            "model": "vision-test",
+            "api_key_env": "OCEANPLAN_VISION_KEY",
+            "timeout_s": 2.0,
+            "backoff_s": 0.01,
+            **overrides,
+        }
         config = VLMConfig(backend="openai", remote=dataclasses.replace(VLMConfig().remote, **settings))
         backend = make_perception(config, log=logs.append)
         backend.chat._sleep = sleeps.append
@@ -42,14 +48,24 @@ def test_valid_answer_becomes_the_scene(make, vision_server):
     backend, logs, _ = make(("answer", RESPONSES["valid"]))
     scene = backend.describe(FRAME, heading_deg=90.0)
     assert [(o.label, o.position, o.confidence) for o in scene.objects] == [
-        ("warship", "center-far", 0.9), ("glider", "right-far", 0.7)]
-    assert [d.text for d in scene.landscapes] == ["a dark rocky hill on the left", "a dark rocky hill ahead",
-                                                  "a bright plain on the right"]
+        ("warship", "center-far", 0.9),
+        ("glider", "right-far", 0.7),
+    ]
+    assert [d.text for d in scene.landscapes] == [
+        "a dark rocky hill on the left",
+        "a dark rocky hill ahead",
+        "a bright plain on the right",
+    ]
     assert scene.heading_deg == 90.0 and backend.last_source.startswith("openai")
     request = vision_server.requests[0]
     assert request["path"] == "/v1/chat/completions" and request["auth"] == f"Bearer {KEY}"
-    images = [part for m in request["body"]["messages"] if isinstance(m["content"], list)
-              for part in m["content"] if part["type"] == "image_url"]
+    images = [
+        part
+        for m in request["body"]["messages"]
+        if isinstance(m["content"], list)
+        for part in m["content"]
+        if part["type"] == "image_url"
+    ]
     assert len(images) == len(reference_examples(backend.refs)) + 1  # the references, then the frame
     assert all(p["image_url"]["url"].startswith("data:image/png;base64,") for p in images)
     answers = [json.loads(m["content"]) for m in request["body"]["messages"] if m["role"] == "assistant"]
@@ -82,9 +98,17 @@ def test_an_empty_answer_is_valid(make):
     assert backend.detect(FRAME) == ()
 
 
-@pytest.mark.parametrize(("name", "token"), [
-    ("unknown_label", "submarine"), ("unknown_position", "upper-left"), ("bad_confidence", "7"),
-    ("unknown_landscape", "volcano"), ("truncated", "malformed JSON"), ("prose", "no JSON object")])
+@pytest.mark.parametrize(
+    ("name", "token"),
+    [
+        ("unknown_label", "submarine"),
+        ("unknown_position", "upper-left"),
+        ("bad_confidence", "7"),
+        ("unknown_landscape", "volcano"),
+        ("truncated", "malformed JSON"),
+        ("prose", "no JSON object"),
+    ],
+)
 def test_every_invalid_answer_names_its_bad_token(name, token):
     with pytest.raises(InputError, match=token):
         parse_answer(RESPONSES[name])
@@ -125,7 +149,7 @@ def test_a_server_that_keeps_failing_gives_the_embedded_answer(make, embedded):
 
 
 def test_a_reply_that_is_not_a_chat_completion_falls_back(make):
-    backend, _, _ = make(("raw", "{\"hello\": 1}"))
+    backend, _, _ = make(("raw", '{"hello": 1}'))
     backend.describe(FRAME)
     assert backend.last_source.startswith("embedded (fallback from openai")
 

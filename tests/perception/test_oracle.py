@@ -21,7 +21,8 @@ def test_oracle_reports_what_the_segmentation_shows(tiny):
     heading = math.degrees(tiny.ground_truth().pose[5])  # a frame straight ahead: the view's heading is the yaw
     scene = oracle.describe(tiny.camera(64, 64).rgb, heading_deg=heading)
     assert [(o.label, o.position) for o in scene.objects] == [
-        (v.kind, category(v.kind, v.bbox, (64, 64), v.distance_m)) for v in truth]
+        (v.kind, category(v.kind, v.bbox, (64, 64), v.distance_m)) for v in truth
+    ]
     assert scene.objects[0].position == "right-far"
     assert all(o.confidence == 1.0 and o.heading_deg == heading for o in scene.objects)
     assert oracle.source == "simulator ground truth"
@@ -51,10 +52,16 @@ def _canyon_north():
     from sim.scenario import Scenario, Start
     from sim.terrain import RegionDisc
 
-    return OceanWorld(Scenario(name="canyon-north", seed=4, size_m=300.0, start=Start(150.0, 150.0, 8.0),
-                               regions=(RegionDisc("plain", 150.0, 150.0, 400.0),
-                                        RegionDisc("canyon", 150.0, 210.0, 30.0)),
-                               objects=(ObjectSpec("glider", "glider", 150.0, 162.0, z=-8.0),)))
+    return OceanWorld(
+        Scenario(
+            name="canyon-north",
+            seed=4,
+            size_m=300.0,
+            start=Start(150.0, 150.0, 8.0),
+            regions=(RegionDisc("plain", 150.0, 150.0, 400.0), RegionDisc("canyon", 150.0, 210.0, 30.0)),
+            objects=(ObjectSpec("glider", "glider", 150.0, 162.0, z=-8.0),),
+        )
+    )
 
 
 def test_seabed_kinds_follow_each_thirds_centre_ray_to_the_seabed():

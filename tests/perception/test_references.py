@@ -43,11 +43,14 @@ def test_shipped_references_are_small_and_complete():
         assert len(views) >= 20 and all(v.mask.any() for v in views)
         assert any(v.distance_m <= CLOSE_M[kind] for v in views) and any(v.distance_m > CLOSE_M[kind] for v in views)
     assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
-    assert Counter(kind for kind, _ in refs.seabed) == {kind: make_references.SEABED_VIEWS
-                                                        for kind in ("plain", "hill", "canyon")}
+    assert Counter(kind for kind, _ in refs.seabed) == {
+        kind: make_references.SEABED_VIEWS for kind in ("plain", "hill", "canyon")
+    }
     assert all(img.shape == (SEABED_EDGE, SEABED_EDGE, 3) for _, img in refs.seabed)
-    assert json.loads((REFERENCE_DIR / "references.json").read_text())["seabed_pitch_deg"] == \
-        MotionConfig().seabed_pitch_deg
+    assert (
+        json.loads((REFERENCE_DIR / "references.json").read_text())["seabed_pitch_deg"]
+        == MotionConfig().seabed_pitch_deg
+    )
 
 
 def test_the_close_model_is_fitted_on_the_reference_views(embedded):

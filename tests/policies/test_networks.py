@@ -19,8 +19,19 @@ from policies.train_navigate import build_model, config_from_args, make_env
 def test_the_shipped_weights_give_the_sb3_policys_q_values_and_actions_bit_for_bit(tmp_path):
     policy = load_navigate_policy()
     n = policy.meta["network"]
-    cfg, _ = config_from_args(["--smoke", "--out", str(tmp_path), "--image-size", str(n["image_size"][0]),
-                               "--channels", *map(str, n["channels"]), "--features-dim", str(n["features_dim"])])
+    cfg, _ = config_from_args(
+        [
+            "--smoke",
+            "--out",
+            str(tmp_path),
+            "--image-size",
+            str(n["image_size"][0]),
+            "--channels",
+            *map(str, n["channels"]),
+            "--features-dim",
+            str(n["features_dim"]),
+        ]
+    )
     env = make_env(cfg)
     model = build_model(cfg, DummyVecEnv([lambda: env]))
     model.q_net.load_state_dict(torch.load(SHIPPED, weights_only=True))  # strict: SB3 takes the file unchanged
@@ -32,8 +43,10 @@ def test_the_shipped_weights_give_the_sb3_policys_q_values_and_actions_bit_for_b
     with torch.no_grad():
         sb3 = model.q_net(model.policy.obs_to_tensor(batch)[0])
         chw = torch.as_tensor(batch).permute(0, 3, 1, 2).contiguous()  # one at a time, the same tensor to both
-        same_input = [(model.q_net(x[None]), policy.net.q_net(policy.net.features_extractor(x[None].float() / 255.0)))
-                      for x in chw]
+        same_input = [
+            (model.q_net(x[None]), policy.net.q_net(policy.net.features_extractor(x[None].float() / 255.0)))
+            for x in chw
+        ]
     assert torch.equal(torch.as_tensor(policy.q_values(batch)), sb3)
     assert all(torch.equal(theirs, ours) for theirs, ours in same_input)
     assert np.array_equal(policy.predict(batch), model.predict(batch, deterministic=True)[0])

@@ -40,14 +40,23 @@ def test_smoke_training_runs_and_the_huber_loss_is_finite(tmp_path):
 
 def test_paper_preset_is_the_papers_table():
     cfg, _ = config_from_args(["--preset", "paper"])
-    assert (cfg.gamma, cfg.buffer_size, cfg.batch_size, cfg.learning_rate, cfg.learning_starts, cfg.target_update,
-            cfg.episodes, cfg.eps_final) == (0.95, 60_000, 64, 0.005, 2000, 500, 5000, 0.05)
+    assert (
+        cfg.gamma,
+        cfg.buffer_size,
+        cfg.batch_size,
+        cfg.learning_rate,
+        cfg.learning_starts,
+        cfg.target_update,
+        cfg.episodes,
+        cfg.eps_final,
+    ) == (0.95, 60_000, 64, 0.005, 2000, 500, 5000, 0.05)
     assert cfg.reward == "paper" and cfg.demo_episodes == 0
 
 
 def test_cli_flags_override_the_preset():
-    cfg, options = config_from_args(["--preset", "paper", "--learning-rate", "0.001", "--explore-probs", "1", "1",
-                                     "2", "1", "--ship"])
+    cfg, options = config_from_args(
+        ["--preset", "paper", "--learning-rate", "0.001", "--explore-probs", "1", "1", "2", "1", "--ship"]
+    )
     assert cfg.learning_rate == 0.001 and cfg.explore_probs == (1.0, 1.0, 2.0, 1.0) and options.ship
 
 

@@ -34,11 +34,14 @@ def test_turns_and_cruise_raise_nothing():
     assert run("tiny", 25.0) == []
 
 
-@pytest.mark.parametrize(("scenario", "flag", "cause", "after_s"), [
-    ("mission3_speed_drop", Flag.TASK, "speed_drop", 20.0),
-    ("mission3_gust", Flag.MOTION, "lateral_acceleration", 15.0),
-    ("mission3_obstacle", Flag.MOTION, "obstacle_ahead", 10.0),
-])
+@pytest.mark.parametrize(
+    ("scenario", "flag", "cause", "after_s"),
+    [
+        ("mission3_speed_drop", Flag.TASK, "speed_drop", 20.0),
+        ("mission3_gust", Flag.MOTION, "lateral_acceleration", 15.0),
+        ("mission3_obstacle", Flag.MOTION, "obstacle_ahead", 10.0),
+    ],
+)
 def test_each_fault_raises_its_flag_after_it_fires(scenario, flag, cause, after_s):
     raised = run(scenario)
     assert raised, f"{scenario} raised no flag"

@@ -104,8 +104,12 @@ def test_no_plan_and_too_many_re_solves_go_to_the_llm_planner():
 def test_each_flag_names_the_planner_that_handles_it():
     """The event log's `handled_by`: the loop dispatches on these owners."""
     owners = {f: f.owner for f in (Flag.DONE, Flag.LLM, Flag.TASK, Flag.MOTION)}
-    assert owners == {Flag.DONE: "mission", Flag.LLM: "llm planner", Flag.TASK: "task planner",
-                      Flag.MOTION: "motion planner"}
+    assert owners == {
+        Flag.DONE: "mission",
+        Flag.LLM: "llm planner",
+        Flag.TASK: "task planner",
+        Flag.MOTION: "motion planner",
+    }
 
 
 def test_a_stop_that_starts_with_an_impact_is_a_collision_not_a_rescue():

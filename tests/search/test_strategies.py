@@ -48,6 +48,7 @@ def test_lawnmower_covers_a_box_centred_on_the_start_lane_by_lane():
 
 def test_expanding_square_legs_grow_by_the_spacing():
     strategy = make_strategy(_setup("expanding-square"))
+
     def heading(a, b):
         return math.atan2(b[1] - a[1], b[0] - a[0])
 
@@ -83,7 +84,7 @@ def test_belief_search_goes_where_the_prior_puts_the_target_and_keeps_its_place(
     belief = BeliefMap(3000.0)
     prior = np.full((belief.n, belief.n), 1.0)
     iy, ix = belief.cell(1400.0, 1000.0)
-    prior[iy - 10:iy + 10, ix - 10:ix + 10] = 400.0  # a rich patch 400 m east
+    prior[iy - 10 : iy + 10, ix - 10 : ix + 10] = 400.0  # a rich patch 400 m east
     belief.set_prior_cells(prior)
     strategy = make_strategy(_setup("belief"))
     first = strategy.places(SearchState(belief, 1000.0, 1000.0, 0.0, 0.0))

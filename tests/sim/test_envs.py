@@ -8,8 +8,18 @@ from sim import Control
 from sim.envs import SPEED, TURN_RAD, UP_PITCH_RAD, OceanNavigateEnv, action_control
 from sim.oracle import OracleNavigator, blind_policy
 
-INFO_KEYS = {"position", "heading", "region", "layout", "course_seed", "collided", "collisions", "progress",
-             "success", "steps"}
+INFO_KEYS = {
+    "position",
+    "heading",
+    "region",
+    "layout",
+    "course_seed",
+    "collided",
+    "collisions",
+    "progress",
+    "success",
+    "steps",
+}
 
 
 def _episode(env, seed, policy):
@@ -47,8 +57,8 @@ def test_same_seed_same_episode():
     for env in (env_a, env_b):
         env.reset(seed=11)
     for a in actions:
-        oa, ra, *_ , ia = env_a.step(a)
-        ob, rb, *_ , ib = env_b.step(a)
+        oa, ra, *_, ia = env_a.step(a)
+        ob, rb, *_, ib = env_b.step(a)
         assert np.array_equal(oa, ob) and ra == rb and np.array_equal(ia["position"], ib["position"])
     o1, _ = env_a.reset(seed=12)
     o2, _ = env_b.reset(seed=13)

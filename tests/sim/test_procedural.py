@@ -118,8 +118,14 @@ def test_checker_reports_what_is_wrong():
         check(replace(scen, objects=(ObjectSpec("glider", "far", 3500.0, 10.0),)))
     ridge = np.full((11, 11), -20.0)
     ridge[:, 5] = -6.0  # a wall up to 6 m depth across the middle of a 100 m square
-    walled = Scenario("walled", 0, 100.0, Start(10.0, 50.0, 9.0), objects=(ObjectSpec("warship", "w", 90.0, 50.0),),
-                      terrain=GridTerrain(ridge, 10.0, "hill"))
+    walled = Scenario(
+        "walled",
+        0,
+        100.0,
+        Start(10.0, 50.0, 9.0),
+        objects=(ObjectSpec("warship", "w", 90.0, 50.0),),
+        terrain=GridTerrain(ridge, 10.0, "hill"),
+    )
     with pytest.raises(ScenarioError, match="'w' is not reachable at cruise depth 9 m"):
         check(walled)
     for name in ("mission1", "mission2", "tiny"):
@@ -179,7 +185,7 @@ def test_compass_bias_is_constant_with_a_seeded_sign(tmp_path):
         assert world.imu().attitude[2] == world.state.yaw
     assert NoiseSpec().heading_bias_deg == 0.0  # shipped scenarios: unbiased until re-measured
     assert generate("wreck", 3).noise.heading_bias_deg == COMPASS_BIAS_DEG == 0.2
-    base = '[world]\nsize_m = 500\n[start]\nx = 250\ny = 250\n[noise]\nheading_bias_deg = '
+    base = "[world]\nsize_m = 500\n[start]\nx = 250\ny = 250\n[noise]\nheading_bias_deg = "
     path = tmp_path / "n.toml"
     path.write_text(base + "0.5\n")
     assert load(path).noise.heading_bias_deg == 0.5

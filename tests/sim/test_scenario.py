@@ -24,8 +24,15 @@ def _write(tmp_path, text, suffix=".toml"):
 
 
 def test_names_lists_the_shipped_scenarios():
-    assert {"mission1", "mission2", "mission3_speed_drop", "mission3_gust", "mission3_obstacle",
-            "tiny", "random"} <= set(names())
+    assert {
+        "mission1",
+        "mission2",
+        "mission3_speed_drop",
+        "mission3_gust",
+        "mission3_obstacle",
+        "tiny",
+        "random",
+    } <= set(names())
 
 
 def test_shipped_scenarios_have_what_the_paper_describes():
@@ -42,8 +49,11 @@ def test_shipped_scenarios_have_what_the_paper_describes():
     assert sum(o.kind == "glider" for o in m2.objects) == 2
     assert {o.kind for o in m2.objects} == {"warship", "glider", "coral_reef"}
     faults = {n: type(load(n).faults[0]).__name__ for n in names() if n.startswith("mission3")}
-    assert faults == {"mission3_speed_drop": "ThrusterDegradation", "mission3_gust": "LateralGust",
-                      "mission3_obstacle": "MovingObstacle"}
+    assert faults == {
+        "mission3_speed_drop": "ThrusterDegradation",
+        "mission3_gust": "LateralGust",
+        "mission3_obstacle": "MovingObstacle",
+    }
     assert load("mission3_gust").faults[0].side == "left"
 
 
@@ -60,19 +70,22 @@ def test_a_valid_file_loads_in_toml_and_json(tmp_path):
     assert load(_write(tmp_path, GOOD), seed=9).seed == 9
 
 
-@pytest.mark.parametrize("extra, key, expected", [
-    ("[camera]\nwidht = 64", "camera.widht", "unknown key"),
-    ("[[objects]]\nkind = \"submarine\"\nx = 1\ny = 2", "objects[0].kind", "one of"),
-    ("[[objects]]\nkind = \"glider\"\nx = \"far\"\ny = 2", "objects[0].x", "expected"),
-    ("[[objects]]\nkind = \"glider\"\ny = 2", "objects[0].x", "missing key"),
-    ("[[faults]]\ntype = \"lateral_gust\"\nside = \"up\"", "faults[0].side", '"left" or "right"'),
-    ("[[faults]]\ntype = \"meteor\"", "faults[0].type", "one of"),
-    ("[[faults]]\ntype = \"thruster_degradation\"\ntrigger = { x = 3 }", "faults[0].trigger.x", "both x and y"),
-    ("[current]\nmean = [1]", "current.mean", "two numbers"),
-    ("[[regions]]\nkind = \"hill\"\nx = 1\ny = 1\nradius_m = -5", "regions[0].radius_m", "> 0"),
-    ("[[objects]]\nkind = \"glider\"\nx = 900\ny = 2", "objects[0].x", "inside the 500 m world"),
-    ("[[faults]]\ntype = \"moving_obstacle\"\nobject = \"ghost\"", "faults[0].object", "name of an object"),
-])
+@pytest.mark.parametrize(
+    "extra, key, expected",
+    [
+        ("[camera]\nwidht = 64", "camera.widht", "unknown key"),
+        ('[[objects]]\nkind = "submarine"\nx = 1\ny = 2', "objects[0].kind", "one of"),
+        ('[[objects]]\nkind = "glider"\nx = "far"\ny = 2', "objects[0].x", "expected"),
+        ('[[objects]]\nkind = "glider"\ny = 2', "objects[0].x", "missing key"),
+        ('[[faults]]\ntype = "lateral_gust"\nside = "up"', "faults[0].side", '"left" or "right"'),
+        ('[[faults]]\ntype = "meteor"', "faults[0].type", "one of"),
+        ('[[faults]]\ntype = "thruster_degradation"\ntrigger = { x = 3 }', "faults[0].trigger.x", "both x and y"),
+        ("[current]\nmean = [1]", "current.mean", "two numbers"),
+        ('[[regions]]\nkind = "hill"\nx = 1\ny = 1\nradius_m = -5', "regions[0].radius_m", "> 0"),
+        ('[[objects]]\nkind = "glider"\nx = 900\ny = 2', "objects[0].x", "inside the 500 m world"),
+        ('[[faults]]\ntype = "moving_obstacle"\nobject = "ghost"', "faults[0].object", "name of an object"),
+    ],
+)
 def test_invalid_files_name_the_file_the_key_and_the_expectation(tmp_path, extra, key, expected):
     path = _write(tmp_path, GOOD + "\n" + extra)
     with pytest.raises(ScenarioError) as err:

@@ -78,8 +78,11 @@ def test_a_tile_across_a_region_border_is_painted_by_the_region_map():
     try:
         cam, agree, n = world._camera(64, 64), 0, 0
         y = world.scenario.start.y
-        x = next(world.scenario.start.x + d for d in np.arange(0.0, 60.0, 0.5)  # the plain-canyon border
-                 if REGION_KINDS[int(world.terrain.region(world.scenario.start.x + d, y))] == "canyon")
+        x = next(
+            world.scenario.start.x + d
+            for d in np.arange(0.0, 60.0, 0.5)  # the plain-canyon border
+            if REGION_KINDS[int(world.terrain.region(world.scenario.start.x + d, y))] == "canyon"
+        )
         eye = [x, y, world.heights.height_at(x, y) + 8.0]
         fwd, right, up = (np.array(v) for v in cam.frame(0.0, -math.pi / 2 + 0.01))
         rgba, _ = cam.raw(eye, 0.0, -math.pi / 2 + 0.01)

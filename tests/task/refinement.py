@@ -41,8 +41,10 @@ def is_refinement(htn: HierarchicalProblem, flat: Problem, steps: tuple[PlanStep
                 free = [p for p in method.parameters if p not in bound]
                 for values in itertools.product(*(list(flat.objects(p.type)) for p in free)):
                     binding_objs = {**bound, **dict(zip(free, values))}
-                    binding = {env.expression_manager.ParameterExp(p): env.expression_manager.ObjectExp(o)
-                               for p, o in binding_objs.items()}
+                    binding = {
+                        env.expression_manager.ParameterExp(p): env.expression_manager.ObjectExp(o)
+                        for p, o in binding_objs.items()
+                    }
                     if not all(holds(pre, binding, state) for pre in method.preconditions):
                         continue
                     subs = [(s.task, [binding_objs[a.parameter()] for a in s.parameters]) for s in method.subtasks]

@@ -15,11 +15,21 @@ from oceanplan.task.statetext import parse_task
 from oceanplan.types import PlanStep
 from tests.task.refinement import is_refinement
 
-STATES = ["", "(detected warship)", "(detected warship) (approached warship)",
-          "(detected warship) (approached warship) (captured warship)", "(explored left) (explored right)",
-          "(detected glider) (explored front)"]
-GOALS = ["(reported warship)", "(reported glider)", "(detected coral_reef)", "(explored left)",
-         "(reported warship) (reported glider)"]
+STATES = [
+    "",
+    "(detected warship)",
+    "(detected warship) (approached warship)",
+    "(detected warship) (approached warship) (captured warship)",
+    "(explored left) (explored right)",
+    "(detected glider) (explored front)",
+]
+GOALS = [
+    "(reported warship)",
+    "(reported glider)",
+    "(detected coral_reef)",
+    "(explored left)",
+    "(reported warship) (reported glider)",
+]
 
 
 @pytest.mark.parametrize(("init", "goal"), list(itertools.product(STATES, GOALS)))
@@ -35,8 +45,12 @@ def test_encoded_plans_are_refinements_of_the_htn(auv_problem, init, goal):
 def test_checker_rejects_a_plan_that_skips_the_hierarchy(auv_problem):
     task = parse_task("", "(reported warship)", auv_problem)
     flat = with_task(auv_problem, task)
-    cheat = (PlanStep("navigate", ("ecomapper", "left")), PlanStep("sense", ("ecomapper", "warship")),
-             PlanStep("approach", ("warship",)), PlanStep("report", ("warship",)))
+    cheat = (
+        PlanStep("navigate", ("ecomapper", "left")),
+        PlanStep("sense", ("ecomapper", "warship")),
+        PlanStep("approach", ("warship",)),
+        PlanStep("report", ("warship",)),
+    )
     assert not is_refinement(auv_htn(flat), flat, cheat)
 
 
@@ -57,13 +71,21 @@ def test_stack_depth_is_computed_from_the_hierarchy(auv_problem):
 
 
 @pytest.mark.skipif(not ENGINES["aries"].available(), reason="up-aries not installed (pip install 'oceanplan[aries]')")
-@pytest.mark.parametrize(("init", "goal"), [("", "(reported warship)"), ("(detected warship)", "(reported warship)"),
-                                            ("(detected glider) (approached glider)", "(reported glider)")])
+@pytest.mark.parametrize(
+    ("init", "goal"),
+    [
+        ("", "(reported warship)"),
+        ("(detected warship)", "(reported warship)"),
+        ("(detected glider) (approached glider)", "(reported glider)"),
+    ],
+)
 def test_aries_agrees_with_the_encoding(auv_problem, init, goal):
     task = parse_task(init, goal, auv_problem)
     flat = with_task(auv_problem, task)
-    with PlanningSession(auv_problem, "aries", htn=True) as native, \
-            PlanningSession(auv_problem, "pyperplan", htn=True) as encoded:
+    with (
+        PlanningSession(auv_problem, "aries", htn=True) as native,
+        PlanningSession(auv_problem, "pyperplan", htn=True) as encoded,
+    ):
         ours, theirs = encoded.solve(task), native.solve(task)
     assert is_refinement(auv_htn(flat), flat, theirs.steps)
     assert [s.action for s in ours.steps] == [s.action for s in theirs.steps]

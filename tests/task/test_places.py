@@ -29,8 +29,13 @@ def test_a_plan_navigates_to_the_named_place_and_the_session_follows_new_places(
     with PlanningSession(base) as session:
         for names, goal in ((["region_1_1", "region_2_2"], "region_2_2"), (["region_5_5"], "region_5_5")):
             problem = with_places(base, names)
-            task = parse_task("(not (detected warship)) (explored region_1_1)" if "region_1_1" in names
-                              else "(not (detected warship))", f"(explored {goal}) (detected warship)", problem)
+            task = parse_task(
+                "(not (detected warship)) (explored region_1_1)"
+                if "region_1_1" in names
+                else "(not (detected warship))",
+                f"(explored {goal}) (detected warship)",
+                problem,
+            )
             plan = session.solve(task, base=problem)
             assert [str(s) for s in plan.steps] == [f"navigate(ecomapper, {goal})", "sense(ecomapper, warship)"]
             assert plan.valid

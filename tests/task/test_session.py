@@ -15,8 +15,9 @@ PAPER_PLAN = ["approach(warship)", "capture(warship)", "report(warship)"]
 
 @pytest.mark.parametrize("htn", [False, True])
 def test_mission1_phase5_gives_exactly_the_papers_plan(auv_problem, htn):
-    task = parse_task("(not (approached warship)) (detected warship) (not (reported warship))",
-                      "(reported warship)", auv_problem)
+    task = parse_task(
+        "(not (approached warship)) (detected warship) (not (reported warship))", "(reported warship)", auv_problem
+    )
     with PlanningSession(auv_problem, htn=htn) as session:
         plan = session.solve(task)
     assert [str(s) for s in plan.steps] == PAPER_PLAN

@@ -10,32 +10,45 @@ from oceanplan.types import Literal
 
 
 def test_paper_mission1_phase5_text(auv_problem):
-    task = parse_task("(not (approached warship)) (detected warship) (not (reported warship))",
-                      "(reported warship)", auv_problem)
-    assert task.s_init == (Literal("approached", ("warship",), False), Literal("detected", ("warship",)),
-                           Literal("reported", ("warship",), False))
+    task = parse_task(
+        "(not (approached warship)) (detected warship) (not (reported warship))", "(reported warship)", auv_problem
+    )
+    assert task.s_init == (
+        Literal("approached", ("warship",), False),
+        Literal("detected", ("warship",)),
+        Literal("reported", ("warship",), False),
+    )
     assert task.s_goal == (Literal("reported", ("warship",)),)
-    assert str(task) == ("s_init = (not (approached warship)) (detected warship) (not (reported warship))\n"
-                         "s_goal = (reported warship)")
+    assert str(task) == (
+        "s_init = (not (approached warship)) (detected warship) (not (reported warship))\ns_goal = (reported warship)"
+    )
 
 
 def test_and_wrapper_and_nullary_predicates(auv_problem):
     assert parse_literals("(and (replanned) (explored left))", auv_problem) == (
-        Literal("replanned"), Literal("explored", ("left",)))
+        Literal("replanned"),
+        Literal("explored", ("left",)),
+    )
 
 
-@pytest.mark.parametrize(("text", "fragment"), [
-    ("(detectd warship)", "unknown predicate 'detectd' at column 2; expected one of: approached"),
-    ("(detected warship glider)", "takes 1 argument(s)"),
-    ("(detected)", "takes 1 argument(s)"),
-    ("(detected submarine)", "unknown object 'submarine' at column 11; expected a target: warship, glider, coral_reef"),
-    ("(detected left)", "object 'left' at column 11 is a area, but detected expects a target"),
-    ("(detected warship", "unexpected end of text, expected ')' closing the atom"),
-    ("detected warship", "expected '(' starting a literal (token 'detected' at column 1)"),
-    ("(detected (warship))", "nested atoms are not allowed"),
-    ("(not (detected warship)", "expected ')' closing (not ...)"),
-    ("(detected warship))", "expected '(' starting a literal (token ')' at column 19)"),
-])
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("(detectd warship)", "unknown predicate 'detectd' at column 2; expected one of: approached"),
+        ("(detected warship glider)", "takes 1 argument(s)"),
+        ("(detected)", "takes 1 argument(s)"),
+        (
+            "(detected submarine)",
+            "unknown object 'submarine' at column 11; expected a target: warship, glider, coral_reef",
+        ),
+        ("(detected left)", "object 'left' at column 11 is a area, but detected expects a target"),
+        ("(detected warship", "unexpected end of text, expected ')' closing the atom"),
+        ("detected warship", "expected '(' starting a literal (token 'detected' at column 1)"),
+        ("(detected (warship))", "nested atoms are not allowed"),
+        ("(not (detected warship)", "expected ')' closing (not ...)"),
+        ("(detected warship))", "expected '(' starting a literal (token ')' at column 19)"),
+    ],
+)
 def test_rejections_name_the_token(auv_problem, text, fragment):
     with pytest.raises(InputError) as err:
         parse_literals(text, auv_problem, "s_init")
