@@ -3,6 +3,7 @@
     python benchmarks/write_results.py                          # tables from the docs/results/*.json present
     python benchmarks/write_results.py --measure bench_mission  # run it, write its JSON, then the tables
     python benchmarks/write_results.py --measure mission1 --measure mission2 --seeds 10000-10019
+    python benchmarks/write_results.py --import search-multibeam=runs/experiments/X --seeds 10004-10007
 
 Each generated table sits in docs/results.md between `<!-- results:BLOCK -->` and `<!-- /results -->`
 and is made from the JSON files BLOCKS names: the main job's reports (`oceanplan.mission`'s report.json,
@@ -66,11 +67,11 @@ PAPER = {1: {"ratio": "no LLM ≈ 3×", "invalid": "6/10"}, 2: {"ratio": "no LLM
 # --- stamps ------------------------------------------------------------------------------------------
 
 
-def commit() -> str:
-    """The short commit of the checkout, `-dirty` when a tracked file differs from it."""
+def commit(where: Path = ROOT) -> str:
+    """The short commit of the checkout holding `where`, `-dirty` when a tracked file differs from it."""
 
     def git(*args: str) -> str:
-        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+        return subprocess.run(["git", *args], cwd=where, capture_output=True, text=True, check=True).stdout.strip()
 
     try:
         head = git("rev-parse", "--short", "HEAD")
@@ -134,7 +135,12 @@ def _experiment(argv: list[str], args: argparse.Namespace) -> dict:
         cmd = [sys.executable, "-m", "oceanplan.experiments", *argv, "--jobs", str(args.jobs), "--out", tmp]
         subprocess.run(cmd, cwd=ROOT, check=True)
         saved = json.loads((Path(tmp) / "summary.json").read_text())
-    summary = {k: v for k, v in saved["summary"].items() if k in ("variants", "checks")}
+    return _from_summary(saved, argv)
+
+
+def _from_summary(saved: dict, argv: list[str]) -> dict:
+    """What a table needs from an experiment's summary.json, with the command that made it."""
+    summary = {k: v for k, v in saved["summary"].items() if k in ("variants", "checks", "families")}
     return {
         "command": "python -m oceanplan.experiments " + " ".join(argv),
         "summary": summary,
@@ -163,6 +169,25 @@ def measure_ablation(number: int) -> Callable[[argparse.Namespace], dict]:
     return measure
 
 
+SEARCH_FAMILIES = "wreck,glider-reef"
+SEARCH_ARGV: dict[str, list[str]] = {
+    "search-multibeam": ["--config", "benchmarks/multibeam.toml"],
+    "search-cameras": ["--planner", "full,lawnmower"],
+}
+"""The search benchmark's blocks: every planner with the multibeam; full and lawnmower without it."""
+
+
+def search_argv(name: str, seeds: str) -> list[str]:
+    return ["search", "--family", SEARCH_FAMILIES, "--seeds", seeds, *SEARCH_ARGV[name]]
+
+
+def measure_search(name: str) -> Callable[[argparse.Namespace], dict]:
+    def measure(args: argparse.Namespace) -> dict:
+        return _experiment(search_argv(name, args.seeds), args)
+
+    return measure
+
+
 MEASURES: dict[str, Callable[[argparse.Namespace], dict]] = {
     "bench_mission": measure_bench_mission,
     "mission1": measure_mission(1),
@@ -170,6 +195,8 @@ MEASURES: dict[str, Callable[[argparse.Namespace], dict]] = {
     "mission3": measure_mission3,
     "ablation-mission1": measure_ablation(1),
     "ablation-mission2": measure_ablation(2),
+    "search-multibeam": measure_search("search-multibeam"),
+    "search-cameras": measure_search("search-cameras"),
 }
 
 
@@ -267,11 +294,45 @@ def table_ablation(*datas: dict) -> str:
     return "\n".join(lines)
 
 
+PLANNER_NAMES = {
+    "full": "full",
+    "no-llm": "no-llm (random direction)",
+    "uniform": "uniform prior",
+    "lawnmower": "lawnmower",
+    "expanding-square": "expanding square",
+    "oracle": "oracle",
+}
+
+
+def table_search(data: dict) -> str:
+    """One row per family and planner, as `python -m oceanplan.experiments search` prints them."""
+
+    def ratio(value: float | None) -> str:
+        return "—" if value is None else f"{value:.2f}"
+
+    lines = [
+        "| family | planner | success | mean s (successes) | PAR-1 s | PAR-1 ÷ oracle | PAR-1 ÷ lawnmower "
+        "| re-covered | collisions | wall s per run |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for family, planners in data["summary"]["families"].items():
+        for planner, row in planners.items():
+            mean = "—" if row["mean_time_s"] is None else f"{row['mean_time_s']:.0f}"
+            lines.append(
+                f"| {family} | {PLANNER_NAMES.get(planner, planner)} | {row['successes']}/{row['runs']} | {mean} "
+                f"| {row['par1_s']:.0f} | {ratio(row['par1_vs_oracle'])} | {ratio(row['par1_vs_lawnmower'])} "
+                f"| {row['recovered_fraction']:.2f} | {row['collisions']} | {row['mean_wall_s']:.0f} |"
+            )
+    return "\n".join(lines)
+
+
 BLOCKS: dict[str, tuple[tuple[str, ...], Callable[..., str]]] = {
     "bench_mission": (("bench_mission",), table_bench_mission),
     "missions": (("mission1", "mission2"), table_missions),
     "mission3": (("mission3",), table_mission3),
     "ablation": (("ablation-mission1", "ablation-mission2"), table_ablation),
+    "search-multibeam": (("search-multibeam",), table_search),
+    "search-cameras": (("search-cameras",), table_search),
 }
 """Block name in docs/results.md → the JSON files (docs/results/NAME.json) it is made from, and how."""
 
@@ -317,6 +378,15 @@ def main(argv: list[str] | None = None) -> int:
         default=[],
         help="run this measurement and write docs/results/NAME.json first (repeatable)",
     )
+    parser.add_argument(
+        "--import",
+        dest="imports",
+        action="append",
+        default=[],
+        metavar="NAME=DIR",
+        help="a search block from runs already made: DIR holds the summary.json of "
+        "`python -m oceanplan.experiments` run as NAME runs it with --seeds, stamped with DIR's commit",
+    )
     parser.add_argument("--seeds", default=VALIDATION_SEEDS, help="world seeds, A-B (the ablation uses 10)")
     parser.add_argument("--runs", type=int, default=3, help="bench_mission: fresh processes")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="experiments: missions at a time")
@@ -331,6 +401,22 @@ def main(argv: list[str] | None = None) -> int:
             "machine": machine(),
             "load_average": round(os.getloadavg()[0], 2),
             **MEASURES[name](args),
+        }
+        args.results.mkdir(parents=True, exist_ok=True)
+        (args.results / f"{name}.json").write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+    for item in args.imports:
+        name, _, folder = item.partition("=")
+        if name not in SEARCH_ARGV or not (Path(folder) / "summary.json").is_file():
+            parser.error(
+                f"--import {item}: expected NAME=DIR with NAME one of {', '.join(SEARCH_ARGV)} and "
+                "DIR/summary.json present"
+            )
+        saved = json.loads((Path(folder) / "summary.json").read_text())
+        data = {
+            "name": name,
+            "commit": commit(Path(folder)),
+            "machine": machine(),
+            **_from_summary(saved, search_argv(name, args.seeds)),
         }
         args.results.mkdir(parents=True, exist_ok=True)
         (args.results / f"{name}.json").write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n")

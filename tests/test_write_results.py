@@ -199,3 +199,35 @@ def test_mission3_checks_make_the_recovery_table(tmp_path: Path):
 def test_an_unknown_block_is_refused(tmp_path: Path):
     with pytest.raises(SystemExit, match="unknown block results:nothing"):
         write_results.regenerate("<!-- results:nothing -->\n<!-- /results -->\n", tmp_path)
+
+
+def test_a_search_summary_is_imported_and_makes_its_table(tmp_path: Path):
+    row = {
+        "runs": 4,
+        "successes": 3,
+        "success_rate": 0.75,
+        "mean_time_s": 1800.0,
+        "median_time_s": 1700.0,
+        "par1_s": 3150.0,
+        "par1_vs_oracle": 5.25,
+        "par1_vs_lawnmower": 0.5,
+        "recovered_fraction": 0.04,
+        "collisions": 0,
+        "mean_wall_s": 80.0,
+        "errors": [],
+    }
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    summary = {"summary": {"families": {"wreck": {"full": row}}, "table": "text"}, "runs": [{"label": "wreck/full"}]}
+    (runs / "summary.json").write_text(json.dumps(summary))
+    (tmp_path / "results.md").write_text("<!-- results:search-multibeam -->\nby hand\n<!-- /results -->\n")
+    argv = ["--doc", str(tmp_path / "results.md"), "--results", str(tmp_path / "results"), "--seeds", "10004-10007"]
+    assert write_results.main([*argv, "--import", f"search-multibeam={runs}"]) == 0
+    text = (tmp_path / "results.md").read_text()
+    assert (
+        "`python -m oceanplan.experiments search --family wreck,glider-reef --seeds 10004-10007 --config "
+        "benchmarks/multibeam.toml`" in text
+    )
+    assert "| wreck | full | 3/4 | 1800 | 3150 | 5.25 | 0.50 | 0.04 | 0 | 80 |" in text
+    with pytest.raises(SystemExit):
+        write_results.main([*argv, "--import", f"search-nothing={runs}"])
