@@ -7,6 +7,10 @@
     [llm.remote]             # a table inside a section: a dataclass field of that section
     base_url = "http://127.0.0.1:8000/v1"
 
+Every number key declares its range in its field's metadata (`at_least`, `positive`, `probability`, `within`,
+`between`), chosen from how the code uses it; the loader refuses a value outside it, and NaN or infinity for
+any float key, naming the file, section, key, value and what was expected.
+
 This module is the bottom layer: it imports no backend. A name that picks a backend (an engine, an LLM or
 perception backend, a search strategy) is checked by that backend's registry when asked, which the
 mission does at start-up (`oceanplan.mission.__main__`), so the registries can import their sections.
@@ -14,16 +18,81 @@ mission does at start-up (`oceanplan.mission.__main__`), so the registries can i
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import hashlib
 import json
+import math
 import tomllib
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Any, get_type_hints
+from typing import Any, get_args, get_origin, get_type_hints
 
 from oceanplan.errors import InputError
+
+SEED_MAX = 2**32 - 1
+"""The largest seed (world seeds and `[llm] seed`): seeds run from 0 to this, numpy's seed range."""
+
+
+def seed_arg(text: str) -> int:
+    """A seed option's argparse `type` (every CLI's `--seed`, each of the experiments' `--seeds`): a decimal
+    integer from 0 to SEED_MAX, anything else refused with a one-line error and exit 2, never a traceback."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= SEED_MAX:
+        raise argparse.ArgumentTypeError(f"expected a seed, an integer from 0 to {SEED_MAX}, got {text!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class Range:
+    """The values a numeric key may take, in a field's metadata (`metadata={"range": Range(...)}`): from `lo`
+    to `hi` (None: unbounded), each end included unless open. NaN and infinity are refused besides."""
+
+    lo: float | None = None
+    hi: float | None = None
+    open_lo: bool = False
+    open_hi: bool = False
+
+    def __contains__(self, value: float) -> bool:
+        above = self.lo is None or (value > self.lo if self.open_lo else value >= self.lo)
+        return above and (self.hi is None or (value < self.hi if self.open_hi else value <= self.hi))
+
+    def __str__(self) -> str:
+        lo, hi = (f"{x:g}" if isinstance(x, float) else str(x) for x in (self.lo, self.hi))
+        if self.hi is None:
+            return f"{'>' if self.open_lo else '>='} {lo}"
+        if self.lo is None:
+            return f"{'<' if self.open_hi else '<='} {hi}"
+        return f"in {'(' if self.open_lo else '['}{lo}, {hi}{')' if self.open_hi else ']'}"
+
+
+def at_least(lo: float) -> dict[str, Range]:
+    """A count or a threshold from `lo` up (an int `lo` for an int key)."""
+    return {"range": Range(lo)}
+
+
+def positive() -> dict[str, Range]:
+    """A length, duration, rate or temperature: above 0."""
+    return {"range": Range(0.0, open_lo=True)}
+
+
+def probability() -> dict[str, Range]:
+    """A probability that is never certain either way: in (0, 1)."""
+    return {"range": Range(0.0, 1.0, open_lo=True, open_hi=True)}
+
+
+def within(lo: float, hi: float) -> dict[str, Range]:
+    """From `lo` to `hi`, both included."""
+    return {"range": Range(lo, hi)}
+
+
+def between(lo: float, hi: float) -> dict[str, Range]:
+    """Strictly between `lo` and `hi`."""
+    return {"range": Range(lo, hi, open_lo=True, open_hi=True)}
 
 
 @dataclass(frozen=True)
@@ -48,13 +117,13 @@ class RemoteConfig:
     """Model name sent to that server."""
     api_key_env: str = "OPENAI_API_KEY"
     """Environment variable holding the API key; the key itself is never written to config or logs."""
-    timeout_s: float = 30.0
+    timeout_s: float = field(default=30.0, metadata=positive())
     """Seconds to wait for one chat completion."""
-    retries: int = 3
+    retries: int = field(default=3, metadata=at_least(0))
     """Retries after a timeout, connection error or 5xx, with exponential backoff."""
-    backoff_s: float = 0.5
+    backoff_s: float = field(default=0.5, metadata=at_least(0.0))
     """First backoff delay in seconds; doubled on each retry."""
-    reprompts: int = 2
+    reprompts: int = field(default=2, metadata=at_least(0))
     """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
 
 
@@ -66,21 +135,21 @@ class LLMConfig:
     """Backend name: embedded (offline sentence embeddings, default), openai, no-task-planner, no-llm."""
     knowledge: str = ""
     """Marine-knowledge XML file; empty means the shipped oceanplan/data/marine_knowledge.xml."""
-    threads: int = 1
+    threads: int = field(default=1, metadata=at_least(0))
     """CPU threads of torch in the embedded model's worker process (0: torch's default). One thread keeps a
     phase under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
-    ground_threshold: float = 0.55
+    ground_threshold: float = field(default=0.55, metadata=within(-1.0, 1.0))
     """Least cosine similarity between a command's words and a target's names to ground it."""
-    temperature: float = 0.1
+    temperature: float = field(default=0.1, metadata=positive())
     """Softmax temperature of the no-task-planner ablation's sampled action sequences."""
-    prior_temperature: float = 0.05
+    prior_temperature: float = field(default=0.05, metadata=positive())
     """Temperature turning the similarity of a map cell's classes (landscape kinds, depth trends) to the
     knowledge hints into prior weights exp((similarity - best) / temperature): lower trusts the hints more."""
     remote: RemoteConfig = field(default_factory=RemoteConfig)
     """The chat server of the openai backend (and of the openai proposer)."""
     proposer: str = field(default="embedded", metadata={"choices": ("embedded", "openai")})
     """Who orders the actions in the no-task-planner ablation: embedded (sampled) or openai (the chat model)."""
-    seed: int = 0
+    seed: int = field(default=0, metadata=within(0, SEED_MAX))
     """Seed of the ablation backends' random choices (no-llm directions, no-task-planner sequences); the
     experiments set it to each run's world seed."""
 
@@ -93,19 +162,19 @@ class VLMConfig:
     """Backend name: embedded (OpenCV on pixels, default), oracle (simulator ground truth, ablations), openai."""
     references: str = ""
     """Folder of reference images; empty means the shipped oceanplan/perception/references."""
-    fov_deg: float = 80.0
+    fov_deg: float = field(default=80.0, metadata=between(0.0, 180.0))
     """Horizontal field of view of the camera (degrees): turns apparent sizes into the 'close' decision."""
     verifier: str = field(default="learnt", metadata={"choices": ("rules", "learnt")})
     """How the embedded detector accepts a colour blob: learnt (the trained verifier in the references
     folder, verifier.pt, the default) or rules (the colour evidence reaching min_confidence, a warship's
     least size and fill: no weights, and the baseline in benchmarks/bench_perception.py)."""
-    min_confidence: float = 0.4
+    min_confidence: float = field(default=0.4, metadata=within(0.0, 1.0))
     """With verifier = rules, detections below this colour evidence are dropped."""
-    min_area: float = 0.001
+    min_area: float = field(default=0.001, metadata=within(0.0, 1.0))
     """Least object area as a fraction of the frame (and at least 3 pixels); smaller specks are not reported."""
     remote: RemoteConfig = field(default_factory=partial(RemoteConfig, reprompts=1))
     """The vision chat server of the openai backend (re-prompted once by default, not twice)."""
-    image_size: int = 128
+    image_size: int = field(default=128, metadata=at_least(1))
     """Edge (pixels) of the frame and reference images sent to the model."""
 
 
@@ -113,15 +182,15 @@ class VLMConfig:
 class ReplanConfig:
     """Thresholds of the holistic replanner (oceanplan/replan)."""
 
-    speed_drop_ratio: float = 0.5
+    speed_drop_ratio: float = field(default=0.5, metadata=between(0.0, 1.0))
     """Flag 2 when the speed over ground stays below this fraction of the commanded speed ..."""
-    speed_drop_sustain_s: float = 3.0
+    speed_drop_sustain_s: float = field(default=3.0, metadata=at_least(0.0))
     """... for at least this long (a turn or a wave does not count)."""
-    lateral_accel_mps2: float = 1.0
+    lateral_accel_mps2: float = field(default=1.0, metadata=positive())
     """Flag 3 when the lateral acceleration not explained by gravity or the turn exceeds this."""
-    impact_decel_mps2: float = 2.0
+    impact_decel_mps2: float = field(default=2.0, metadata=positive())
     """Flag 3 (a collision, not a thruster failure) when the vehicle decelerates along its hull faster."""
-    obstacle_range_m: float = 6.0
+    obstacle_range_m: float = field(default=6.0, metadata=at_least(0.0))
     """Flag 3 when the forward laser sees something closer than this (except the target on approach)."""
 
 
@@ -131,32 +200,32 @@ class MotionConfig:
 
     policy: str = ""
     """navigate policy: a saved .pt file, empty for the shipped DQN, or "scripted" for the laser fallback."""
-    navigate_distance_m: float = 36.0
+    navigate_distance_m: float = field(default=36.0, metadata=positive())
     """Dead-reckoned distance along the area's direction at which navigate has reached it (a course length)."""
-    navigate_max_steps: int = 30
+    navigate_max_steps: int = field(default=30, metadata=at_least(1))
     """Control inputs navigate may spend (the paper's limit of 30)."""
-    sense_views: int = 8
+    sense_views: int = field(default=8, metadata=at_least(1))
     """Camera frames in the sense sweep, evenly around the vehicle."""
-    seabed_pitch_deg: float = -60.0
+    seabed_pitch_deg: float = field(default=-60.0, metadata=within(-90.0, 0.0))
     """Camera pitch (deg, negative: down) of each sense view's second, seabed frame: a level view a few metres
     above the seabed is mostly water, so perception describes the landscapes from this one."""
-    detect_size: int = 128
+    detect_size: int = field(default=128, metadata=at_least(1))
     """Edge (pixels) of the frames sense and approach hand to the detector."""
-    approach_step_s: float = 1.0
+    approach_step_s: float = field(default=1.0, metadata=positive())
     """Seconds each approach control is held between detections."""
-    approach_max_steps: int = 120
+    approach_max_steps: int = field(default=120, metadata=at_least(1))
     """Control cycles approach may spend before FAILURE."""
-    approach_search_steps: int = 3
+    approach_search_steps: int = field(default=3, metadata=at_least(1))
     """Looks around in a row (a camera sweep and a quarter turn each) without seeing the target before FAILURE."""
-    approach_stop_m: float = 3.0
+    approach_stop_m: float = field(default=3.0, metadata=positive())
     """Forward-laser range under which approach stops advancing."""
-    photos: int = 3
+    photos: int = field(default=3, metadata=at_least(1))
     """Photos capture takes of the target."""
-    photo_size: int = 256
+    photo_size: int = field(default=256, metadata=at_least(1))
     """Edge (pixels) of those photos."""
-    correction_s: float = 2.0
+    correction_s: float = field(default=2.0, metadata=positive())
     """Seconds a flag-3 corrective control is held."""
-    dr_step_s: float = 0.5
+    dr_step_s: float = field(default=0.5, metadata=positive())
     """Seconds between dead-reckoning updates while a control is held."""
 
 
@@ -164,15 +233,15 @@ class MotionConfig:
 class MissionConfig:
     """The end-to-end mission (oceanplan/mission)."""
 
-    max_phases: int = 1000
+    max_phases: int = field(default=1000, metadata=at_least(1))
     """LLM phases (heuristic → plan → execution) before the mission gives up: a guard against phases
     that take no time. A pattern's legs between near waypoints take about 15 s, so 2 h can hold ~500
     phases; the simulated-time budget must end a mission first."""
-    max_sim_time_s: float = 7200.0
+    max_sim_time_s: float = field(default=7200.0, metadata=positive())
     """Simulated seconds before the mission gives up (its battery: two hours)."""
-    video_frames: int = 400
+    video_frames: int = field(default=400, metadata=at_least(0))
     """At most this many forward-camera frames go into the mission video (0: no video)."""
-    torch_threads: int = 1
+    torch_threads: int = field(default=1, metadata=at_least(0))
     """CPU threads of torch in the mission's process: the navigate policy and the detection verifier (0:
     torch's default). Their batches of one gain nothing from more; one leaves the other core to the
     language model's worker, and to the other runs of an experiment."""
@@ -188,30 +257,30 @@ class SearchConfig:
     prior: str = field(default="knowledge", metadata={"choices": ("knowledge", "uniform")})
     """knowledge: the language model scores each cell's landscape and depth belief against the knowledge hints;
     uniform: every cell alike (the same map with no knowledge)."""
-    cell_m: float = 5.0
+    cell_m: float = field(default=5.0, metadata=positive())
     """Edge of a belief-map cell (m)."""
-    pd: float = 0.8
+    pd: float = field(default=0.8, metadata=probability())
     """Probability that one look at a cell holding the target detects it."""
-    candidates: int = 6
+    candidates: int = field(default=6, metadata=at_least(1))
     """Places offered to the LLM planner each phase (PDDL area objects of that phase)."""
-    switch_ratio: float = 1.3
+    switch_ratio: float = field(default=1.3, metadata=at_least(1.0))
     """A new place replaces the one being searched only when it is worth this many times more: no dithering
     between two far places as their scores change."""
-    box_m: float = 0.0
+    box_m: float = field(default=0.0, metadata=at_least(0.0))
     """Side of the lawnmower's box around the start (m); 0: the box its track can cover in the time budget."""
-    lane_m: float = 0.0
+    lane_m: float = field(default=0.0, metadata=at_least(0.0))
     """Lawnmower lane and expanding-square leg spacing (m); 0: the widest swath the sensors sweep at the start."""
     multibeam: bool = False
     """Ping the downward multibeam once a second and fold it into the map (soundings, the swath searched,
     contacts), whatever the strategy; false (the default, as the paper's vehicle): cameras, depth and DVL."""
-    sonar_pd: float = 0.5
+    sonar_pd: float = field(default=0.5, metadata=probability())
     """P(the target makes a sonar contact | the swath covered it), for targets whose knowledge entry gives
     no `sonar_pd` of their own."""
-    contact_false_rate: float = 4e-4
+    contact_false_rate: float = field(default=4e-4, metadata=probability())
     """P(a contact | no target) per 5 m spot the swath covered: the seabed's own false contacts, 4.3e-4 on
     development worlds (`python benchmarks/bench_sonar.py`). A confirmed contact multiplies its spot's
     probability by sonar_pd / this: a strong lead until a camera looks."""
-    contact_m: float = 1.5
+    contact_m: float = field(default=1.5, metadata=positive())
     """A sonar return this far above the local seabed is something standing on it (a contact)."""
 
 
@@ -233,16 +302,30 @@ class Config:
         return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def _check_value(where: str, key: str, value: Any, kind: type, spec: dataclasses.Field) -> Any:
+def _check_value(where: str, key: str, value: Any, kind: Any, spec: dataclasses.Field) -> Any:
+    """`value` of the key `key` as its field declares it: its type (each element's, for a tuple), its choices,
+    and a number's range (a float finite besides); anything else is an InputError naming the key."""
+    if kind is tuple or get_origin(kind) is tuple:
+        if isinstance(value, list):
+            value = tuple(value)
+        if not isinstance(value, tuple):
+            raise InputError(f"{key} must be a list, got {value!r}", where=where)
+        element = next(iter(get_args(kind)), None)  # tuple[X, ...]: every element an X
+        if element is None:
+            return value
+        return tuple(_check_value(where, f"{key}[{i}]", v, element, spec) for i, v in enumerate(value))
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         value = float(value)
-    if kind is tuple and isinstance(value, list):
-        value = tuple(value)
     if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
         raise InputError(f"{key} must be a {kind.__name__}, got {value!r}", where=where)
     allowed = spec.metadata.get("choices")
     if allowed is not None and value not in allowed:
         raise InputError(f"{key} = {value!r} is not one of: {', '.join(allowed)}", where=where)
+    if kind in (int, float):
+        bounds = spec.metadata.get("range")
+        if (kind is float and not math.isfinite(value)) or (bounds is not None and value not in bounds):
+            expected = ("an integer" if kind is int else "a finite number") + ("" if bounds is None else f" {bounds}")
+            raise InputError(f"{key} must be {expected}, got {value!r}", where=where)
     return value
 
 

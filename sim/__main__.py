@@ -10,12 +10,27 @@ from pathlib import Path
 
 from sim.scenario import ScenarioError, check, load, names
 
+SEED_MAX = 2**32 - 1
+"""World seeds run from 0 to this (numpy's seed range)."""
+
+
+def seed_arg(text: str) -> int:
+    """``--seed``'s argparse type: an integer from 0 to SEED_MAX, else a one-line error and exit 2. The same
+    check as oceanplan.config.seed_arg (the simulator never imports oceanplan)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= SEED_MAX:
+        raise argparse.ArgumentTypeError(f"expected a seed, an integer from 0 to {SEED_MAX}, got {text!r}")
+    return value
+
 
 def preview(argv: list[str]) -> int:
     """Write the map of a scenario (a name, ``procedural:<family>`` or a file) as it starts."""
     ap = argparse.ArgumentParser(prog="python -m sim preview", description="Write a scenario's top-down map (PNG).")
     ap.add_argument("scenario", help="a shipped name, procedural:<family> or a scenario file")
-    ap.add_argument("--seed", type=int, help="world seed (picks the whole world for generated ones)")
+    ap.add_argument("--seed", type=seed_arg, help="world seed (picks the whole world for generated ones)")
     ap.add_argument("--out", type=Path, help="PNG file (default: <scenario name>_map.png here)")
     ap.add_argument("--px", type=int, default=800, help="map width and height in pixels")
     args = ap.parse_args(argv)
@@ -42,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
         "'python -m sim preview SCENARIO' writes a map.",
     )
     ap.add_argument("files", nargs="*", help="scenario files (TOML or JSON) or names to check")
-    ap.add_argument("--seed", type=int, help="seed to check them with (generated worlds: the world itself)")
+    ap.add_argument("--seed", type=seed_arg, help="seed to check them with (generated worlds: the world itself)")
     args = ap.parse_args(argv)
     if not args.files:
         for name in names():

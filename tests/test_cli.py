@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 
 import pytest
 
+import sim.__main__ as sim_main
 from oceanplan.cli import COMMANDS, main
-from oceanplan.config import Config, PlannerConfig
+from oceanplan.config import SEED_MAX, Config, PlannerConfig
+from oceanplan.config import seed_arg as config_seed_arg
 from oceanplan.task import pddl_io
 
 
@@ -102,3 +105,29 @@ def test_a_mission_plans_over_the_configured_domain(tmp_path):
         assert "custom" in {f.name for f in mission.problem.fluents}
     finally:
         mission.close()
+
+
+SEED_ARGS = [config_seed_arg, sim_main.seed_arg]
+
+
+@pytest.mark.parametrize("seed_arg", SEED_ARGS, ids=["oceanplan", "sim"])
+def test_a_seed_is_an_integer_from_0_to_2_to_the_32_less_1(seed_arg):
+    assert [seed_arg(t) for t in ("0", "17", str(SEED_MAX))] == [0, 17, 2**32 - 1] and SEED_MAX == sim_main.SEED_MAX
+    for text in ("-1", str(2**32), "1e23", "1.5", "seven", ""):
+        with pytest.raises(argparse.ArgumentTypeError, match=f"from 0 to 4294967295, got {text!r}$"):
+            seed_arg(text)
+
+
+@pytest.mark.parametrize("seed", ["-1", "4294967296", "1e23"])
+@pytest.mark.parametrize(
+    ("run", "argv"),
+    [(main, [*MISSION, "--seed"]), (sim_main.main, ["tiny", "--seed"]), (sim_main.main, ["preview", "tiny", "--seed"])],
+    ids=["mission", "sim", "sim-preview"],
+)
+def test_every_seed_option_refuses_a_bad_seed_with_exit_2(tmp_path, capsys, monkeypatch, run, argv, seed):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as done:
+        run([*argv, seed])
+    err = capsys.readouterr().err
+    assert done.value.code == 2 and "Traceback" not in err and not list(tmp_path.iterdir())
+    assert f"error: argument --seed: expected a seed, an integer from 0 to 4294967295, got '{seed}'\n" in err

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from typing import get_type_hints
+
 import pytest
 
-from oceanplan.config import Config, RemoteConfig, load_config
+from oceanplan.config import Config, Range, RemoteConfig, _check_value, _section, at_least, load_config
 from oceanplan.errors import InputError
 
 
@@ -53,3 +58,134 @@ def test_names_are_left_to_the_registries(tmp_path):
     """The sections know no registry: a backend, engine or strategy name is checked when a command starts."""
     config = load_config(write(tmp_path, '[planner]\nengine = "lama"\n[llm]\nbackend = "gpt"\n'))
     assert (config.planner.engine, config.llm.backend) == ("lama", "gpt")
+
+
+def _keys(section: object = Config(), name: str = ""):
+    """(section name, field, type, value) of every key of the defaults, tables' keys included."""
+    hints = get_type_hints(type(section))
+    for spec in dataclasses.fields(section):
+        value, kind = getattr(section, spec.name), hints[spec.name]
+        if dataclasses.is_dataclass(kind):
+            yield from _keys(value, f"{name}.{spec.name}" if name else spec.name)
+        else:
+            yield name, spec, kind, value
+
+
+KEYS = list(_keys())
+FLOATS = [(section, spec.name) for section, spec, kind, _ in KEYS if kind is float]
+
+
+def test_every_number_key_declares_its_range():
+    assert len(KEYS) > 50 and len(FLOATS) > 25
+    assert [
+        f"[{s}] {spec.name}" for s, spec, kind, _ in KEYS if kind in (int, float) and "range" not in spec.metadata
+    ] == []
+
+
+@pytest.mark.parametrize(("section", "spec", "kind", "value"), KEYS, ids=[f"{k[0]}.{k[1].name}" for k in KEYS])
+def test_the_defaults_pass_their_own_checks(section, spec, kind, value):
+    assert _check_value(f"[{section}]", spec.name, value, kind, spec) == value
+
+
+def test_the_defaults_written_out_load_back(tmp_path):
+    tables: dict[str, list[str]] = {}
+    for section, spec, _, value in KEYS:
+        tables.setdefault(section, []).append(f"{spec.name} = {json.dumps(value)}")
+    text = "".join(f"[{section}]\n" + "\n".join(lines) + "\n" for section, lines in tables.items())
+    assert load_config(write(tmp_path, text)) == Config()
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("[motion]\nsense_views = 0\n", "[motion]: sense_views must be an integer >= 1, got 0"),
+        ("[motion]\ndetect_size = -5\n", "[motion]: detect_size must be an integer >= 1, got -5"),
+        ("[motion]\ndr_step_s = 0\n", "[motion]: dr_step_s must be a finite number > 0, got 0.0"),
+        (
+            "[motion]\nseabed_pitch_deg = 10\n",
+            "[motion]: seabed_pitch_deg must be a finite number in [-90, 0], got 10.0",
+        ),
+        ("[motion]\nphotos = 0\n", "[motion]: photos must be an integer >= 1, got 0"),
+        ("[mission]\nmax_sim_time_s = nan\n", "[mission]: max_sim_time_s must be a finite number > 0, got nan"),
+        ("[mission]\nmax_phases = -1\n", "[mission]: max_phases must be an integer >= 1, got -1"),
+        ("[mission]\ntorch_threads = -1\n", "[mission]: torch_threads must be an integer >= 0, got -1"),
+        ("[mission]\nvideo_frames = -1\n", "[mission]: video_frames must be an integer >= 0, got -1"),
+        ("[llm]\nthreads = -2\n", "[llm]: threads must be an integer >= 0, got -2"),
+        ("[llm]\nseed = -1\n", "[llm]: seed must be an integer in [0, 4294967295], got -1"),
+        ("[llm]\nseed = 4294967296\n", "[llm]: seed must be an integer in [0, 4294967295], got 4294967296"),
+        ("[llm]\nground_threshold = 1.5\n", "[llm]: ground_threshold must be a finite number in [-1, 1], got 1.5"),
+        ("[llm]\ntemperature = 0\n", "[llm]: temperature must be a finite number > 0, got 0.0"),
+        ("[llm.remote]\ntimeout_s = -1\n", "[llm.remote]: timeout_s must be a finite number > 0, got -1.0"),
+        ("[vlm.remote]\nretries = -1\n", "[vlm.remote]: retries must be an integer >= 0, got -1"),
+        ("[vlm]\nfov_deg = 180\n", "[vlm]: fov_deg must be a finite number in (0, 180), got 180.0"),
+        ("[vlm]\nmin_area = 2\n", "[vlm]: min_area must be a finite number in [0, 1], got 2.0"),
+        ("[vlm]\nimage_size = 0\n", "[vlm]: image_size must be an integer >= 1, got 0"),
+        ("[replan]\nspeed_drop_ratio = 1\n", "[replan]: speed_drop_ratio must be a finite number in (0, 1), got 1.0"),
+        ("[replan]\nobstacle_range_m = -1\n", "[replan]: obstacle_range_m must be a finite number >= 0, got -1.0"),
+        ("[replan]\nimpact_decel_mps2 = 0\n", "[replan]: impact_decel_mps2 must be a finite number > 0, got 0.0"),
+        ("[search]\npd = 1\n", "[search]: pd must be a finite number in (0, 1), got 1.0"),
+        ("[search]\nsonar_pd = 0\n", "[search]: sonar_pd must be a finite number in (0, 1), got 0.0"),
+        (
+            "[search]\ncontact_false_rate = 1.5\n",
+            "[search]: contact_false_rate must be a finite number in (0, 1), got 1.5",
+        ),
+        ("[search]\ncontact_m = 0\n", "[search]: contact_m must be a finite number > 0, got 0.0"),
+        ("[search]\nswitch_ratio = 0.5\n", "[search]: switch_ratio must be a finite number >= 1, got 0.5"),
+        ("[search]\ncandidates = 0\n", "[search]: candidates must be an integer >= 1, got 0"),
+        ("[search]\nbox_m = -10\n", "[search]: box_m must be a finite number >= 0, got -10.0"),
+        ('[search]\nmultibeam = "on"\n', "[search]: multibeam must be a bool, got 'on'"),
+    ],
+)
+def test_a_value_out_of_its_range_is_refused(tmp_path, text, fragment):
+    path = write(tmp_path, text)
+    with pytest.raises(InputError) as err:
+        load_config(path)
+    assert str(err.value) == f"{path} {fragment}"
+
+
+@pytest.mark.parametrize("text", ["nan", "inf", "-inf", "+inf"])
+@pytest.mark.parametrize(("section", "key"), FLOATS, ids=[f"{s}.{k}" for s, k in FLOATS])
+def test_nan_and_infinity_are_refused_for_every_float_key(tmp_path, section, key, text):
+    path = write(tmp_path, f"[{section}]\n{key} = {text}\n")
+    with pytest.raises(InputError, match=rf"\[{section}\]: {key} must be a finite number.*, got -?(nan|inf)$"):
+        load_config(path)
+
+
+def test_the_ends_of_a_range_are_kept_as_declared(tmp_path):
+    text = (
+        "[mission]\nvideo_frames = 0\ntorch_threads = 0\n[llm]\nthreads = 0\nseed = 4294967295\n"
+        "[search]\nbox_m = 0\nswitch_ratio = 1\n[vlm]\nmin_area = 0\nmin_confidence = 1\n"
+        "[motion]\nseabed_pitch_deg = -90\n"
+    )
+    config = load_config(write(tmp_path, text))
+    assert (config.mission.video_frames, config.llm.seed, config.search.switch_ratio) == (0, 4294967295, 1.0)
+    assert config.motion.seabed_pitch_deg == -90.0 and isinstance(config.search.box_m, float)
+
+
+@dataclass(frozen=True)
+class Listed:
+    sizes: tuple[int, ...] = field(default=(8,), metadata=at_least(1))
+
+
+@pytest.mark.parametrize(
+    ("value", "fragment"),
+    [
+        ([3, "a"], "sizes[1] must be a int, got 'a'"),
+        ([3, 0], "sizes[1] must be an integer >= 1, got 0"),
+        ("3", "sizes must be a list, got '3'"),
+    ],
+)
+def test_the_elements_of_a_list_key_are_checked(value, fragment):
+    assert _section(Listed(), {"sizes": [3, 4]}, "c.toml", "x") == Listed(sizes=(3, 4))
+    with pytest.raises(InputError) as err:
+        _section(Listed(), {"sizes": value}, "c.toml", "x")
+    assert str(err.value) == f"c.toml [x]: {fragment}"
+
+
+def test_ranges_read_as_the_messages_say():
+    assert [str(Range(**k)) for k in ({"lo": 1}, {"lo": 0.0, "open_lo": True}, {"hi": 2.5, "open_hi": True})] == [
+        ">= 1",
+        "> 0",
+        "< 2.5",
+    ]
+    assert 0.5 in Range(0.0, 1.0, True, True) and 1.0 not in Range(0.0, 1.0, True, True) and 1.0 in Range(0.0, 1.0)

@@ -12,7 +12,8 @@ Each run writes its own folder under `--out` (default runs/experiments/<name>, s
 the search benchmark); the summary table is printed and saved as summary.json (and ablation.png for
 the ablation). `search` runs each planner (all six unless `--planner`, repeatable or a comma list)
 on the procedural worlds `procedural:<family>` and scores them by PAR-1 (a failed run counts its whole
-budget), against the oracle and the lawnmower; it exits 1 when every run errored.
+budget), against the oracle and the lawnmower. Every experiment exits 1 when any run errored (the summary is
+still written), 2 on bad input (a seed outside 0 to 2**32-1, an empty selection).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import os
 import sys
 from pathlib import Path
 
+from oceanplan.config import SEED_MAX, seed_arg
 from oceanplan.errors import InputError, OceanPlanError
 from oceanplan.experiments import search
 from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
@@ -39,13 +41,21 @@ MISSION3_BUDGET = (("mission", "max_sim_time_s", 120.0),)
 
 
 def seed_range(text: str) -> list[int]:
+    """`--seeds`: A-B (both included) or a comma list, each a seed from 0 to SEED_MAX (`seed_arg`); none
+    is refused."""
     try:
         if "-" in text:
-            first, last = (int(x) for x in text.split("-", 1))
-            return list(range(first, last + 1))
-        return [int(x) for x in text.split(",")]
-    except ValueError:
-        raise InputError(f"seeds {text!r}: expected A-B or a comma list of integers", where="--seeds") from None
+            first, last = (seed_arg(x) for x in text.split("-", 1))
+            seeds = list(range(first, last + 1))
+        else:
+            seeds = [seed_arg(x) for x in text.split(",")]
+    except argparse.ArgumentTypeError:
+        raise InputError(
+            f"seeds {text!r}: expected A-B or a comma list of integers from 0 to {SEED_MAX}", where="--seeds"
+        ) from None
+    if not seeds:
+        raise InputError("the seed selection is empty (A-B needs A <= B)", where="--seeds")
+    return seeds
 
 
 def _common() -> argparse.ArgumentParser:
@@ -113,8 +123,20 @@ def _progress(report: dict) -> None:
     )
 
 
+def errored_exit(reports: list[dict], out: Path) -> int:
+    """The exit status of a batch: 1, saying how many, when any run errored (a crash or a bad setup, not a
+    mission that failed), so that no error reads as a result; else 0."""
+    errors = [r for r in reports if r.get("end") == "error"]
+    if not errors:
+        return 0
+    many = f"all {len(reports)}" if len(errors) == len(reports) else f"{len(errors)} of {len(reports)}"
+    first = (str(errors[0].get("end_detail") or "").splitlines() or [""])[0][:200]
+    print(f"error: {many} runs errored, first: {first} (all in {out / 'summary.json'})", file=sys.stderr)
+    return 1
+
+
 def search_main(args) -> int:
-    """The search benchmark; exit 1 when every run errored, so a broken setup never reads as a result."""
+    """The search benchmark."""
     try:
         selection = search.selection(args.family, args.planner, seed_range(args.seeds))
         out = args.out or search.default_out(selection.families)
@@ -126,12 +148,7 @@ def search_main(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
     print(json.dumps(summary, indent=2) if args.json else summary["table"])
-    if summary["all_errored"]:
-        print(
-            f"error: all {len(reports)} runs errored (see the errors above and {out / 'summary.json'})", file=sys.stderr
-        )
-        return 1
-    return 0
+    return errored_exit(reports, out)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -157,7 +174,7 @@ def main(argv: list[str] | None = None) -> int:
         summary["chart"] = str(ablation_chart(summary, args.mission, args.out / "ablation.png"))
     (args.out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
     print(json.dumps(summary, indent=2) if args.json else summary["table"])
-    return 0
+    return errored_exit(reports, args.out)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from oceanplan.config import Config, load_config
+from oceanplan.config import Config, load_config, seed_arg
 from oceanplan.errors import OceanPlanError
 from oceanplan.llm import encoder
 from oceanplan.llm.planner import find_backend
@@ -27,7 +27,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("command", help='the pilot\'s command, e.g. "Search the aborted warship"')
     parser.add_argument("--scenario", default="mission1", help="a shipped scenario name or a TOML/JSON file")
     parser.add_argument("--config", type=Path, help="TOML configuration file")
-    parser.add_argument("--seed", type=int, help="world seed (default: the scenario's)")
+    parser.add_argument("--seed", type=seed_arg, help="world seed, 0 to 2**32-1 (default: the scenario's)")
     parser.add_argument("--out", type=Path, help="output folder (default: runs/<scenario>-<seed>)")
     parser.add_argument("--quiet", action="store_true", help="no live console view")
     parser.add_argument("--json", action="store_true", help="print report.json on stdout")

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from oceanplan.errors import InputError
+from oceanplan.experiments import __main__ as cli
 from oceanplan.experiments.__main__ import main, seed_range, specs_for
 from oceanplan.experiments.runner import RunSpec, run_all
 from oceanplan.experiments.summary import recovered, summarize
@@ -17,8 +18,54 @@ from oceanplan.mission.events import EventLog
 
 def test_seed_ranges():
     assert seed_range("5-7") == [5, 6, 7] and seed_range("1,4") == [1, 4]
-    with pytest.raises(InputError, match="expected A-B"):
-        seed_range("a-b")
+    assert seed_range(f"{2**32 - 2}-{2**32 - 1}") == [2**32 - 2, 2**32 - 1]
+    for text in ("a-b", "-1-3", "-1", "1,-2", f"0-{2**32}", "1e23", "1.5"):
+        with pytest.raises(
+            InputError, match=r"--seeds: .*expected A-B or a comma list of integers from 0 to 4294967295"
+        ):
+            seed_range(text)
+    with pytest.raises(InputError, match="--seeds: the seed selection is empty"):
+        seed_range("7-5")
+
+
+def _fake_run_all(make):
+    def run_all(specs, jobs, runner="process", progress=lambda r: None):
+        reports = [make(s) for s in specs]
+        for r in reports:
+            progress(r)
+        return reports
+
+    return run_all
+
+
+ERROR = {"success": False, "end": "error", "end_detail": "ValueError: boom", "sim_time_s": None, "collisions": None}
+DONE = {"success": True, "end": "reported", "sim_time_s": 100.0, "budget_s": 7200.0, "collisions": 0}
+
+
+@pytest.mark.parametrize(
+    ("errored", "code", "message"),
+    [((), 0, None), ((4,), 1, "error: 1 of 2 runs errored, first: ValueError: boom"), ((3, 4), 1, "error: all 2 runs")],
+)
+def test_a_batch_with_an_errored_run_exits_1(tmp_path, capsys, monkeypatch, errored, code, message):
+    """No mission runs: the runner is a fake whose runs error on the seeds given."""
+    monkeypatch.setattr(
+        cli,
+        "run_all",
+        _fake_run_all(lambda s: {"label": s.label, "seed": s.seed, **(ERROR if s.seed in errored else DONE)}),
+    )
+    assert cli.main(["mission1", "--seeds", "3-4", "--jobs", "1", "--out", str(tmp_path)]) == code
+    err = capsys.readouterr().err
+    assert (message in err) if message else "errored" not in err
+    saved = json.loads((tmp_path / "summary.json").read_text())  # the summary is written either way
+    assert saved["summary"]["variants"]["full"]["errors"] == ["ValueError: boom"] * len(errored)
+
+
+@pytest.mark.parametrize("seeds", ["-1", "0-4294967296", "9-3"])
+def test_a_bad_seed_selection_exits_2_before_any_run(tmp_path, capsys, monkeypatch, seeds):
+    monkeypatch.setattr(cli, "run_all", lambda *a, **k: pytest.fail("no runs for a bad selection"))
+    assert cli.main(["ablation", "--runs", "1", "--seeds", seeds, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --seeds: ") and "Traceback" not in err and not (tmp_path / "summary.json").exists()
 
 
 def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):

@@ -143,6 +143,25 @@ def test_all_errored_runs_exit_1(tmp_path, capsys, monkeypatch):
     assert saved["summary"]["all_errored"] and len(saved["runs"]) == 4
 
 
+def test_one_errored_run_of_four_exits_1(tmp_path, capsys, monkeypatch):
+    ok = {"success": True, "end": "reported", "sim_time_s": 300.0, "budget_s": 7200.0, "collisions": 0}
+    error = {"success": False, "end": "error", "end_detail": "ZeroDivisionError: division by zero\n  at line 2"}
+
+    def make(spec):
+        return {
+            "label": spec.label,
+            "seed": spec.seed,
+            **(error if spec.label == "wreck/full" and spec.seed == 2 else ok),
+        }
+
+    monkeypatch.setattr(cli, "run_all", _fake_run_all(make))
+    argv = ["search", "--family", "wreck", "--planner", "full,oracle", "--seeds", "1-2", "--out", str(tmp_path)]
+    assert cli.main(argv) == 1
+    err = capsys.readouterr().err
+    assert "error: 1 of 4 runs errored, first: ZeroDivisionError: division by zero (all in " in err
+    assert "line 2" not in err and len(json.loads((tmp_path / "summary.json").read_text())["runs"]) == 4
+
+
 def test_json_output_and_default_out(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     ok = {"success": True, "end": "reported", "sim_time_s": 300.0, "budget_s": 7200.0, "collisions": 0}
