@@ -1,6 +1,11 @@
-"""The run-time Q-network is plain torch and computes exactly what the SB3 policy it was trained as does."""
+"""The run-time Q-network is plain torch and computes exactly what the SB3 policy it was trained as does; its
+weights load as data, never as code."""
 
 from __future__ import annotations
+
+import pickle
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -51,3 +56,26 @@ def test_the_shipped_weights_give_the_sb3_policys_q_values_and_actions_bit_for_b
     assert all(torch.equal(theirs, ours) for theirs, ours in same_input)
     assert np.array_equal(policy.predict(batch), model.predict(batch, deterministic=True)[0])
     env.close()
+
+
+class Payload:
+    """Unpickling this touches `marker`: what a planted weights file could run instead."""
+
+    def __init__(self, marker: Path) -> None:
+        self.marker = marker
+
+    def __reduce__(self):
+        return (Path.touch, (self.marker,))
+
+
+def test_policy_weights_are_read_as_data_only(tmp_path):
+    marker = tmp_path / "payload-ran"
+    pickle.loads(pickle.dumps(Payload(marker)))  # the payload works
+    assert marker.exists()
+    marker.unlink()
+    planted = tmp_path / "policy.pt"
+    shutil.copy(SHIPPED.with_suffix(".json"), planted.with_suffix(".json"))
+    torch.save({"q_net.0.weight": Payload(marker)}, planted)
+    with pytest.raises(pickle.UnpicklingError, match="Weights only load failed"):
+        load_navigate_policy(planted)
+    assert not marker.exists()
