@@ -169,16 +169,16 @@ def measure_ablation(number: int) -> Callable[[argparse.Namespace], dict]:
     return measure
 
 
-SEARCH_FAMILIES = "wreck,glider-reef"
 SEARCH_ARGV: dict[str, list[str]] = {
-    "search-multibeam": ["--config", "benchmarks/multibeam.toml"],
-    "search-cameras": ["--planner", "full,lawnmower"],
+    "search-multibeam": ["--family", "wreck,glider-reef", "--config", "benchmarks/multibeam.toml"],
+    "search-cameras": ["--family", "wreck", "--planner", "full"],
 }
-"""The search benchmark's blocks: every planner with the multibeam; full and lawnmower without it."""
+"""The search benchmark's blocks: every planner with the multibeam; the full planner without it on the
+wreck family, the one the multibeam's contacts serve."""
 
 
 def search_argv(name: str, seeds: str) -> list[str]:
-    return ["search", "--family", SEARCH_FAMILIES, "--seeds", seeds, *SEARCH_ARGV[name]]
+    return ["search", "--seeds", seeds, *SEARCH_ARGV[name]]
 
 
 def measure_search(name: str) -> Callable[[argparse.Namespace], dict]:

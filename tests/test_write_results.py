@@ -225,7 +225,7 @@ def test_a_search_summary_is_imported_and_makes_its_table(tmp_path: Path):
     assert write_results.main([*argv, "--import", f"search-multibeam={runs}"]) == 0
     text = (tmp_path / "results.md").read_text()
     assert (
-        "`python -m oceanplan.experiments search --family wreck,glider-reef --seeds 10004-10007 --config "
+        "`python -m oceanplan.experiments search --seeds 10004-10007 --family wreck,glider-reef --config "
         "benchmarks/multibeam.toml`" in text
     )
     assert "| wreck | full | 3/4 | 1800 | 3150 | 5.25 | 0.50 | 0.04 | 0 | 80 |" in text
