@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import time
 from collections.abc import Callable
 from typing import Protocol
@@ -16,7 +17,7 @@ from typing import Protocol
 import openai
 from openai.types.chat import ChatCompletionMessageParam
 
-from oceanplan.errors import OceanPlanError
+from oceanplan.errors import InputError, OceanPlanError
 
 RETRYABLE = (openai.APITimeoutError, openai.APIConnectionError, openai.InternalServerError, openai.RateLimitError)
 
@@ -95,3 +96,35 @@ class ChatClient:
             content = choices[0].message.content
             self.log(f"{role} response: {content!r}")
             return content or ""
+
+
+MAX_ANSWER_CHARS = 64 * 1024
+"""The longest model answer accepted: a valid one is a few hundred characters."""
+MAX_JSON_DEPTH = 32
+"""The deepest nesting of `[`/`{` accepted in a model answer's JSON: a valid one nests at most three."""
+_JSON_TOKEN = re.compile(r'"(?:[^"\\\n]|\\.)*"?|[\[\]{}]')
+"""A JSON string (ended by a newline too: a strict decoder refuses raw control characters in one) or a bracket."""
+
+
+def check_answer_size(text: str, where: str) -> None:
+    """Refuse a model answer longer than MAX_ANSWER_CHARS (before it is parsed, logged or sent back)."""
+    if len(text) > MAX_ANSWER_CHARS:
+        raise InputError(
+            f"the answer is {len(text)} characters long; at most {MAX_ANSWER_CHARS} are accepted", where=where
+        )
+
+
+def check_json_depth(text: str, start: int, where: str) -> None:
+    """Refuse JSON nesting `[`/`{` (outside JSON strings, from `start`, where decoding begins) deeper than
+    MAX_JSON_DEPTH: one linear scan, before the recursive JSON decoder could meet a RecursionError."""
+    depth = 0
+    for m in _JSON_TOKEN.finditer(text, max(start, 0)):
+        char = m.group()[0]
+        if char in "[{":
+            depth += 1
+            if depth > MAX_JSON_DEPTH:
+                raise InputError(
+                    f"JSON nested deeper than {MAX_JSON_DEPTH} levels (at column {m.start() - start + 1})", where=where
+                )
+        elif char in "]}" and depth:
+            depth -= 1

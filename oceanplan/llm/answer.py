@@ -4,6 +4,12 @@ The answer must be one JSON object with string fields heuristic, target, s_init 
 target must be a `target` object of the domain and the states pass the domain's own parser. Every
 rejection is an InputError that quotes the offending token or names the missing field, so it can be
 sent back to the model as is.
+
+The answer comes from a remote model, so it is bounded before any JSON is decoded: at most
+MAX_ANSWER_CHARS characters and MAX_JSON_DEPTH levels of `[`/`{` (counted outside JSON strings by one
+linear scan from the first '{'). A valid answer nests one level, so the caps refuse only abuse, and no
+answer can drive the recursive JSON decoder into a RecursionError; one that still slipped past the scan
+is caught and refused the same way.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ from dataclasses import dataclass
 
 from unified_planning.model import Problem
 
+from oceanplan.chat import MAX_JSON_DEPTH, check_answer_size, check_json_depth
 from oceanplan.errors import InputError
 from oceanplan.llm.heuristic import structured
 from oceanplan.types import PlanningTask
@@ -40,6 +47,8 @@ def extract_json(text: str) -> dict:
         raise InputError(
             'the answer is empty; expected {"heuristic": ..., "target": ..., "s_init": ..., "s_goal": ...}', where=WHERE
         )
+    check_answer_size(text, WHERE)
+    check_json_depth(text, text.find("{"), WHERE)
     blocks = [m.group(1) for m in _FENCE.finditer(text)]
     decoder = json.JSONDecoder()
     first_error: json.JSONDecodeError | None = None
@@ -50,6 +59,8 @@ def extract_json(text: str) -> dict:
                 value, _ = decoder.raw_decode(source, start)
             except json.JSONDecodeError as exc:
                 first_error = first_error or exc
+            except RecursionError:  # check_json_depth should make this unreachable
+                raise InputError(f"JSON nested too deeply (at most {MAX_JSON_DEPTH} levels)", where=WHERE) from None
             else:
                 if isinstance(value, dict):
                     return value

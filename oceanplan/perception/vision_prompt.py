@@ -7,7 +7,10 @@ which position category), then the current frame, and answers in JSON:
      "landscapes": [{"kind": "bright plain", "area": "left"}]}
 
 Answers may come wrapped in chatter or code fences; every label, position, kind and area is checked,
-and the first bad token is named in the error that is sent back to the model.
+and the first bad token is named in the error that is sent back to the model. Before any JSON is
+decoded the answer is bounded: at most MAX_ANSWER_CHARS characters and MAX_JSON_DEPTH levels of `[`/`{`
+(outside JSON strings, one linear scan), so a remote model cannot drive the recursive decoder into a
+RecursionError; a valid answer nests three levels.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import cv2
 import numpy as np
 from openai.types.chat import ChatCompletionContentPartParam, ChatCompletionMessageParam, ChatCompletionUserMessageParam
 
+from oceanplan.chat import MAX_JSON_DEPTH, check_answer_size, check_json_depth
 from oceanplan.errors import InputError
 from oceanplan.perception.geometry import category
 from oceanplan.perception.landscape import KIND_WORDS, THIRDS
@@ -112,15 +116,19 @@ def redact(messages_: list[dict]) -> str:
 
 
 def _json_object(text: str) -> dict:
+    check_answer_size(text, "vision answer")
     fenced = _FENCE.search(text)
     body = fenced.group(1) if fenced else text
     start = body.find("{")
     if start < 0:
         raise InputError(f"no JSON object in the answer {text[:80]!r}", where="vision answer")
+    check_json_depth(body, start, "vision answer")
     try:
         value, _ = json.JSONDecoder().raw_decode(body[start:])
     except json.JSONDecodeError as exc:
         raise InputError(f"malformed JSON ({exc.msg} at column {exc.colno})", where="vision answer") from None
+    except RecursionError:  # check_json_depth should make this unreachable
+        raise InputError(f"JSON nested too deeply (at most {MAX_JSON_DEPTH} levels)", where="vision answer") from None
     if not isinstance(value, dict):
         raise InputError("the answer is not a JSON object", where="vision answer")
     return value

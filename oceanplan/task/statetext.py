@@ -2,6 +2,11 @@
 
 The same parser reads `--init/--goal` on the command line and the LLM planner's output, so a
 language model can never hand the task planner a predicate, object or arity the domain lacks.
+
+The text may come from a remote model, so it is bounded before it is tokenized: at most MAX_CHARS
+characters and MAX_DEPTH levels of parentheses, checked by one linear scan. A valid state needs three
+levels at most ((and (not (p a)))), so the caps refuse only abuse, and no answer can drive the
+recursive reading of `(and ...)` into a RecursionError or the token list into memory blow-up.
 """
 
 from __future__ import annotations
@@ -15,6 +20,25 @@ from oceanplan.errors import InputError
 from oceanplan.types import Literal, PlanningTask
 
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
+_PAREN = re.compile(r"[()]")
+MAX_CHARS = 64 * 1024
+MAX_DEPTH = 32
+
+
+def check_bounds(text: str, role: str) -> None:
+    """Refuse text longer than MAX_CHARS or nested deeper than MAX_DEPTH parentheses, before any parsing."""
+    if len(text) > MAX_CHARS:
+        raise InputError(f"the text is {len(text)} characters long; at most {MAX_CHARS} are accepted", where=role)
+    depth = 0
+    for m in _PAREN.finditer(text):
+        if m.group() == "(":
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise InputError(
+                    f"parentheses nested deeper than {MAX_DEPTH} levels (at column {m.start() + 1})", where=role
+                )
+        elif depth:
+            depth -= 1
 
 
 class _Tokens:
@@ -81,8 +105,12 @@ def _parse_items(tokens: _Tokens) -> list[tuple[bool, tuple[str, int], list[tupl
 
 def parse_literals(text: str, problem: Problem, role: str = "s_init") -> tuple[Literal, ...]:
     """Parse literals and check each predicate, arity, object and type against `problem`."""
+    check_bounds(text, role)
     tokens = _Tokens(text, role)
-    items = _parse_items(tokens)
+    try:
+        items = _parse_items(tokens)
+    except RecursionError:  # check_bounds makes this unreachable; kept so no answer can crash a mission
+        raise InputError(f"parentheses nested too deeply (at most {MAX_DEPTH} levels)", where=role) from None
     if tokens.peek() is not None:
         raise tokens.fail(tokens.take(""), "expected '(' starting a literal")
     fluents = {f.name: f for f in problem.fluents if f.type.is_bool_type()}

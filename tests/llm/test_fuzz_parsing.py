@@ -11,9 +11,11 @@ import json
 import os
 import re
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from oceanplan import chat
 from oceanplan.errors import InputError
 from oceanplan.llm.answer import FIELDS, extract_json, parse_answer
 from oceanplan.task.problem import with_task
@@ -199,3 +201,37 @@ def test_arbitrary_text_never_crashes(auv_problem, text):
 def test_goal_must_concern_the_target(auv_problem):
     text = json.dumps(dict(VALID[0], target="glider"))
     assert "s_goal '(reported warship)' does not mention the target 'glider'" in _reject(text, auv_problem)
+
+
+def _deep_goal(depth: int) -> dict:
+    return dict(VALID[0], s_goal="(and " * depth + "(reported warship)" + ")" * depth)
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("[" * 60000, "llm answer: JSON nested deeper than 32 levels"),
+        ('{"a": ' + "[" * 60000, "llm answer: JSON nested deeper than 32 levels"),
+        ("[" * 100000, "llm answer: the answer is 100000 characters long; at most 65536"),
+        ("Sure:\n```json\n" + '{"s_goal": ' * 5000 + "\n```", "llm answer: JSON nested deeper than 32 levels"),
+        (json.dumps(dict(VALID[0], heuristic="x" * 70000)), "at most 65536 are accepted"),
+        (json.dumps(_deep_goal(5000)), "s_goal: parentheses nested deeper than 32 levels"),
+        ('he said "x {"a": ' + "[" * 5000 + "]" * 5000 + "}", "JSON nested deeper than 32 levels"),
+    ],
+    ids=["60000 [", "deep list in object", "100000 [", "deep JSON in a fence", "oversized", "deep s_goal", "quote"],
+)
+def test_deep_or_oversized_answers_are_refused(auv_problem, text, fragment):
+    assert fragment in _reject(text, auv_problem)
+
+
+def test_a_recursion_error_in_the_decoder_becomes_an_input_error(auv_problem, monkeypatch):
+    monkeypatch.setattr(chat, "MAX_JSON_DEPTH", 10**6)  # lift the scan: the decoder meets the depth itself
+    with pytest.raises(InputError, match="llm answer: JSON nested too deeply"):
+        extract_json('{"a": ' + "[" * 60000)
+
+
+def test_an_answer_nested_up_to_the_cap_still_parses(auv_problem):
+    extra = {"notes": [[[[{"deep": [1]}]]]]}
+    parsed = parse_answer("Here it is:\n```json\n" + json.dumps(dict(VALID[2], **extra)) + "\n```", auv_problem)
+    assert parsed.target == "glider"
+    assert parse_answer(json.dumps(_deep_goal(20)), auv_problem).task.s_goal[0].predicate == "reported"

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from oceanplan import chat
 from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
 from oceanplan.perception.backends import make_perception
@@ -161,3 +162,38 @@ def test_no_server_at_all_falls_back(monkeypatch, embedded):
     backend._fallback_factory = lambda: embedded
     assert backend.describe(FRAME) == embedded.describe(FRAME)
     assert "APIConnectionError" in backend.last_source
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("[" * 100000, "the answer is 100000 characters long; at most 65536 are accepted"),
+        ('{"objects": ' + "[" * 60000, "JSON nested deeper than 32 levels (at column 44)"),
+        ("```json\n" + '{"objects": [{"label": ' * 2000 + "\n```", "JSON nested deeper than 32 levels"),
+        ('{"objects": [], "note": "' + "x" * 70000 + '"}', "at most 65536 are accepted"),
+    ],
+    ids=["100000 [", "60000 [ in an object", "deep JSON in a fence", "oversized"],
+)
+def test_deep_or_oversized_answers_are_refused(text, fragment):
+    with pytest.raises(InputError) as err:
+        parse_answer(text)
+    assert fragment in str(err.value) and str(err.value).startswith("vision answer: ")
+
+
+def test_a_recursion_error_in_the_decoder_becomes_an_input_error(monkeypatch):
+    monkeypatch.setattr(chat, "MAX_JSON_DEPTH", 10**6)  # lift the scan: the decoder meets the depth itself
+    with pytest.raises(InputError, match="vision answer: JSON nested too deeply"):
+        parse_answer('{"objects": ' + "[" * 60000)
+
+
+def test_an_answer_nested_below_the_cap_still_parses():
+    text = json.dumps(dict(json.loads(RESPONSES["valid"]), extra=[[[[{"a": [1]}]]]]))
+    assert [o.label for o in parse_answer(f"Here:\n```json\n{text}\n```").objects] == ["warship", "glider"]
+
+
+def test_a_deep_answer_is_sent_back_then_falls_back_to_the_embedded_backend(make, embedded):
+    deep = "```json\n" + '{"objects": ' + "[" * 60000 + "\n```"
+    backend, logs, _ = make(("answer", deep), ("answer", deep), reprompts=1)
+    assert backend.describe(FRAME) == embedded.describe(FRAME)
+    assert "JSON nested deeper than 32 levels" in backend.last_source
+    assert sum("rejected answer" in line for line in logs) == 2

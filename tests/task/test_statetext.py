@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from oceanplan.errors import InputError
+from oceanplan.task import statetext
 from oceanplan.task.statetext import parse_literals, parse_task
 from oceanplan.types import Literal
 
@@ -61,3 +62,42 @@ def test_empty_goal_and_contradictions(auv_problem):
         parse_task("(detected warship)", "  ", auv_problem)
     with pytest.raises(InputError, match=r"\(detected warship\) is stated both true and false"):
         parse_task("(detected warship) (not (detected warship))", "(reported warship)", auv_problem)
+
+
+def _nested_and(depth: int) -> str:
+    return "(and " * depth + "(reported warship)" + ")" * depth
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        (_nested_and(5000), "parentheses nested deeper than 32 levels (at column 161)"),
+        ("(" * 60000, "parentheses nested deeper than 32 levels (at column 33)"),
+        ("(reported warship) " * 4000, "characters long; at most 65536 are accepted"),
+    ],
+    ids=["5000 nested and", "60000 open parentheses", "oversized"],
+)
+@pytest.mark.parametrize("role", ["s_init", "s_goal"])
+def test_deep_or_oversized_text_is_refused_before_parsing(auv_problem, text, fragment, role):
+    with pytest.raises(InputError) as err:
+        parse_literals(text, auv_problem, role)
+    assert fragment in str(err.value) and str(err.value).startswith(f"{role}: ")
+
+
+def test_nesting_up_to_the_cap_still_parses(auv_problem):
+    assert parse_literals(_nested_and(statetext.MAX_DEPTH - 1), auv_problem) == (Literal("reported", ("warship",)),)
+    with pytest.raises(InputError, match="nested deeper than 32"):
+        parse_literals(_nested_and(statetext.MAX_DEPTH), auv_problem)
+
+
+def test_a_recursion_error_in_the_parser_becomes_an_input_error(auv_problem, monkeypatch):
+    monkeypatch.setattr(statetext, "MAX_DEPTH", 10**6)
+    with pytest.raises(InputError, match="s_goal: parentheses nested too deeply"):
+        parse_literals(_nested_and(5000), auv_problem, "s_goal")
+
+
+def test_solve_cli_refuses_deep_init_without_a_traceback(capsys):
+    from oceanplan.solve import main
+
+    assert main(["--init", _nested_and(5000), "--goal", "(reported warship)"]) == 2
+    assert "s_init: parentheses nested deeper than 32 levels" in capsys.readouterr().err
