@@ -18,7 +18,6 @@ mission does at start-up (`oceanplan.mission.__main__`), so the registries can i
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import hashlib
 import json
@@ -32,19 +31,8 @@ from typing import Any, get_args, get_origin, get_type_hints
 from oceanplan.errors import InputError
 
 SEED_MAX = 2**32 - 1
-"""The largest seed (world seeds and `[llm] seed`): seeds run from 0 to this, numpy's seed range."""
-
-
-def seed_arg(text: str) -> int:
-    """A seed option's argparse `type` (every CLI's `--seed`, each of the experiments' `--seeds`): a decimal
-    integer from 0 to SEED_MAX, anything else refused with a one-line error and exit 2, never a traceback."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if not 0 <= value <= SEED_MAX:
-        raise argparse.ArgumentTypeError(f"expected a seed, an integer from 0 to {SEED_MAX}, got {text!r}")
-    return value
+"""The largest `[llm] seed`: numpy's seed range, as for world seeds (`sim.seeds`, not imported here: the
+config loads without the simulator)."""
 
 
 @dataclass(frozen=True)

@@ -9,21 +9,7 @@ import sys
 from pathlib import Path
 
 from sim.scenario import ScenarioError, check, load, names
-
-SEED_MAX = 2**32 - 1
-"""World seeds run from 0 to this (numpy's seed range)."""
-
-
-def seed_arg(text: str) -> int:
-    """``--seed``'s argparse type: an integer from 0 to SEED_MAX, else a one-line error and exit 2. The same
-    check as oceanplan.config.seed_arg (the simulator never imports oceanplan)."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if not 0 <= value <= SEED_MAX:
-        raise argparse.ArgumentTypeError(f"expected a seed, an integer from 0 to {SEED_MAX}, got {text!r}")
-    return value
+from sim.seeds import seed_arg
 
 
 def preview(argv: list[str]) -> int:

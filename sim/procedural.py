@@ -205,21 +205,35 @@ def _plain_centre(
     return _spot(rng, size, margin_m, lambda x, y: _off_axes(canyons, x, y, axis_m) and _open_plain(base, x, y, 150.0))
 
 
-def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
-    canyons, tseed, base = _slope(rng, size, 2, 5)
-    wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
-    start = _around(rng, wx, wy, 200.0, 1500.0, size, 200.0)
-    reef = _spot(
+def _reef_spot(
+    rng: np.random.Generator,
+    size: float,
+    canyons: list[Canyon],
+    base: SlopeTerrain,
+    wreck: tuple[float, float],
+    start: tuple[float, float],
+    apart_m: float,
+) -> tuple[float, float]:
+    """Where the reef with its glider goes: on an open plain well off every canyon axis, at least
+    `apart_m` from the wreck and 100 m from the start."""
+    return _spot(
         rng,
         size,
         250.0,
         lambda x, y: (
             _off_axes(canyons, x, y, 350.0)
-            and math.dist((x, y), (wx, wy)) >= 300.0
+            and math.dist((x, y), wreck) >= apart_m
             and math.dist((x, y), start) >= 100.0
             and _open_plain(base, x, y, 100.0)
         ),
     )
+
+
+def _wreck(rng: np.random.Generator, seed: int, size: float) -> Scenario:
+    canyons, tseed, base = _slope(rng, size, 2, 5)
+    wx, wy, yaw = _on_axis(rng, canyons[int(rng.integers(len(canyons)))])
+    start = _around(rng, wx, wy, 200.0, 1500.0, size, 200.0)
+    reef = _reef_spot(rng, size, canyons, base, (wx, wy), start, 300.0)
     terrain = SlopeTerrain(tseed, size, tuple(canyons), (RegionDisc("plain", *reef, 120.0),))
     _target_seen_from_cruise(terrain, wx, wy)
     objects = [ObjectSpec("warship", "warship", wx, wy, yaw=yaw), *_reef_with_glider(rng, *reef, "glider")]
@@ -284,17 +298,7 @@ def _against_knowledge(rng: np.random.Generator, seed: int, size: float) -> Scen
     centre = _plain_centre(rng, size, canyons, base, 400.0, 600.0)
     wx, wy = _around(rng, *centre, 0.0, 60.0, size, 300.0)
     start = _around(rng, wx, wy, 150.0, 600.0, size, 200.0)
-    reef = _spot(
-        rng,
-        size,
-        250.0,
-        lambda x, y: (
-            _off_axes(canyons, x, y, 350.0)
-            and math.dist((x, y), (wx, wy)) >= 400.0
-            and math.dist((x, y), start) >= 100.0
-            and _open_plain(base, x, y, 100.0)
-        ),
-    )
+    reef = _reef_spot(rng, size, canyons, base, (wx, wy), start, 400.0)
     plains = (RegionDisc("plain", *centre, float(rng.uniform(200.0, 300.0))), RegionDisc("plain", *reef, 120.0))
     terrain = SlopeTerrain(tseed, size, tuple(canyons), plains)
     _target_seen_from_cruise(terrain, wx, wy)

@@ -8,10 +8,11 @@ import dataclasses
 import pytest
 
 import sim.__main__ as sim_main
+import sim.seeds as sim_seeds
 from oceanplan.cli import COMMANDS, main
 from oceanplan.config import SEED_MAX, Config, PlannerConfig
-from oceanplan.config import seed_arg as config_seed_arg
 from oceanplan.task import pddl_io
+from sim.seeds import seed_arg as shared_seed_arg
 
 
 def test_subcommands():
@@ -107,12 +108,12 @@ def test_a_mission_plans_over_the_configured_domain(tmp_path):
         mission.close()
 
 
-SEED_ARGS = [config_seed_arg, sim_main.seed_arg]
+SEED_ARGS = [shared_seed_arg, sim_main.seed_arg]  # one function, as the CLIs import it
 
 
 @pytest.mark.parametrize("seed_arg", SEED_ARGS, ids=["oceanplan", "sim"])
 def test_a_seed_is_an_integer_from_0_to_2_to_the_32_less_1(seed_arg):
-    assert [seed_arg(t) for t in ("0", "17", str(SEED_MAX))] == [0, 17, 2**32 - 1] and SEED_MAX == sim_main.SEED_MAX
+    assert [seed_arg(t) for t in ("0", "17", str(SEED_MAX))] == [0, 17, 2**32 - 1] and SEED_MAX == sim_seeds.SEED_MAX
     for text in ("-1", str(2**32), "1e23", "1.5", "seven", ""):
         with pytest.raises(argparse.ArgumentTypeError, match=f"from 0 to 4294967295, got {text!r}$"):
             seed_arg(text)

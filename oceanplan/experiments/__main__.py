@@ -24,11 +24,11 @@ import os
 import sys
 from pathlib import Path
 
-from oceanplan.config import SEED_MAX, seed_arg
 from oceanplan.errors import InputError, OceanPlanError
 from oceanplan.experiments import search
 from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
 from oceanplan.experiments.summary import ablation_chart, mission3_checks, summarize
+from sim.seeds import SEED_MAX, seed_arg
 
 COMMANDS = {1: ("Search the aborted warship", "mission1"), 2: ("Search the glider near coral reef", "mission2")}
 SITUATIONS = {"speed_drop": "mission3_speed_drop", "gust": "mission3_gust", "obstacle": "mission3_obstacle"}

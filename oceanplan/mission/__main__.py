@@ -14,12 +14,13 @@ import sys
 import time
 from pathlib import Path
 
-from oceanplan.config import Config, load_config, seed_arg
+from oceanplan.config import Config, load_config
 from oceanplan.errors import OceanPlanError
 from oceanplan.llm import encoder
 from oceanplan.llm.planner import find_backend
 from oceanplan.mission.console import Console
 from sim.scenario import ScenarioError
+from sim.seeds import seed_arg
 
 
 def _parser() -> argparse.ArgumentParser:
