@@ -111,6 +111,8 @@ class OceanWorld:
         self._cameras: dict[tuple[int, int], Camera] = {}
         self.camera_size = scen.camera_size
         self.rng = np.random.default_rng([self.seed, 7])
+        self.last_forward: tuple[float, np.ndarray] | None = None
+        """(sim time, RGB) of the last forward frame the sensors rendered: a video reuses it for free."""
         # the IMU yaw's constant error (rad; ground truth); its own stream, so the other noise is unchanged
         sign = 1.0 if np.random.default_rng([self.seed, 102]).random() < 0.5 else -1.0
         self.compass_bias = sign * math.radians(scen.noise.heading_bias_deg)
@@ -374,6 +376,8 @@ class OceanWorld:
             self.rng if rng is None else rng,
             self.scenario.noise.camera,
         )
+        if rng is None and heading_offset == 0.0 and pitch_offset == 0.0:
+            self.last_forward = (self.time, rgb)
         return CameraImage(rgb, dist if with_depth else None, yaw, pitch, self.scenario.camera_fov_deg)
 
     def laser(self) -> LaserReading:

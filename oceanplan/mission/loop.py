@@ -37,7 +37,7 @@ from oceanplan.map.belief import BeliefMap
 from oceanplan.map.observe import MIN_REACH_M, observe_views
 from oceanplan.map.swath import SonarSettings, observe_ping, swath_m
 from oceanplan.mission.events import EventLog
-from oceanplan.mission.outputs import FrameRecorder
+from oceanplan.mission.outputs import FrameRecorder, video_frame
 from oceanplan.mission.scene import fold
 from oceanplan.motion import EXECUTORS, Executor, Status, make_context
 from oceanplan.perception.backends import make_perception
@@ -195,7 +195,7 @@ class Mission:
         if self.sonar is not None and w.time - self._pinged_at >= PING_S:
             self._pinged_at = w.time
             observe_ping(self.belief, w.multibeam(), x, y, z, self.context.heading(), w.time, self.sonar)
-        self.frames.offer(lambda: w.camera(96, 96, rng=self._video_rng).rgb)
+        self.frames.offer(lambda: video_frame(w, 96, self._video_rng))
 
     # ---- the belief map and the search -------------------------------------------------------------
     def _search_setup(self) -> SearchSetup:

@@ -8,6 +8,7 @@ import platform
 from collections.abc import Callable
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 VERSIONED = (
@@ -42,6 +43,16 @@ class FrameRecorder:
         if len(self.frames) > self.limit:
             self.frames = self.frames[::2]
             self.stride *= 2
+
+
+def video_frame(world, size: int, rng: np.random.Generator, stale_s: float = 1.0) -> np.ndarray:
+    """A video frame: the forward frame the sensors rendered within `stale_s`, resized (free), else a
+    render of its own with the video's noise stream. Rendering is most of a mission's cost."""
+    seen = world.last_forward
+    if seen is not None and world.time - seen[0] <= stale_s:
+        rgb = seen[1]
+        return rgb if rgb.shape[:2] == (size, size) else cv2.resize(rgb, (size, size), interpolation=cv2.INTER_LINEAR)
+    return world.camera(size, size, rng=rng).rgb
 
 
 def versions() -> dict[str, str]:
