@@ -2,10 +2,14 @@
 
     python benchmarks/bench_planning.py [--repeats 200] [--cap 60] [--sizes 3,20,100,1000]
 
-1. Re-solve after a state change at mission scale (3 targets, 4 areas, 1 AUV): the session's
-   median (search, and search + validation), against the same weighted-A*/h_add search run through
-   raw pyperplan (its own PDDL parser, grounding and search) on the same compiled problem, same run.
-2. Reporting N detected targets: flat Fast Downward, flat pyperplan (in a subprocess, capped), and
+1. Re-solve after a state change at mission scale (3 targets, 4 areas, 1 AUV), flat and through the
+   HTN (its STRIPS encoding) in the same run: the session's median (search, and search + validation),
+   against the same weighted-A*/h_add search run through raw pyperplan (its own PDDL parser,
+   grounding and search) on the same compiled problem.
+2. A mission phase: new place objects and a new goal `(explored place) (detected warship)`, solved
+   and validated over the session's pool of areas (a new state of one prepared problem), against the
+   phase's own problem prepared afresh (places, HTN encoding, compilation) in the same run.
+3. Reporting N detected targets: flat Fast Downward, flat pyperplan (in a subprocess, capped), and
    the hierarchy (one sub-problem per target with pyperplan, composed plan validated).
 """
 
@@ -27,6 +31,7 @@ from unified_planning.model import Object
 from oceanplan.task import engines
 from oceanplan.task.decompose import survey_targets
 from oceanplan.task.pddl_io import default_domain, default_problem, read_problem, write_pddl
+from oceanplan.task.places import with_places
 from oceanplan.task.session import PlanningSession
 from oceanplan.task.statetext import parse_task
 from oceanplan.types import Literal, PlanningTask
@@ -39,12 +44,12 @@ def median_ms(samples: list[float]) -> float:
     return statistics.median(samples) * 1000
 
 
-def resolve(repeats: int) -> dict[str, float]:
+def resolve(repeats: int, htn: bool) -> dict[str, float]:
     """Session re-solves and raw pyperplan on the same states, interleaved so both see the same machine."""
     base = read_problem(default_domain(), default_problem())
     tasks = [parse_task(s, GOAL, base) for s in STATES]
     total, search, raw = [], [], []
-    with PlanningSession(base, "pyperplan") as session, tempfile.TemporaryDirectory() as tmp:
+    with PlanningSession(base, "pyperplan", htn=htn) as session, tempfile.TemporaryDirectory() as tmp:
         raw_problems = []
         for i, task in enumerate(tasks):
             session.solve(task)  # bring the compiled problem to this state, then dump it for pyperplan
@@ -61,8 +66,25 @@ def resolve(repeats: int) -> dict[str, float]:
             grounded = _ground(raw_problems[i % 2])
             solution = weighted_astar_search(grounded, hAddHeuristic(grounded))
             raw.append(time.perf_counter() - t)
-            assert len(solution) == len(plan.steps)
+            assert len(solution) >= len(plan.steps)  # the HTN encoding's plan also holds its method actions
     return {"session_total_ms": median_ms(total), "session_search_ms": median_ms(search), "raw_ms": median_ms(raw)}
+
+
+def phase(repeats: int, htn: bool, pool: bool) -> float:
+    """Median ms of a mission phase's planning with fresh places and goal: over the session's pool of
+    areas (what missions do), or with the phase's problem prepared afresh (the baseline)."""
+    base = read_problem(default_domain(), default_problem())
+    samples = []
+    with PlanningSession(base, "pyperplan", htn=htn) as session:
+        for i in range(repeats):
+            names = [f"region_{i}_{k}" for k in range(8)]  # a phase offers about 8 places, named afresh
+            t = time.perf_counter()
+            problem = with_places(base, names)
+            task = parse_task("", f"(explored {names[0]}) (detected warship)", problem)
+            plan = session.solve(task, places=tuple(names)) if pool else session.solve(task, base=problem)
+            samples.append(time.perf_counter() - t)
+            assert [s.action for s in plan.steps] == ["navigate", "sense"]
+    return median_ms(samples)
 
 
 def survey_problem(n: int):
@@ -111,13 +133,30 @@ def main() -> None:
     parser.add_argument("--sizes", default="3,20,100,1000")
     args = parser.parse_args()
 
-    r = resolve(args.repeats)
     print(f"Re-solve after a state change (mission scale, median of {args.repeats})")
-    print(f"  session, search only              {r['session_search_ms']:7.2f} ms")
-    print(f"  session, search + validation      {r['session_total_ms']:7.2f} ms   (target <= 10 ms)")
-    print(f"  raw pyperplan, ground + search    {r['raw_ms']:7.2f} ms")
-    print(f"  ratio search / raw                {r['session_search_ms'] / r['raw_ms']:7.2f}x     (target <= 1.2x)")
-    print(f"  ratio search+validation / raw     {r['session_total_ms'] / r['raw_ms']:7.2f}x")
+    print(f"  {'':34}{'flat':>10}{'HTN':>10}")
+    rows = {htn: resolve(args.repeats, htn) for htn in (False, True)}
+    for label, key in (
+        ("session, search only", "session_search_ms"),
+        ("session, search + validation", "session_total_ms"),
+        ("raw pyperplan, ground + search", "raw_ms"),
+    ):
+        print(f"  {label:34}{rows[False][key]:7.2f} ms{rows[True][key]:7.2f} ms")
+    for label, key in (
+        ("ratio search / raw", "session_search_ms"),
+        ("ratio search+validation / raw", "session_total_ms"),
+    ):
+        print(
+            f"  {label:34}{rows[False][key] / rows[False]['raw_ms']:8.2f}x "
+            f"{rows[True][key] / rows[True]['raw_ms']:8.2f}x"
+        )
+    print("  targets: search + validation <= 10 ms; search / raw <= 1.2x")
+    print()
+    phases = max(40, args.repeats // 5)
+    print(f"A mission phase: new places and goal, solved + validated (median of {phases})")
+    print(f"  {'':34}{'flat':>10}{'HTN':>10}")
+    for label, pool in (("over the pool of areas", True), ("prepared afresh (baseline)", False)):
+        print(f"  {label:34}{phase(phases, False, pool):7.2f} ms{phase(phases, True, pool):7.2f} ms")
     print()
     fd = engines.ENGINES["fast-downward"].available()
     print("Report all of N detected targets")

@@ -2,7 +2,7 @@
 
     [planner]
     engine = "pyperplan"     # a name from oceanplan.task.engines.ENGINES
-    htn = false
+    htn = true               # false plans flat
 
     [llm.remote]             # a table inside a section: a dataclass field of that section
     base_url = "http://127.0.0.1:8000/v1"
@@ -89,8 +89,8 @@ class PlannerConfig:
 
     engine: str = "pyperplan"
     """Engine name: pyperplan (default), pyperplan-opt, fast-downward, fast-downward-opt, aries."""
-    htn: bool = False
-    """Plan through the HTN methods (encoded to STRIPS, or solved natively by aries) instead of flat."""
+    htn: bool = True
+    """Plan through the HTN methods (encoded to STRIPS, or solved natively by aries); false plans flat."""
     domain: str = ""
     """PDDL domain file; empty means the shipped AUV domain."""
 

@@ -22,7 +22,13 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("problem", nargs="?", type=Path, help="PDDL problem (default: Mission 1, phase 5)")
     parser.add_argument("--init", help='s_init literals, e.g. "(detected warship) (not (approached warship))"')
     parser.add_argument("--goal", help='s_goal literals, e.g. "(reported warship)"')
-    parser.add_argument("--htn", action="store_true", default=None, help="plan through the HTN methods")
+    parser.add_argument(
+        "--htn",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="plan through the AUV HTN methods, or flat (default: the config's [planner] htn for the shipped "
+        "AUV domain, flat for any other domain: the methods are the AUV domain's)",
+    )
     parser.add_argument("--planner", help="engine name (overrides the config): pyperplan, fast-downward, aries, ...")
     parser.add_argument("--config", type=Path, help="TOML configuration file")
     parser.add_argument("--write-pddl", type=Path, metavar="DIR", help="also write the PDDL the engine solves")
@@ -70,8 +76,9 @@ def run(args: argparse.Namespace) -> dict:
     config = load_config(args.config)
     planner = args.planner or config.planner.engine
     engines.spec(planner, where="--planner" if args.planner else f"{args.config or 'config'} [planner]")
-    htn = config.planner.htn if args.htn is None else args.htn
     domain = args.domain or (Path(config.planner.domain) if config.planner.domain else pddl_io.default_domain())
+    shipped = domain.resolve() == pddl_io.default_domain().resolve()
+    htn = (config.planner.htn and shipped) if args.htn is None else args.htn
     base, problem_path, parse_s = _load(args, domain)
     with PlanningSession(base, planner, htn, parse_s=parse_s) as session:
         plan = session.solve()

@@ -109,7 +109,16 @@ CASES = {
     "goal wrong type": (lambda t: ["--goal", "(reported left)"], 2, "is a area, but reported expects a target"),
     "empty goal": (lambda t: ["--init", "(detected warship)", "--goal", ""], 2, "the goal is empty"),
     "unknown planner": (lambda t: ["--planner", "lama"], 2, "unknown planner 'lama'"),
-    "unsolvable goal": (lambda t: ["--init", "(replanned)", "--goal", "(reported warship)"], 1, "without a proof"),
+    "unsolvable goal": (
+        lambda t: ["--no-htn", "--init", "(replanned)", "--goal", "(reported warship)"],
+        1,
+        "without a proof",
+    ),
+    "goal the HTN does not decompose into": (
+        lambda t: ["--init", "(replanned)", "--goal", "(reported warship)"],
+        1,
+        "does not reach the goal",
+    ),
     "bad config": (lambda t: ["--config", _write(t, "[planner]\nengine = 3\n")], 2, "engine must be a str"),
 }
 

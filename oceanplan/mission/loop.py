@@ -154,6 +154,8 @@ class Mission:
         """perf_counter() when the LLM planner first answered (the report's `first_heuristic_s`)."""
         self._phase_problem = self.problem
         """The domain with this phase's places as its areas: what plans are checked against."""
+        self._phase_places: tuple[str, ...] | None = None
+        """This phase's place names: the task planner plans over its pool of areas renamed to them."""
 
     # ---- logging ---------------------------------------------------------------------------------
     def log(self, kind: str, **data) -> dict:
@@ -304,6 +306,7 @@ class Mission:
         self.target = heuristic.target
         self.context = dataclasses.replace(self.context, places={p.name: (p.x, p.y) for p in places})
         self._phase_problem = problem
+        self._phase_places = tuple(p.name for p in places)
         self.log(
             "phase",
             phase=phase,
@@ -331,7 +334,7 @@ class Mission:
             plan = Plan(heuristic.proposal.steps, self.llm.name, heuristic.proposal.valid)
         else:
             try:
-                plan = self.session.solve(heuristic.task, base=problem)
+                plan = self.session.solve(heuristic.task, places=self._phase_places)
             except NoPlanError as exc:
                 return self._end(self.replanner.no_plan(exc))
         self.phases.append(
@@ -364,7 +367,9 @@ class Mission:
                     return Outcome(escalated)
                 try:
                     steps = list(
-                        self.session.solve(PlanningTask(tuple(self.state), task.s_goal), base=self._phase_problem).steps
+                        self.session.solve(
+                            PlanningTask(tuple(self.state), task.s_goal), places=self._phase_places
+                        ).steps
                     )
                 except NoPlanError as exc:
                     return Outcome(self.replanner.no_plan(exc))
@@ -419,7 +424,7 @@ class Mission:
 
     def _rescue(self, trigger: Trigger) -> Outcome:
         """Flag 2: rewrite the state with `replanned`, re-solve, execute what the task planner gives."""
-        plan = self.session.solve(rescue_task(self.state), base=self._phase_problem)
+        plan = self.session.solve(rescue_task(self.state), places=self._phase_places)
         self.log("plan", plan=[str(s) for s in plan.steps], planner=plan.engine, cause=trigger.cause)
         for step in plan.steps:
             executor = EXECUTORS[step.action](step.args, cause=trigger.detail)

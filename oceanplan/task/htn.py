@@ -7,27 +7,45 @@ Tasks and their methods (totally ordered):
                 -- search(t), survey(t)             otherwise
     search(t)   -- (nothing)                        when detected
                 -- explore(a), sense(auv, t)        when not detected and area a unexplored
+    look(t, a)  -- explore(a)                       when detected
+                -- explore(a), sense(auv, t)        when not detected, a unexplored (the heuristic's place)
+                -- search(t)                        when not detected, a explored already
     explore(a)  -- navigate(auv, a)                 when a is unexplored
                 -- (nothing)                        when explored
     survey(t)   -- approach(t), capture(t), report(t)    when not yet approached
                 -- capture(t), report(t)                 when approached, not captured
                 -- report(t)                            when captured, not reported
                 -- (nothing)                            when reported
+    reach(t)    -- (nothing)                        when approached
+                -- approach(t)                      when detected, not approached
+                -- search(t), approach(t)           when not detected
     recover     -- rescue(auv)                      when (replanned)
 
 The initial task network comes from the goal: (reported t) → mission(t), (detected t) → search(t),
-(explored a) → explore(a), (rescued auv) → recover.
+(approached t) → reach(t), (explored a) → explore(a), (rescued auv) → recover; but a goal pairing
+one place with a target, (explored a) (detected t) — the LLM planner's "search place a for t" — is
+look(t, a): the target is sensed for at that place, not at whichever unexplored area `search` would
+pick after it.
 """
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 from unified_planning.model import Problem
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 
 from oceanplan.errors import InputError
 from oceanplan.task.problem import goal_of
+from oceanplan.types import Literal
 
-GOAL_TASKS = {"reported": "mission", "detected": "search", "explored": "explore", "rescued": "recover"}
+GOAL_TASKS = {
+    "reported": "mission",
+    "detected": "search",
+    "approached": "reach",
+    "explored": "explore",
+    "rescued": "recover",
+}
 
 
 def _hierarchical_copy(problem: Problem) -> HierarchicalProblem:
@@ -64,7 +82,8 @@ def auv_htn(problem: Problem) -> HierarchicalProblem:
     target, area = htn.user_type("target"), htn.user_type("area")
     mission, search, survey = Task("mission", t=target), Task("search", t=target), Task("survey", t=target)
     explore, recover = Task("explore", area=area), Task("recover")
-    for task in (mission, search, explore, survey, recover):
+    look, reach = Task("look", t=target, area=area), Task("reach", t=target)
+    for task in (mission, search, look, reach, explore, survey, recover):
         htn.add_task(task)
 
     _method(htn, "mission_recover", mission, ["t"], {"t": "target"}, [lambda p: f["replanned"]()], [(recover, [])])
@@ -95,6 +114,33 @@ def auv_htn(problem: Problem) -> HierarchicalProblem:
         {"t": "target", "a": "area", "auv": "auv"},
         [lambda p: not_(f["detected"](p["t"])), lambda p: not_(f["explored"](p["a"]))],
         [(explore, ["a"]), (a["sense"], ["auv", "t"])],
+    )
+    _method(
+        htn,
+        "look_seen",
+        look,
+        ["t", "area"],
+        {"t": "target", "area": "area"},
+        [lambda p: f["detected"](p["t"])],
+        [(explore, ["area"])],
+    )
+    _method(
+        htn,
+        "look_explore",
+        look,
+        ["t", "area"],
+        {"t": "target", "area": "area", "auv": "auv"},
+        [lambda p: not_(f["detected"](p["t"])), lambda p: not_(f["explored"](p["area"]))],
+        [(explore, ["area"]), (a["sense"], ["auv", "t"])],
+    )
+    _method(
+        htn,
+        "look_elsewhere",
+        look,
+        ["t", "area"],
+        {"t": "target", "area": "area"},
+        [lambda p: not_(f["detected"](p["t"])), lambda p: f["explored"](p["area"])],
+        [(search, ["t"])],
     )
     _method(
         htn,
@@ -133,12 +179,46 @@ def auv_htn(problem: Problem) -> HierarchicalProblem:
         [lambda p: f["captured"](p["t"]), lambda p: not_(f["reported"](p["t"]))],
         [(a["report"], ["t"])],
     )
+    _method(htn, "reach_done", reach, ["t"], {"t": "target"}, [lambda p: f["approached"](p["t"])])
+    _method(
+        htn,
+        "reach_approach",
+        reach,
+        ["t"],
+        {"t": "target"},
+        [lambda p: f["detected"](p["t"]), lambda p: not_(f["approached"](p["t"]))],
+        [(a["approach"], ["t"])],
+    )
+    _method(
+        htn,
+        "reach_search",
+        reach,
+        ["t"],
+        {"t": "target"},
+        [lambda p: not_(f["detected"](p["t"]))],
+        [(search, ["t"]), (a["approach"], ["t"])],
+    )
     _method(htn, "survey_done", survey, ["t"], {"t": "target"}, [lambda p: f["reported"](p["t"])])
     _method(htn, "recover_rescue", recover, [], {"auv": "auv"}, [lambda p: f["replanned"]()], [(a["rescue"], ["auv"])])
 
-    tasks = {t.name: t for t in (mission, search, explore, survey, recover)}
-    made = []
-    for literal in goal_of(problem):
+    tasks = {t.name: t for t in (mission, search, look, reach, explore, survey, recover)}
+    made = [
+        htn.task_network.add_subtask(tasks[name], *(problem.object(x) for x in args))
+        for name, args in goal_network(goal_of(problem))
+    ]
+    htn.task_network.set_ordered(*made)
+    return htn
+
+
+def goal_network(goals: Sequence[Literal]) -> list[tuple[str, tuple[str, ...]]]:
+    """The initial task network a goal decomposes into, as (task, argument names) in order."""
+    places = [g.args[0] for g in goals if g.predicate == "explored" and g.positive]
+    searched = [g for g in goals if g.predicate == "detected" and g.positive]
+    network: list[tuple[str, tuple[str, ...]]] = []
+    if len(places) == 1 and searched:  # "search place a for t": sense at a, then the rest of the goal
+        network = [("look", (g.args[0], places[0])) for g in searched]
+        goals = [g for g in goals if g.predicate not in ("explored", "detected") or not g.positive]
+    for literal in goals:
         task_name = GOAL_TASKS.get(literal.predicate)
         if task_name is None or not literal.positive:
             raise InputError(
@@ -146,7 +226,5 @@ def auv_htn(problem: Problem) -> HierarchicalProblem:
                 + ", ".join(f"({p} ...) → {t}" for p, t in GOAL_TASKS.items()),
                 where="s_goal",
             )
-        args = literal.args if task_name != "recover" else ()
-        made.append(htn.task_network.add_subtask(tasks[task_name], *(problem.object(x) for x in args)))
-    htn.task_network.set_ordered(*made)
-    return htn
+        network.append((task_name, literal.args if task_name != "recover" else ()))
+    return network

@@ -16,10 +16,11 @@ The plan maps back by dropping method actions (kept as the decomposition trace) 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import pairwise
 
-from unified_planning.model import Action, InstantaneousAction, Object, Problem
+from unified_planning.model import Action, FNode, InstantaneousAction, Object, Problem
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 from unified_planning.plans import SequentialPlan
 from unified_planning.shortcuts import UserType
@@ -38,8 +39,9 @@ class Decoded:
     methods: tuple[str, ...]
 
 
-def stack_depth(htn: HierarchicalProblem) -> int:
-    """Slots the stack can need: a bound computed over the method hierarchy, which must not recurse."""
+def stack_depth(htn: HierarchicalProblem, top: Sequence[Task | Action] | None = None) -> int:
+    """Slots the stack can need for the network `top` (default: the problem's own): a bound computed
+    over the method hierarchy, which must not recurse."""
     heights: dict[str, int] = {}
 
     def height(node, path: tuple[str, ...]) -> int:
@@ -56,7 +58,8 @@ def stack_depth(htn: HierarchicalProblem) -> int:
             heights[node.name] = best
         return heights[node.name]
 
-    top = [s.task for s in htn.task_network.subtasks]
+    if top is None:
+        top = [s.task for s in htn.task_network.subtasks]
     return max((len(top) - 1 - i + height(t, ()) for i, t in enumerate(top)), default=0)
 
 
@@ -95,20 +98,37 @@ class HTNEncoding:
         for method in htn.methods:
             problem.add_action(self._method(method))
 
-        slots = [Object(f"s{i}", slot) for i in range(self.depth + 1)]
-        problem.add_objects(slots)
-        for lower, upper in pairwise(slots):
+        self._slots = [Object(f"s{i}", slot) for i in range(self.depth + 1)]
+        problem.add_objects(self._slots)
+        for lower, upper in pairwise(self._slots):
             problem.set_initial_value(self._succ(lower, upper), True)
         for fluent_exp, value in htn.explicit_initial_values.items():
             problem.set_initial_value(fluent_exp, value)
         network = htn.task_network.subtasks
         if len(network) > self.depth:
             raise InputError(f"the task network has {len(network)} tasks but the stack only {self.depth} slots")
-        for position, sub in enumerate(reversed(network), start=1):
-            problem.set_initial_value(self._pending[sub.task.name](*sub.parameters, slots[position]), True)
-        problem.set_initial_value(self._top(slots[len(network)]), True)
-        problem.add_goal(self._top(slots[0]))
+        self.network = self._stack([(sub.task.name, tuple(sub.parameters)) for sub in network])
+        for fact in self.network:
+            problem.set_initial_value(fact, True)
+        problem.add_goal(self._top(self._slots[0]))
         return problem
+
+    def _stack(self, network: Sequence[tuple[str, tuple]]) -> tuple[FNode, ...]:
+        """The initial facts that put `network` (task names and arguments) on the stack, first task on top."""
+        facts = [
+            self._pending[name](*args, self._slots[position])
+            for position, (name, args) in enumerate(reversed(network), start=1)
+        ]
+        return (*facts, self._top(self._slots[len(network)]))
+
+    def network_facts(self, network: Sequence[tuple[str, tuple[str, ...]]]) -> tuple[FNode, ...] | None:
+        """The initial facts for another task network of the same hierarchy (task names, object names),
+        so a new goal rewrites the state instead of a new encoding; None when the stack is too shallow."""
+        nodes = {t.name: t for t in self.htn.tasks}
+        if stack_depth(self.htn, [nodes[name] for name, _ in network]) > self.depth:
+            return None
+        objects = self.problem.object
+        return self._stack([(name, tuple(objects(a) for a in args)) for name, args in network])
 
     def _primitive(self, action: InstantaneousAction) -> InstantaneousAction:
         params = {p.name: p.type for p in action.parameters}

@@ -2,10 +2,11 @@
 
 unified-planning's pyperplan engine rebuilds pyperplan's domain, objects and goal, expands every
 grounding of the initial state and recomputes the problem kind on each call, which costs more than
-the search at mission scale. Between two re-solves in a session only the initial state changes, so
-this engine keeps what it converted for the problem object it last saw, and reads the state from the
-explicitly true facts unless some fluent defaults to true (a fluent without a default has every
-grounding explicit). Grounding, search and heuristic are pyperplan's own, run on every call.
+the search at mission scale. Between two re-solves in a session only the initial state (and at times
+the goal) changes, so this engine keeps what it converted for the problem object it last saw (the
+goal for the goals it last saw), and reads the state from the explicitly true facts unless some
+fluent defaults to true (a fluent without a default has every grounding explicit). Grounding, search
+and heuristic are pyperplan's own, run on every call.
 """
 
 from __future__ import annotations
@@ -43,11 +44,12 @@ class IncrementalPyperplan(EngineImpl):
 
     def _convert_problem(self, domain, problem):
         cached = self._converted[3]
-        if cached is None:
+        goals = tuple(problem.goals)
+        if cached is None or cached[2] != goals:
             converted = super()._convert_problem(domain, problem)
-            self._converted = (*self._converted[:3], (converted.objects, converted.goal))
+            self._converted = (*self._converted[:3], (converted.objects, converted.goal, goals))
             return converted
-        objects, goal = cached
+        objects, goal, _ = cached
         return PyperplanProblem(problem.name, domain, objects, self._convert_initial_values(problem), goal)
 
     def _convert_initial_values(self, problem):

@@ -2,9 +2,11 @@
 
 The replanner calls `solve(task)` each time the world moves on. What the engine sees (the flat
 problem, the HTN, or the HTN's STRIPS encoding, compiled for the engine's capabilities) is prepared
-once per goal and kept; a state change only rewrites its initial state in place. Every plan is
-mapped back and validated against the original flat problem: an invalid plan raises, it is never
-returned.
+once and kept; a state change only rewrites its initial state in place, and so does a new goal of
+positive atoms (the flat goal, or the HTN encoding's initial task network). A mission phase's places
+are renamed onto a fixed pool of areas (`oceanplan.task.slots`), so a new phase is a new state too.
+Every plan is mapped back and validated against the original flat problem: an invalid plan raises,
+it is never returned.
 """
 
 from __future__ import annotations
@@ -19,10 +21,11 @@ from unified_planning.shortcuts import Compiler, PlanValidator
 
 from oceanplan.errors import InputError, InvalidPlanError, NoPlanError
 from oceanplan.task import engines
-from oceanplan.task.htn import auv_htn
-from oceanplan.task.htn_encoding import HTNEncoding
+from oceanplan.task.htn import auv_htn, goal_network
+from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
 from oceanplan.task.problem import atom, with_task
-from oceanplan.types import Plan, PlanningTask, PlanStep, Timings
+from oceanplan.task.slots import PlacePool
+from oceanplan.types import Literal, Plan, PlanningTask, PlanStep, Timings
 
 NEGATIVE = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
 
@@ -39,8 +42,9 @@ class _Prepared:
         source: AbstractProblem = original
         if htn:
             source = auv_htn(original)
-            if not spec.hierarchical:
-                self.encoding = HTNEncoding(source)
+            if not spec.hierarchical:  # a stack deep enough for any one-task goal: a new goal is a new state
+                depth = max(stack_depth(source), *(stack_depth(source, [t]) for t in source.tasks))
+                self.encoding = HTNEncoding(source, depth)
                 source = self.encoding.problem
         self.source = source
         self.problem, self.map_back = source, None
@@ -53,7 +57,8 @@ class _Prepared:
             if not engines.supports(engine, self.problem):
                 raise InputError(f"planner {spec.up_name} cannot solve problems of kind {source.kind}", where="planner")
         names = {f.name for f in self.problem.fluents}
-        self._twin = {f.name: f"not_{f.name}" for f in original.fluents if f"not_{f.name}" in names}
+        self._twin = {f.name: f"not_{f.name}" for f in source.fluents if f"not_{f.name}" in names}
+        self._flat = source is original
 
     def set_fact(self, fact: FNode, value: bool) -> None:
         """Rewrite one atom of the initial state everywhere, with the negated twin the compiler made."""
@@ -62,6 +67,29 @@ class _Prepared:
         twin = self._twin.get(fact.fluent().name)
         if twin is not None and self.problem is not self.source:
             self.problem.set_initial_value(self.problem.fluent(twin)(*fact.args), not value)
+
+    def set_goal(self, goals: tuple[Literal, ...]) -> bool:
+        """Take a new goal of positive atoms in place (the original problem's goal is the caller's); False
+        when this preparation cannot (a negative goal, a native HTN, a deeper task network)."""
+        if not all(g.positive for g in goals):
+            return False
+        if self.encoding is not None:
+            facts = self.encoding.network_facts(goal_network(goals))
+            if facts is None:
+                return False
+            for fact in self.encoding.network:
+                self.set_fact(fact, False)
+            for fact in facts:
+                self.set_fact(fact, True)
+            self.encoding.network = facts
+            return True
+        if not self._flat:
+            return False
+        if self.problem is not self.source:  # the compiled copy holds the same positive atoms
+            self.problem.clear_goals()
+            for goal in goals:
+                self.problem.add_goal(atom(self.problem, goal))
+        return True
 
     def decode(self, result, original: Problem) -> tuple[SequentialPlan, tuple[PlanStep, ...], tuple[str, ...]]:
         """The engine's plan as primitive actions of `original`, and the HTN methods used."""
@@ -78,6 +106,15 @@ class _Prepared:
             methods = tuple(f"{m.method.name}({', '.join(map(str, m.parameters))})" for _, m in plan.methods())
             return plan.action_plan, _steps(plan.action_plan.actions), methods
         return plan, _steps(plan.actions), ()
+
+
+def _only_goal_missed(problem: Problem, plan: SequentialPlan) -> bool:
+    """Whether every action of `plan` is applicable in turn and only the goal is not reached."""
+    with PlanValidator(name="sequential_plan_validator") as validator:
+        validator.skip_checks = True
+        relaxed = problem.clone()
+        relaxed.clear_goals()
+        return validator.validate(relaxed, plan).status == ValidationResultStatus.VALID
 
 
 class PlanningSession:
@@ -103,6 +140,7 @@ class PlanningSession:
         self._prepared: _Prepared | None = None
         self._goal: tuple | None = None
         self._facts: set[FNode] = set()
+        self._pool = PlacePool(base)
 
     def close(self) -> None:
         self._engine.__exit__(None, None, None)
@@ -114,10 +152,17 @@ class PlanningSession:
     def __exit__(self, *exc) -> None:
         self.close()
 
-    def solve(self, task: PlanningTask | None = None, base: Problem | None = None) -> Plan:
-        """A validated plan for `task` (default: the base problem's own state and goal). A new `base` (the
-        same domain with this phase's place objects, `oceanplan.task.places`) is prepared afresh."""
+    def solve(
+        self, task: PlanningTask | None = None, base: Problem | None = None, places: tuple[str, ...] | None = None
+    ) -> Plan:
+        """A validated plan for `task` (default: the base problem's own state and goal). With `places`
+        (a mission phase's areas, replacing the base problem's) the task is planned over the session's
+        pool of areas and its plan renamed back; a new `base` is prepared afresh."""
         t0 = time.perf_counter()
+        if places is not None:
+            if task is None:
+                raise InputError("a phase's places need the task that names them", where="planner")
+            base, task = self._pool.enter(places, task)
         if base is not None and base is not self.base:
             self.base, self._original, self._prepared, self._goal = base, None, None, None
         original = self._set_task(task)
@@ -134,11 +179,20 @@ class PlanningSession:
             self.check(original, plan)
         validate_s = time.perf_counter() - t2
         parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
+        if places is not None:
+            steps, methods = self._pool.leave(steps, methods)
         return Plan(steps, self.planner, self.validate, Timings(parse_s, compile_s, search_s, validate_s), methods)
 
     def check(self, problem: Problem, plan: SequentialPlan) -> None:
         """Validate `plan` on `problem` with UP's SequentialPlanValidator; an invalid plan raises."""
         verdict = self._validator.validate(problem, plan)
+        if verdict.status != ValidationResultStatus.VALID and self.htn and _only_goal_missed(problem, plan):
+            raise NoPlanError(  # the hierarchy's refinement runs, but its task network does not mean this goal
+                f"the HTN's decomposition [{', '.join(map(str, plan.actions))}] runs but does not reach the goal "
+                f"(planner {self.planner}); "
+                "plan flat ([planner] htn = false) for goals the HTN's methods do not decompose into",
+                proven=False,
+            )
         if verdict.status != ValidationResultStatus.VALID:
             raise InvalidPlanError(f"planner {self.planner} returned an invalid plan {plan}: {verdict.reason}")
 
@@ -147,6 +201,14 @@ class PlanningSession:
         if self._original is not None and task is None:
             return self._original
         goal = task.s_goal if task else None
+        if task is not None and goal != self._goal and self._original is not None and self._prepared is not None:
+            if self._prepared.set_goal(task.s_goal):  # a new goal in place; the state follows below
+                self._original.clear_goals()
+                for literal in task.s_goal:
+                    self._original.add_goal(atom(self._original, literal))
+                self._goal = goal
+            else:
+                self._prepared = None
         if self._original is None or goal != self._goal:
             self._original = with_task(self.base, task) if task else self.base.clone()
             self._facts = {f for f, v in self._original.explicit_initial_values.items() if v.is_true()}

@@ -15,6 +15,8 @@
              (succ ?lower - slot ?upper - slot)
              (task_mission ?t - target ?s - slot)
              (task_search ?t - target ?s - slot)
+             (task_look ?t - target ?area - area ?s - slot)
+             (task_reach ?t - target ?s - slot)
              (task_explore ?area - area ?s - slot)
              (task_survey ?t - target ?s - slot)
              (task_recover ?s - slot)
@@ -69,6 +71,18 @@
   :parameters ( ?t - target ?a - area ?auv - auv ?slot_ - slot ?n1_ - slot)
   :precondition (and (not (detected ?t)) (not (explored ?a)) (top ?slot_) (task_search ?t ?slot_) (succ ?slot_ ?n1_))
   :effect (and (not (task_search ?t ?slot_)) (do_sense ?auv ?t ?slot_) (task_explore ?a ?n1_) (not (top ?slot_)) (top ?n1_)))
+ (:action method_look_seen
+  :parameters ( ?t - target ?area - area ?slot_ - slot)
+  :precondition (and (detected ?t) (top ?slot_) (task_look ?t ?area ?slot_))
+  :effect (and (not (task_look ?t ?area ?slot_)) (task_explore ?area ?slot_)))
+ (:action method_look_explore
+  :parameters ( ?t - target ?area - area ?auv - auv ?slot_ - slot ?n1_ - slot)
+  :precondition (and (not (detected ?t)) (not (explored ?area)) (top ?slot_) (task_look ?t ?area ?slot_) (succ ?slot_ ?n1_))
+  :effect (and (not (task_look ?t ?area ?slot_)) (do_sense ?auv ?t ?slot_) (task_explore ?area ?n1_) (not (top ?slot_)) (top ?n1_)))
+ (:action method_look_elsewhere
+  :parameters ( ?t - target ?area - area ?slot_ - slot)
+  :precondition (and (not (detected ?t)) (explored ?area) (top ?slot_) (task_look ?t ?area ?slot_))
+  :effect (and (not (task_look ?t ?area ?slot_)) (task_search ?t ?slot_)))
  (:action method_explore_navigate
   :parameters ( ?area - area ?auv - auv ?slot_ - slot)
   :precondition (and (not (explored ?area)) (top ?slot_) (task_explore ?area ?slot_))
@@ -89,6 +103,18 @@
   :parameters ( ?t - target ?slot_ - slot)
   :precondition (and (captured ?t) (not (reported ?t)) (top ?slot_) (task_survey ?t ?slot_))
   :effect (and (not (task_survey ?t ?slot_)) (do_report ?t ?slot_)))
+ (:action method_reach_done
+  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
+  :precondition (and (approached ?t) (top ?slot_) (task_reach ?t ?slot_) (succ ?below_ ?slot_))
+  :effect (and (not (task_reach ?t ?slot_)) (not (top ?slot_)) (top ?below_)))
+ (:action method_reach_approach
+  :parameters ( ?t - target ?slot_ - slot)
+  :precondition (and (detected ?t) (not (approached ?t)) (top ?slot_) (task_reach ?t ?slot_))
+  :effect (and (not (task_reach ?t ?slot_)) (do_approach ?t ?slot_)))
+ (:action method_reach_search
+  :parameters ( ?t - target ?slot_ - slot ?n1_ - slot)
+  :precondition (and (not (detected ?t)) (top ?slot_) (task_reach ?t ?slot_) (succ ?slot_ ?n1_))
+  :effect (and (not (task_reach ?t ?slot_)) (do_approach ?t ?slot_) (task_search ?t ?n1_) (not (top ?slot_)) (top ?n1_)))
  (:action method_survey_done
   :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
   :precondition (and (reported ?t) (top ?slot_) (task_survey ?t ?slot_) (succ ?below_ ?slot_))

@@ -29,6 +29,8 @@ GOALS = [
     "(detected coral_reef)",
     "(explored left)",
     "(reported warship) (reported glider)",
+    "(approached coral_reef)",
+    "(explored left) (detected warship)",
 ]
 
 
@@ -89,3 +91,11 @@ def test_aries_agrees_with_the_encoding(auv_problem, init, goal):
         ours, theirs = encoded.solve(task), native.solve(task)
     assert is_refinement(auv_htn(flat), flat, theirs.steps)
     assert [s.action for s in ours.steps] == [s.action for s in theirs.steps]
+
+
+def test_searching_a_named_place_senses_there_not_at_another_area(auv_problem):
+    task = parse_task("", "(explored left) (detected warship)", auv_problem)
+    with PlanningSession(auv_problem, "pyperplan", htn=True) as session:
+        plan = session.solve(task)
+    assert [str(s) for s in plan.steps] == ["navigate(ecomapper, left)", "sense(ecomapper, warship)"]
+    assert plan.methods[0] == "look_explore(warship, left, ecomapper)"
