@@ -353,3 +353,9 @@ def load_config(path: Path | str | None) -> Config:
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"not valid TOML: {exc}", where=str(path)) from None
     return _section(Config(), data, str(path))
+
+
+def check_config(config: Config, source: str = "config") -> Config:
+    """A Config built in code (the experiments' overrides) checked as a file's keys are: a value out of
+    range or NaN is refused before a mission opens anything. Errors name `source` and the section."""
+    return _section(Config(), dataclasses.asdict(config), source)

@@ -9,7 +9,17 @@ from typing import get_type_hints
 
 import pytest
 
-from oceanplan.config import Config, Range, RemoteConfig, _check_value, _section, at_least, load_config
+from oceanplan.config import (
+    Config,
+    MissionConfig,
+    Range,
+    RemoteConfig,
+    _check_value,
+    _section,
+    at_least,
+    check_config,
+    load_config,
+)
 from oceanplan.errors import InputError
 
 
@@ -189,3 +199,11 @@ def test_ranges_read_as_the_messages_say():
         "< 2.5",
     ]
     assert 0.5 in Range(0.0, 1.0, True, True) and 1.0 not in Range(0.0, 1.0, True, True) and 1.0 in Range(0.0, 1.0)
+
+
+def test_a_config_built_in_code_is_checked_as_a_file_is():
+    swapped = dataclasses.replace(Config(), mission=MissionConfig(max_phases=2, video_frames=0))
+    assert check_config(Config()) == Config() and check_config(swapped) == swapped
+    nan = dataclasses.replace(Config(), mission=MissionConfig(max_sim_time_s=float("nan")))
+    with pytest.raises(InputError, match=r"runner \[mission\]: max_sim_time_s must be a finite number"):
+        check_config(nan, "runner")

@@ -1,7 +1,9 @@
 """Independent mission runs in parallel: one process per run (multiprocessing), or Ray for a cluster.
 
 Each run is a plain `RunSpec`; a worker builds its own world, planners and models, so runs share
-nothing and a crash stays in its run (it comes back as a failed report with the error).
+nothing and a crash stays in its run (it comes back as a failed report with the error). A run owns its
+folder: an experiment run again replaces each run's earlier files there (the summary is rewritten too),
+and a run whose folder another batch is writing comes back as an error.
 """
 
 from __future__ import annotations
@@ -44,7 +46,9 @@ def run_one(spec: RunSpec) -> dict:
     from oceanplan.mission.__main__ import run_mission
 
     try:
-        report = run_mission(spec.command, spec.scenario, seed=spec.seed, out=Path(spec.out), config=spec.config())
+        report = run_mission(
+            spec.command, spec.scenario, seed=spec.seed, out=Path(spec.out), config=spec.config(), overwrite=True
+        )
     except Exception as exc:
         report = {
             "success": False,

@@ -3,7 +3,16 @@
 Writes to the output folder: events.jsonl (flushed per event), report.json, trajectory.png (the
 trajectory over the top-down map), camera.gif (the forward camera), photos/ and the report and
 rescue records of the actions. Exit codes: 0 mission done, 1 mission ended without success,
-2 bad input (an unknown scenario, a bad config value, a command naming nothing groundable).
+2 bad input (an unknown scenario, a bad config value, a command naming nothing groundable, an output
+folder in use, holding an earlier run, or not writable).
+
+Output folders: one run owns its folder (a lock; a second run on it is refused), and an earlier run's
+files are never truncated. `--out DIR` holding an earlier run is refused unless `--overwrite`, which
+deletes that run's files first; without `--out` the run writes to runs/<scenario>-<seed>, or to the
+next free runs/<scenario>-<seed>-2, -3, ... (printed; `--overwrite` reuses runs/<scenario>-<seed>).
+The config and scenario are checked before the folder is touched. Pictures and reports are written
+whole or not at all; one that cannot be written (a full disk) is a warning, listed in the report's
+`missing_media`, and the exit code stays the mission's.
 """
 
 from __future__ import annotations
@@ -14,22 +23,40 @@ import sys
 import time
 from pathlib import Path
 
-from oceanplan.config import Config, load_config
+from oceanplan.config import Config, check_config, load_config
 from oceanplan.errors import OceanPlanError
 from oceanplan.llm import encoder
 from oceanplan.llm.planner import find_backend
 from oceanplan.mission.console import Console
-from sim.scenario import ScenarioError
+from oceanplan.mission.folder import claim
+from sim.scenario import ScenarioError, resolve
 from sim.seeds import seed_arg
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m oceanplan.mission", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m oceanplan.mission",
+        description=__doc__.splitlines()[0],
+        epilog="One run at a time owns an output folder (a second run on it exits 2), and an earlier run's "
+        "files are never truncated: see --out and --overwrite. Exit codes: 0 mission done, 1 ended without "
+        "success, 2 bad input.",
+    )
     parser.add_argument("command", help='the pilot\'s command, e.g. "Search the aborted warship"')
     parser.add_argument("--scenario", default="mission1", help="a shipped scenario name or a TOML/JSON file")
     parser.add_argument("--config", type=Path, help="TOML configuration file")
     parser.add_argument("--seed", type=seed_arg, help="world seed, 0 to 2**32-1 (default: the scenario's)")
-    parser.add_argument("--out", type=Path, help="output folder (default: runs/<scenario>-<seed>)")
+    parser.add_argument(
+        "--out",
+        type=Path,
+        help="output folder (default: runs/<scenario>-<seed>, or the next free runs/<scenario>-<seed>-N); "
+        "one holding an earlier run is refused unless --overwrite",
+    )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="write to --out (or the default folder) even if it holds an earlier run: that run's files are "
+        "deleted first, other files stay",
+    )
     parser.add_argument("--quiet", action="store_true", help="no live console view")
     parser.add_argument("--json", action="store_true", help="print report.json on stdout")
     return parser
@@ -57,29 +84,40 @@ def run_mission(
     out: Path | None = None,
     console: Console | None = None,
     config: Config | None = None,
+    overwrite: bool = False,
 ) -> dict:
-    """Run one mission and write its outputs; returns the report."""
+    """Run one mission and write its outputs; returns the report. The config, the names it picks and the
+    scenario are checked before the output folder is claimed (`folder.claim`), so bad input leaves an
+    earlier run's files as they were."""
     started = time.perf_counter()
     source = str(config_path) if config is None and config_path else "config"
-    config = config or load_config(config_path)
+    config = load_config(config_path) if config is None else check_config(config, source)
     if find_backend(config.llm.backend, where=f"{source} [llm]").embeds:
         encoder.start(config.llm.threads)  # the model loads on another core while the rest is checked and set up
     check_names(config, source)
-    from oceanplan.mission.loop import Mission  # the heavy imports (torch, pybullet, unified-planning)
-    from oceanplan.mission.report import build_report, write_media
+    scen = resolve(scenario, seed)  # what OceanWorld would build: an unknown scenario stops here
+    default = Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
+    with claim(out, default, overwrite) as folder:  # a folder in use is refused before the heavy imports
+        if folder.path != (out or default):
+            print(f"output folder {folder.path} ({default} holds an earlier run or is in use)", file=sys.stderr)
+        from oceanplan.mission.loop import Mission  # the heavy imports (torch, pybullet, unified-planning)
+        from oceanplan.mission.report import build_report, write_media
 
-    out = out or Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
-    mission = Mission(command, scenario, config, seed, out, on_event=console.event if console else None)
-    startup_s = time.perf_counter() - started
-    try:
-        outcome = mission.run()
-        first = (mission.first_heuristic_at - started) if mission.first_heuristic_at else None
-        report = build_report(
-            mission, outcome, wall_time_s=time.perf_counter() - started, startup_s=startup_s, first_heuristic_s=first
-        )
-        write_media(mission, report)
-    finally:
-        mission.close()
+        mission = Mission(command, scen, config, seed, folder.path, on_event=console.event if console else None)
+        startup_s = time.perf_counter() - started
+        try:
+            outcome = mission.run()
+            first = (mission.first_heuristic_at - started) if mission.first_heuristic_at else None
+            report = build_report(
+                mission,
+                outcome,
+                wall_time_s=time.perf_counter() - started,
+                startup_s=startup_s,
+                first_heuristic_s=first,
+            )
+            report = write_media(mission, report)
+        finally:
+            mission.close()
     return report
 
 
@@ -87,7 +125,9 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     console = None if args.quiet or args.json else Console()
     try:
-        report = run_mission(args.command, args.scenario, args.config, args.seed, args.out, console)
+        report = run_mission(
+            args.command, args.scenario, args.config, args.seed, args.out, console, overwrite=args.overwrite
+        )
     except OceanPlanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -98,7 +138,7 @@ def main(argv: list[str] | None = None) -> int:
         if console:
             console.close()
     if args.json:
-        print(json.dumps(report, indent=2, sort_keys=True))
+        print(json.dumps(report, indent=2, sort_keys=True, allow_nan=False))
     else:
         verdict = (
             "DONE"

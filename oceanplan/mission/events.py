@@ -1,22 +1,28 @@
 """The mission's event log: one JSON object per line, flushed and synced per event.
 
-A run killed half-way keeps every event up to the kill, so the log is always readable.
+A run killed half-way keeps every event up to the kill, so the log is always readable. The log is
+created new, never truncated: an earlier run's log is refused (FileExistsError) rather than overwritten
+(oceanplan/mission/folder.py clears or avoids it first). Lines are strict JSON: a NaN or an infinity is
+written as null.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 from typing import IO, Any
 
 
 def _plain(value: Any) -> Any:
-    """JSON-ready values: dataclasses and enums in the log are written as their str()."""
+    """JSON-ready values: dataclasses and enums in the log are written as their str(), NaN and infinity as None."""
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
     if isinstance(value, (str, int, float, bool)) or value is None:
         return value
     return str(value)
@@ -28,12 +34,12 @@ class EventLog:
     def __init__(self, path: Path) -> None:
         self.path = path
         path.parent.mkdir(parents=True, exist_ok=True)
-        self._file: IO[str] = path.open("w", encoding="utf-8")
+        self._file: IO[str] = path.open("x", encoding="utf-8")
         self.count = 0
 
     def write(self, kind: str, time_s: float, **data: Any) -> dict:
-        event = {"seq": self.count, "kind": kind, "sim_time_s": round(time_s, 3), **_plain(data)}
-        self._file.write(json.dumps(event, ensure_ascii=False) + "\n")
+        event = _plain({"seq": self.count, "kind": kind, "sim_time_s": round(time_s, 3), **data})
+        self._file.write(json.dumps(event, ensure_ascii=False, allow_nan=False) + "\n")
         self._file.flush()
         os.fsync(self._file.fileno())
         self.count += 1

@@ -53,6 +53,7 @@ from oceanplan.task.session import PlanningSession
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep
 from sim import Control, OceanWorld
 from sim.envs import SPEED
+from sim.scenario import Scenario
 
 LASTING = frozenset({"captured", "reported", "replanned", "rescued"})
 """Predicates whose facts outlive a phase; the others describe the vehicle's current surroundings
@@ -89,7 +90,7 @@ class Mission:
     def __init__(
         self,
         command: str,
-        scenario: str,
+        scenario: Scenario | str,
         config: Config,
         seed: int | None,
         out_dir: Path,
@@ -98,7 +99,6 @@ class Mission:
         self.command, self.config, self.out_dir = command, config, Path(out_dir)
         if config.mission.torch_threads > 0:
             torch.set_num_threads(config.mission.torch_threads)
-        self.out_dir.mkdir(parents=True, exist_ok=True)
         self.events = EventLog(self.out_dir / "events.jsonl")
         self.on_event = on_event or (lambda event: None)
         clock = _Stages()

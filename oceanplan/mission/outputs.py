@@ -1,14 +1,25 @@
-"""What a mission leaves in its output folder besides the event log: report.json, map, video."""
+"""What a mission leaves in its output folder besides the event log: report.json, map, video.
+
+report.json is strict JSON (RFC 8259): a NaN or an infinity in the report is written as null, with a
+warning naming its key, so that every JSON reader reads it.
+"""
 
 from __future__ import annotations
 
 import importlib.metadata
 import json
+import logging
+import math
 import platform
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+
+from oceanplan.files import write_text
+
+LOG = logging.getLogger("oceanplan.mission")
 
 VERSIONED = (
     "oceanplan",
@@ -54,6 +65,28 @@ def versions() -> dict[str, str]:
     return found
 
 
-def write_report(path: Path, report: dict) -> Path:
-    path.write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
-    return path
+def strict(report: dict) -> dict:
+    """`report` with every non-finite float as None, each one warned about by its key."""
+    replaced: list[str] = []
+    clean = _finite(report, "", replaced)
+    if replaced:
+        LOG.warning("report: %s not a finite number, written as null", ", ".join(replaced))
+    return clean
+
+
+def _finite(value: Any, key: str, replaced: list[str]) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        replaced.append(key)
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v, f"{key}.{k}" if key else str(k), replaced) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v, f"{key}[{i}]", replaced) for i, v in enumerate(value)]
+    return value
+
+
+def write_report(path: Path, report: dict) -> dict:
+    """Write `strict(report)`, whole or not at all; returns what was written."""
+    clean = strict(report)
+    write_text(path, json.dumps(clean, indent=2, sort_keys=True, allow_nan=False) + "\n")
+    return clean

@@ -8,14 +8,17 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from oceanplan.files import replacing
 from oceanplan.llm.grounding import RELATION
 from oceanplan.llm.knowledge import load_knowledge
 from oceanplan.map.picture import Truth, save_picture
-from oceanplan.mission.outputs import versions, write_report
+from oceanplan.mission.outputs import LOG, strict, versions, write_report
 from sim.pictures import map_image, save_png, save_video
 
 VERIFY_RADIUS_M = 25.0
@@ -145,25 +148,45 @@ def search_figures(mission, truth: dict) -> dict:
     }
 
 
-def write_media(mission, report: dict) -> None:
+def write_media(mission, report: dict) -> dict:
+    """The pictures, then report.json with `missing_media`: what a failed write (a full disk) left out,
+    the photos among them. Each file is written whole or not at all; a failure is a warning, never the
+    mission's result. Returns the report as written."""
     out = mission.out_dir
-    write_report(out / "report.json", report)
+    missing = [str(p.relative_to(out)) for p in mission.context.unwritten]
+    for name, draw in _media(mission).items():
+        try:
+            with replacing(out / name) as tmp:
+                draw(tmp)
+        except OSError as exc:
+            LOG.warning("%s not written (%s): the report lists it under missing_media", out / name, exc)
+            missing.append(name)
+    report = strict({**report, "missing_media": missing})
+    try:
+        write_report(out / "report.json", report)
+    except OSError as exc:
+        LOG.warning("%s not written (%s)", out / "report.json", exc)
+    return report
+
+
+def _media(mission) -> dict[str, Callable[[Path], object]]:
+    """Each picture's file name and the writer that draws it into a given path."""
     traj = mission.world.trajectory
+    media: dict[str, Callable[[Path], object]] = {}
     if len(traj):
         x0, y0 = traj[:, 1].min(), traj[:, 2].min()
         x1, y1 = traj[:, 1].max(), traj[:, 2].max()
         pad = max(40.0, 0.15 * max(x1 - x0, y1 - y0))
-        save_png(out / "trajectory.png", map_image(mission.world, 800, (x0 - pad, y0 - pad, x1 + pad, y1 + pad)))
+        bounds = (x0 - pad, y0 - pad, x1 + pad, y1 + pad)
+        media["trajectory.png"] = lambda path: save_png(path, map_image(mission.world, 800, bounds))
     truth = Truth(
         tuple((float(x), float(y)) for x, y in traj[::20, 1:3]),
         tuple((o.kind, o.x, o.y) for o in mission.world.ground_truth().objects),
     )
-    save_picture(
-        mission.belief,
-        out / "map.png",
-        places=mission.map.places,
-        chosen=mission.map.places[0].name if mission.map.places else None,
-        truth=truth,
+    places = mission.map.places
+    media["map.png"] = lambda path: save_picture(
+        mission.belief, path, places=places, chosen=places[0].name if places else None, truth=truth
     )
     if mission.frames.frames:
-        save_video(out / "camera.gif", mission.frames.frames, fps=8.0, scale=2)
+        media["camera.gif"] = lambda path: save_video(path, mission.frames.frames, fps=8.0, scale=2)
+    return media

@@ -59,6 +59,9 @@ class ExecutionContext:
     of both frames, no landscapes."""
     places: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     """This phase's named places (PDDL areas) and their dead-reckoned positions: where navigate heads."""
+    unwritten: list[Path] = field(default_factory=list)
+    """Photos a failed write (a full disk) left out: the mission's report lists them. Shared by the copies
+    `replace` makes of this context."""
 
     def drive(self, control: Control, duration_s: float) -> bool:
         """Hold ``control`` for ``duration_s``, updating dead reckoning every ``dr_step_s``; True on a collision."""

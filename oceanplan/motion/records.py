@@ -15,15 +15,19 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
+import numpy as np
 
+from oceanplan.files import replacing, write_text
 from oceanplan.motion.executor import Executor, Status
 from oceanplan.perception.geometry import trusted_below
 
+LOG = logging.getLogger("oceanplan.motion")
 PHOTO_SPREAD_DEG = 8.0
 CLOSE_RANGE_M = 4.0
 """Range assumed for a target first placed by a photo: it was seen close, within the close category."""
@@ -49,11 +53,13 @@ class CaptureExecutor(Executor):
     def _begin(self) -> None:
         self.label = self.target()
         self.photos: list[Path] = []
+        """The photos written: a failed write leaves one out, and the capture goes on."""
+        self.taken = 0
         self.seen_in = 0
 
     def _tick(self) -> Status:
         cfg = self.ctx.config
-        k = len(self.photos)
+        k = self.taken
         offset = math.radians(PHOTO_SPREAD_DEG) * (k - (cfg.photos - 1) / 2)
         rgb, seen = self.ctx.look(offset, cfg.photo_size)
         pitch = 0.0
@@ -62,9 +68,8 @@ class CaptureExecutor(Executor):
             down, seen_down = self.ctx.look(offset, cfg.photo_size, down_pitch)
             if any(o.label == self.label for o in trusted_below(seen_down)):
                 rgb, seen, pitch = down, seen_down, down_pitch
-        path = photo_dir(self.ctx.output_dir) / f"{self.label}_{k}.png"
-        cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-        self.photos.append(path)
+        self.taken += 1
+        self._save(f"{self.label}_{k}.png", rgb)
         shown = any(o.label == self.label for o in seen)
         self.seen_in += shown
         estimator = self.ctx.estimator
@@ -72,9 +77,23 @@ class CaptureExecutor(Executor):
             attitude = self.ctx.world.imu().attitude
             estimator.mark_target(self.label, CLOSE_RANGE_M, attitude[2] + offset, attitude[1] + pitch)
         self.result = CaptureResult(self.label, tuple(self.photos), self.seen_in)
-        if len(self.photos) < cfg.photos:
+        if self.taken < cfg.photos:
             return Status.RUNNING
         return Status.SUCCESS if self.seen_in else Status.FAILURE
+
+    def _save(self, name: str, rgb: np.ndarray) -> None:
+        """Write a photo whole or not at all; one the disk refuses is a warning and goes on the context's
+        `unwritten` list, so that the mission goes on and its report says so."""
+        path = Path(self.ctx.output_dir) / "photos" / name
+        try:
+            with replacing(photo_dir(self.ctx.output_dir) / name) as tmp:
+                if not cv2.imwrite(str(tmp), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
+                    raise OSError(f"could not write {tmp}")
+        except OSError as exc:
+            LOG.warning("photo %s not written (%s)", path, exc)
+            self.ctx.unwritten.append(path)
+            return
+        self.photos.append(path)
 
 
 def surface_fix(executor: Executor) -> dict | None:
@@ -91,8 +110,7 @@ def surface_fix(executor: Executor) -> dict | None:
 
 def write_json(path: Path, record: dict) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(record, indent=2) + "\n")
-    return path
+    return write_text(path, json.dumps(record, indent=2) + "\n")
 
 
 def stamp(executor: Executor) -> dict:

@@ -1,8 +1,10 @@
-"""The experiments harness: seeds, run specs, summaries, Mission 3 checks, and a real parallel batch."""
+"""The experiments harness: seeds, run specs, summaries, Mission 3 checks, a real parallel batch, and a
+rerun into the folders of an earlier one."""
 
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 from pathlib import Path
 
@@ -11,9 +13,10 @@ import pytest
 from oceanplan.errors import InputError
 from oceanplan.experiments import __main__ as cli
 from oceanplan.experiments.__main__ import main, seed_range, specs_for
-from oceanplan.experiments.runner import RunSpec, run_all
+from oceanplan.experiments.runner import RunSpec, run_all, run_one
 from oceanplan.experiments.summary import recovered, summarize
-from oceanplan.mission.events import EventLog
+from oceanplan.mission.events import EventLog, read_events
+from oceanplan.mission.folder import LOCK
 
 
 def test_seed_ranges():
@@ -176,3 +179,22 @@ def test_cli_writes_the_summary(tmp_path, capsys):
     summary = json.loads(Path(tmp_path / "summary.json").read_text())
     assert summary["summary"]["variants"]["full"]["runs"] == 1
     assert "variant" in capsys.readouterr().out
+
+
+def test_a_rerun_replaces_each_runs_earlier_files_and_a_busy_folder_is_an_errored_run(tmp_path):
+    config = tmp_path / "short.toml"
+    config.write_text("[mission]\nmax_phases = 1\nvideo_frames = 0\n")
+    out = tmp_path / "full-3"
+    (out / "photos").mkdir(parents=True)
+    for name in ("events.jsonl", "report.json", "photos/warship_9.png"):
+        (out / name).write_text("earlier run\n")
+    (out / "notes.txt").write_text("mine")
+    spec = RunSpec("full", "Search the aborted warship", "tiny", 3, str(out), str(config))
+    report = run_one(spec)
+    assert report["end"] != "error", report.get("end_detail")
+    assert read_events(out / "events.jsonl")[0]["kind"] == "mission"
+    assert not (out / "photos" / "warship_9.png").exists() and (out / "notes.txt").read_text() == "mine"
+    with (out / LOCK).open("a") as lock:  # another batch writing this folder
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        busy = run_one(spec)
+    assert busy["end"] == "error" and "is in use by another run" in busy["end_detail"]

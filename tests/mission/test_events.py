@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import json
+import math
 import subprocess
 import sys
 import textwrap
 import time
+
+import pytest
 
 from oceanplan.mission.events import EventLog, read_events
 
@@ -21,6 +25,18 @@ def test_events_are_plain_json_with_sequence_and_time(tmp_path):
         "heuristic": "Directly survey the warship",
         "plan": ["approach(warship)"],
     }
+
+
+def test_an_earlier_log_is_never_truncated_and_lines_are_strict_json(tmp_path):
+    path = tmp_path / "events.jsonl"
+    with EventLog(path) as log:
+        log.write("phase", 2.0, budget=math.nan, drift=[1.0, math.inf])
+    before = path.read_bytes()
+    with pytest.raises(FileExistsError):
+        EventLog(path)
+    assert path.read_bytes() == before
+    line = json.loads(before, parse_constant=lambda name: pytest.fail(f"{name} in the log"))
+    assert line["budget"] is None and line["drift"] == [1.0, None]
 
 
 def test_a_killed_writer_leaves_a_readable_log(tmp_path):

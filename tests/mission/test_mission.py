@@ -1,18 +1,26 @@
-"""Whole missions on small scenarios: end to end, determinism, flag 2, kills, config swaps, bad input."""
+"""Whole missions on small scenarios: end to end, determinism, flag 2, kills, config swaps, bad input, and
+the output folder seen from the command line (in use, an earlier run, a file, a full disk)."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import logging
 import subprocess
 import sys
 import time
+from pathlib import Path
+from types import SimpleNamespace
 
+import cv2
 import pytest
 
 from oceanplan.config import Config, MissionConfig, MotionConfig, SearchConfig
+from oceanplan.errors import InputError
+from oceanplan.files import TEMPORARY
 from oceanplan.mission.__main__ import main, run_mission
 from oceanplan.mission.events import read_events
+from oceanplan.mission.folder import claim
 from oceanplan.task.engines import ENGINES
 
 COMMAND = "Search the aborted warship"
@@ -153,3 +161,78 @@ def test_a_killed_mission_leaves_a_readable_log(tmp_path):
 def test_bad_input_exits_2_with_a_message(capsys, tmp_path, argv, fragment):
     assert main([*argv, "--out", str(tmp_path), "--quiet"]) == 2
     assert fragment in capsys.readouterr().err
+
+
+EARLIER = {"events.jsonl": b'{"seq": 0, "kind": "mission"}\n', "report.json": b'{"success": true}\n'}
+
+
+def test_a_folder_in_use_is_refused_at_once_in_one_line(tmp_path, capsys):
+    out = tmp_path / "out"
+    with claim(out, tmp_path / "default"):
+        assert main([COMMAND, "--scenario", "tiny", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: output folder {out} is in use by another run") and err.count("\n") == 1
+    assert not (out / "events.jsonl").exists()
+
+
+def test_bad_input_or_an_earlier_run_leaves_its_files_byte_identical(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name, data in EARLIER.items():
+        (out / name).write_bytes(data)
+    for argv, fragment in (
+        (["--scenario", "atlantis", "--overwrite"], "scenario atlantis"),
+        (["--scenario", "tiny"], "holds an earlier run"),
+    ):
+        assert main([COMMAND, *argv, "--out", str(out), "--quiet"]) == 2
+        assert fragment in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.name != ".lock"} == EARLIER
+    nan = dataclasses.replace(Config(), mission=MissionConfig(max_sim_time_s=float("nan")))
+    with pytest.raises(InputError, match="max_sim_time_s must be a finite number"):
+        run_mission(COMMAND, "tiny", out=tmp_path / "new", config=nan)
+    assert not (tmp_path / "new").exists()
+
+
+@pytest.mark.parametrize("under", [False, True])
+def test_out_onto_or_under_a_file_exits_2_in_one_line(tmp_path, capsys, under):
+    file = tmp_path / "file.txt"
+    file.write_text("keep")
+    assert main([COMMAND, "--scenario", "tiny", "--out", str(file / "sub" if under else file), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{file} is a file" in err and file.read_text() == "keep"
+
+
+def test_a_rerun_takes_the_next_folder_and_a_full_disk_costs_pictures_not_the_result(
+    tmp_path, monkeypatch, caplog, capsys
+):
+    """One tiny mission: its default folder holds an earlier run, and no photo nor the video can be written."""
+    from oceanplan.mission import report as report_module
+    from oceanplan.motion import records
+
+    def disk_full(path, *args, **kwargs):
+        Path(path).write_bytes(b"GIF89a, half")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(report_module, "save_video", disk_full)
+    monkeypatch.setattr(
+        records,
+        "cv2",
+        SimpleNamespace(imwrite=lambda *a: False, cvtColor=cv2.cvtColor, COLOR_RGB2BGR=cv2.COLOR_RGB2BGR),
+    )
+    monkeypatch.chdir(tmp_path)
+    earlier = tmp_path / "runs" / "tiny-3"
+    earlier.mkdir(parents=True)
+    for name, data in EARLIER.items():
+        (earlier / name).write_bytes(data)
+    (tmp_path / "short.toml").write_text("[mission]\nmax_phases = 2\nvideo_frames = 20\n")
+    with caplog.at_level(logging.WARNING):
+        assert main([COMMAND, "--scenario", "tiny", "--seed", "3", "--config", "short.toml", "--quiet"]) == 0
+    assert "output folder runs/tiny-3-2 (runs/tiny-3 holds an earlier run" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in earlier.iterdir() if p.name != ".lock"} == EARLIER
+    out = tmp_path / "runs" / "tiny-3-2"
+    report = json.loads((out / "report.json").read_text())
+    photos = [f"photos/warship_{k}.png" for k in range(3)]
+    assert report["success"] and report["missing_media"] == [*photos, "camera.gif"]
+    assert "camera.gif not written" in caplog.text and f"photo {out.relative_to(tmp_path)}/{photos[0]}" in caplog.text
+    assert {"map.png", "trajectory.png", "report_warship.json"} <= {p.name for p in out.iterdir()}
+    assert not (out / "camera.gif").exists() and not list(out.rglob(TEMPORARY)) and not list(out.rglob("*.png.*"))
