@@ -106,13 +106,27 @@ class RemoteConfig:
     api_key_env: str = "OPENAI_API_KEY"
     """Environment variable holding the API key; the key itself is never written to config or logs."""
     timeout_s: float = field(default=30.0, metadata=positive())
-    """Seconds to wait for one chat completion."""
+    """Seconds to wait for the connection and for each read (httpx's timeouts: a server that sends a byte now
+    and then never meets them; `deadline_s` bounds the whole attempt)."""
+    deadline_s: float = field(default=60.0, metadata=positive())
+    """Wall-clock seconds one attempt may take, from the connect to the reply's last byte."""
+    budget_s: float = field(default=120.0, metadata=positive())
+    """Wall-clock seconds one completion may take over all its attempts and backoff delays: what a hung
+    server costs a phase (or a VLM view) before the embedded fallback answers."""
+    max_reply_bytes: int = field(default=256 * 1024, metadata=at_least(1))
+    """Longest reply body read (a valid answer takes a few KB); a longer one stops the read and fails the
+    attempt, which is not retried."""
     retries: int = field(default=3, metadata=at_least(0))
-    """Retries after a timeout, connection error or 5xx, with exponential backoff."""
+    """Retries after a timeout, a missed deadline, a connection error, 429 or 5xx, with exponential backoff,
+    while `budget_s` lasts."""
     backoff_s: float = field(default=0.5, metadata=at_least(0.0))
     """First backoff delay in seconds; doubled on each retry."""
     reprompts: int = field(default=2, metadata=at_least(0))
     """Times an invalid answer is sent back with the error before falling back to the embedded backend."""
+    max_failures: int = field(default=3, metadata=at_least(1))
+    """Consecutive remote failures (a completion that failed after its retries, answers rejected after every
+    re-prompt, for the planner a phase whose plan the mission found blocked by a violated precondition)
+    after which the backend stays on its embedded fallback for the rest of the mission."""
 
 
 @dataclass(frozen=True)

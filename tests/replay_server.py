@@ -10,6 +10,20 @@ from collections.abc import Iterator
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 
+def completion(content: str, model: str) -> str:
+    """A chat-completion response body whose one choice answers `content`."""
+    return json.dumps(
+        {
+            "id": "chatcmpl-1",
+            "object": "chat.completion",
+            "created": 0,
+            "model": model,
+            "choices": [{"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": content}}],
+            "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2},
+        }
+    )
+
+
 class Replay(BaseHTTPRequestHandler):
     """Answers each POST with the next scripted step: ("answer", text), ("status", code), ("delay", s, text),
     ("raw", body); an empty script answers 500. With `server.responses`, answer texts are looked up by name."""
@@ -28,21 +42,7 @@ class Replay(BaseHTTPRequestHandler):
             self._send(200, step[1])
         else:
             content = server.responses[step[1]] if server.responses is not None else step[1]
-            self._send(
-                200,
-                json.dumps(
-                    {
-                        "id": "chatcmpl-1",
-                        "object": "chat.completion",
-                        "created": 0,
-                        "model": body["model"],
-                        "choices": [
-                            {"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": content}}
-                        ],
-                        "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2},
-                    }
-                ),
-            )
+            self._send(200, completion(content, body["model"]))
 
     def _send(self, code, text):
         data = text.encode()

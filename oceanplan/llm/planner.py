@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 from unified_planning.model import Problem
 
@@ -44,6 +44,14 @@ class LLMPlanner(Protocol):
         """The belief map's knowledge prior: a weight >= 0 per cell class (landscape kinds, depth trends) for
         where the command's target lies; {} when the backend has no knowledge (a uniform prior)."""
         ...
+
+
+@runtime_checkable
+class Accountable(Protocol):
+    """A planner that can be told its last heuristic failed where only the mission sees it (the openai
+    backend: a model whose answers parse but whose plans the world keeps blocking is distrusted)."""
+
+    def report_failure(self, reason: str) -> None: ...
 
 
 @dataclass(frozen=True)

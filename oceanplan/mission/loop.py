@@ -8,7 +8,8 @@ laser and DVL after every dead-reckoning step (which also feed the map's track a
 
 - flag 3 → the running executor applies a corrective control and carries on;
 - flag 2 → the executor is stopped, the state is rewritten with `replanned` and re-solved (rescue),
-  or, for a violated precondition, re-solved from the perceived state;
+  or, for a violated precondition, re-solved from the perceived state (the first in a phase is
+  reported to the LLM planner: a remote model whose plans keep being blocked ends up distrusted);
 - flag 1 → the phase ends and the LLM planner re-assesses (a missing effect, a failed action, or
   the heuristic's plan ran out without reaching the goal);
 - flag 0 → the goal holds: the mission is done.
@@ -31,7 +32,7 @@ from unified_planning.model import Problem
 from oceanplan.config import Config
 from oceanplan.errors import NoPlanError
 from oceanplan.llm.knowledge import load_knowledge
-from oceanplan.llm.planner import make_planner
+from oceanplan.llm.planner import Accountable, make_planner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.map.belief import BeliefMap
 from oceanplan.map.observe import MIN_REACH_M, observe_views
@@ -358,6 +359,8 @@ class Mission:
             if violated is not None:  # flag 2: the task planner re-solves from the perceived state
                 self._flag(violated)
                 replans += 1
+                if replans == 1 and isinstance(self.llm, Accountable):  # the heuristic's own plan is blocked
+                    self.llm.report_failure(f"its plan was blocked: {violated.detail}")
                 # these flag-1 ends are not logged as flags: the flag 2 just logged says why the phase ends
                 escalated = self.replanner.replans_exhausted(violated, replans)
                 if escalated is not None:

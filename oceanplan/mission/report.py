@@ -6,12 +6,14 @@ of speed, sized for an EcoMapper-class vehicle (about 45 W at 1.5 m/s cruise); t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import Counter
 from typing import Any
 
 import numpy as np
 
+from oceanplan.chat import Guarded
 from oceanplan.llm.grounding import RELATION
 from oceanplan.llm.knowledge import load_knowledge
 from oceanplan.map.picture import Truth, save_picture
@@ -115,6 +117,12 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_h
         "object_kinds": kinds,
         "gps_fixes": [{"time_s": round(f.time_s, 1), "drift_m": round(f.drift_m, 2)} for f in estimator.fixes],
         "search": search_figures(mission, truth),
+        # the remote models' failures and whether their breakers opened (only the backends that have one)
+        "remote": {
+            role: dataclasses.asdict(backend.breaker.state())
+            for role, backend in (("llm", mission.llm), ("vlm", mission.perception))
+            if isinstance(backend, Guarded)
+        },
         "versions": versions(),
         "config_hash": mission.config.digest(),
         "out_dir": str(mission.out_dir),

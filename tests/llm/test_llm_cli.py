@@ -7,6 +7,7 @@ import json
 import pytest
 
 from oceanplan.llm.__main__ import main
+from tests.hostile_server import hostile_server
 
 
 def test_mission1_phase5_text_and_json(capsys):
@@ -97,3 +98,22 @@ def test_openai_backend_without_a_server_falls_back_and_logs(tmp_path, capsys, m
     assert data["backend"].startswith("embedded (fallback from openai: APIConnectionError")
     text = log.read_text()
     assert "llm prompt to http://127.0.0.1:9/v1" in text and "falling back" in text and "sk-cli-SECRET" not in text
+
+
+def test_a_server_echoing_the_authorization_header_never_gets_the_key_printed(tmp_path, capfd, monkeypatch):
+    monkeypatch.setenv("NO_PROXY", "127.0.0.1")
+    monkeypatch.setenv("OCEANPLAN_CLI_KEY", "sk-cli-ECHOED-0123456789")
+    log = tmp_path / "llm.log"
+    with hostile_server("echo") as server:
+        config = tmp_path / "c.toml"
+        config.write_text(
+            f'[llm]\nbackend = "openai"\n[llm.remote]\nbase_url = "{server.url}"\napi_key_env = "OCEANPLAN_CLI_KEY"\n'
+        )
+        argv = ["ground", "survey the wreck", "--seen", "warship center-far", "--config", str(config)]
+        assert main([*argv, "--log", str(log)]) == 0
+        assert main([*argv, "--json"]) == 0
+        assert [r["auth"] for r in server.requests] == ["Bearer sk-cli-ECHOED-0123456789"] * 2  # echoed twice
+    out, err = capfd.readouterr()
+    assert "backend: embedded (fallback from openai: AuthenticationError: Error code: 401 - " in out
+    assert "Incorrect API key provided: Bearer ***" in out and "Bearer ***" in log.read_text()
+    assert "ECHOED" not in out + err + log.read_text()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -11,12 +13,14 @@ from oceanplan.config import LLMConfig, RemoteConfig
 from oceanplan.llm.openai_backend import OpenAIPlanner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import Observation, SceneDescription
+from tests.hostile_server import hostile_server
 from tests.replay_server import replay_server
 
 RESPONSES = json.loads((Path(__file__).parent / "data" / "chat_responses.json").read_text())
 KEY = "sk-test-SECRET-0123456789"
 SCENE = SceneDescription((Observation("warship", "center-far", 0.9),))
 PAPER_INIT = "(not (approached warship)) (detected warship) (not (reported warship))"
+REMOTE_KEYS = {f.name for f in dataclasses.fields(RemoteConfig)}
 
 
 @pytest.fixture()
@@ -31,19 +35,21 @@ def server(monkeypatch):
 def make(server, auv_problem, knowledge, embedded):
     """A planner on the test server; returns it, its log lines and the backoff sleeps it asked for."""
 
-    def build(*script, **overrides):
+    def build(*script, url=None, **overrides):
+        """`url` (another server) instead of the replay server; overrides of RemoteConfig's keys go to it."""
         server.script = list(script)
         logs, sleeps = [], []
-        remote = RemoteConfig(
-            base_url=f"http://127.0.0.1:{server.server_port}/v1",
-            model="replay",
-            api_key_env="OCEANPLAN_TEST_KEY",
-            timeout_s=overrides.pop("timeout_s", 2.0),
-            retries=2,
-            backoff_s=0.25,
-            reprompts=1,
-        )
-        config = LLMConfig(backend="openai", remote=remote, **overrides)
+        settings = {
+            "base_url": url or f"http://127.0.0.1:{server.server_port}/v1",
+            "model": "replay",
+            "api_key_env": "OCEANPLAN_TEST_KEY",
+            "timeout_s": 2.0,
+            "retries": 2,
+            "backoff_s": 0.25,
+            "reprompts": 1,
+        }
+        settings.update({k: overrides.pop(k) for k in list(overrides) if k in REMOTE_KEYS})
+        config = LLMConfig(backend="openai", remote=RemoteConfig(**settings), **overrides)
         planner = OpenAIPlanner(
             auv_problem, knowledge, config, log=logs.append, fallback=lambda: embedded, sleep=sleeps.append
         )
@@ -142,3 +148,65 @@ def test_chat_proposer_plans_are_judged_not_repaired(make, server, auv_problem):
     assert proposals[2].reason.startswith("unusable answer: proposed plan: unknown action 'survey(warship)'")
     prompt = server.requests[1]["body"]["messages"][0]["content"]
     assert "approach(t - target)" in prompt and "precondition" not in prompt and "Directly survey" in prompt
+
+
+def test_a_hung_server_costs_a_budget_per_phase_until_the_breaker_opens(make):
+    with hostile_server("hang") as hung:
+        planner, logs, _ = make(url=hung.url, deadline_s=0.3, budget_s=0.5, retries=3, backoff_s=0.0, max_failures=2)
+        times, backends = [], []
+        for _ in range(4):
+            start = time.monotonic()
+            backends.append(plan(planner).backend)
+            times.append(time.monotonic() - start)
+        assert len(hung.requests) == 4  # two attempts in each of the first two phases, none after
+    assert all(0.5 <= t < 0.9 for t in times[:2]) and all(t < 0.3 for t in times[2:])
+    assert backends[0] == "embedded (fallback from openai: DeadlineExceeded after 2 attempts, the 0.5 s budget spent)"
+    assert (
+        backends[2]
+        == backends[3]
+        == (
+            "embedded (openai distrusted after 2 failures in a row, the last: "
+            "DeadlineExceeded after 2 attempts, the 0.5 s budget spent)"
+        )
+    )
+    assert sum("circuit breaker open" in line for line in logs) == 1
+    assert dataclasses.asdict(planner.breaker.state()) == {
+        "failures": 2,
+        "breaker_open": True,
+        "reason": "DeadlineExceeded after 2 attempts, the 0.5 s budget spent",
+    }
+
+
+def test_well_formed_answers_whose_plans_are_blocked_are_distrusted(make, server):
+    planner, logs, _ = make(*[("answer", "bare_json")] * 4, max_failures=2)
+    for _ in range(2):
+        assert plan(planner).backend == "openai"
+        planner.report_failure("its plan was blocked: capture(warship): (approached warship) does not hold")
+    h = plan(planner)
+    assert h.backend.startswith("embedded (openai distrusted after 2 failures in a row, the last: its heuristic failed")
+    assert h.s_init == PAPER_INIT and len(server.requests) == 2  # the embedded planner answered, unasked
+    planner.report_failure("blocked again")  # the embedded heuristic's failure is not the model's
+    assert planner.breaker.state().failures == 2
+    assert sum("llm answer failed in the mission" in line for line in logs) == 2
+
+
+def test_an_unblocked_phase_resets_the_count_and_every_kind_of_failure_counts(make, server):
+    planner, _, _ = make(
+        ("answer", "bare_json"),
+        ("answer", "bare_json"),  # this phase goes by unblocked
+        ("answer", "bare_json"),
+        ("status", 400),
+        ("answer", "unknown_object"),
+        ("answer", "prose_only"),
+        max_failures=3,
+    )
+    plan(planner)
+    planner.report_failure("blocked")
+    plan(planner)
+    plan(planner)
+    planner.report_failure("blocked")  # 1 in a row: the phase before went by unblocked
+    assert plan(planner).backend.startswith("embedded (fallback from openai: BadRequestError")  # 2 in a row
+    assert not planner.breaker.open
+    assert plan(planner).backend.startswith("embedded (fallback from openai: invalid answer")  # 3 in a row
+    assert planner.breaker.open and planner.breaker.state().failures == 4
+    assert plan(planner).backend.startswith("embedded (openai distrusted") and len(server.requests) == 6

@@ -10,10 +10,11 @@ import time
 
 import pytest
 
-from oceanplan.config import Config, MissionConfig, MotionConfig, SearchConfig
+from oceanplan.config import Config, LLMConfig, MissionConfig, MotionConfig, RemoteConfig, SearchConfig
 from oceanplan.mission.__main__ import main, run_mission
 from oceanplan.mission.events import read_events
 from oceanplan.task.engines import ENGINES
+from tests.hostile_server import hostile_server
 
 COMMAND = "Search the aborted warship"
 
@@ -153,3 +154,33 @@ def test_a_killed_mission_leaves_a_readable_log(tmp_path):
 def test_bad_input_exits_2_with_a_message(capsys, tmp_path, argv, fragment):
     assert main([*argv, "--out", str(tmp_path), "--quiet"]) == 2
     assert fragment in capsys.readouterr().err
+
+
+def test_a_remote_planner_whose_plans_are_blocked_is_distrusted(tmp_path, monkeypatch):
+    """The model's answer is well formed, but it claims the warship detected while nothing is in view: each
+    phase its plan is blocked by a violated precondition, and after two the embedded planner takes over."""
+    monkeypatch.setenv("NO_PROXY", "127.0.0.1")
+    lie = json.dumps(
+        {
+            "heuristic": "Directly survey the warship",
+            "target": "warship",
+            "s_init": "(not (approached warship)) (detected warship) (not (reported warship))",
+            "s_goal": "(reported warship)",
+        }
+    )
+    with hostile_server("lie", content=lie) as server:
+        remote = RemoteConfig(base_url=server.url, api_key_env="OCEANPLAN_UNSET_KEY", max_failures=2)
+        config = dataclasses.replace(
+            short(llm=LLMConfig(backend="openai", remote=remote)), mission=MissionConfig(max_phases=3, video_frames=0)
+        )
+        report = run_mission(COMMAND, "tiny", seed=3, out=tmp_path, config=config)
+        assert len(server.requests) == 2
+    assert report["remote"] == {
+        "llm": {
+            "failures": 2,
+            "breaker_open": True,
+            "reason": "its heuristic failed: its plan was blocked: approach(warship): (detected warship) does not hold",
+        }
+    }
+    phases = [e for e in read_events(tmp_path / "events.jsonl") if e["kind"] == "phase"]
+    assert [e["explanation"].startswith("answer of model 'default'") for e in phases] == [True, True, False]

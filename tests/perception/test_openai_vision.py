@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import time
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
 from oceanplan.perception.backends import make_perception
 from oceanplan.perception.vision_prompt import parse_answer, reference_examples
+from tests.hostile_server import hostile_server
 
 RESPONSES = json.loads((Path(__file__).parent / "data" / "vision_responses.json").read_text())
 KEY = "sk-test-VISION-0123456789"
@@ -197,3 +199,28 @@ def test_a_deep_answer_is_sent_back_then_falls_back_to_the_embedded_backend(make
     assert backend.describe(FRAME) == embedded.describe(FRAME)
     assert "JSON nested deeper than 32 levels" in backend.last_source
     assert sum("rejected answer" in line for line in logs) == 2
+
+
+def test_a_hung_vlm_costs_a_budget_per_view_until_the_breaker_opens(make, embedded):
+    """Before the breaker, a hung server cost every view its retries: 126 requests in one tiny mission."""
+    with hostile_server("hang") as hung:
+        backend, logs, _ = make(
+            base_url=hung.url, deadline_s=0.3, budget_s=0.5, retries=3, backoff_s=0.0, max_failures=2
+        )
+        start = time.monotonic()
+        scenes = [backend.describe(FRAME, heading_deg=float(h)) for h in range(0, 360, 45)]
+        elapsed = time.monotonic() - start
+        assert len(hung.requests) == 4  # two attempts in each of the first two views, none for the other six
+    assert 1.0 <= elapsed < 1.6
+    assert scenes == [embedded.describe(FRAME, heading_deg=float(h)) for h in range(0, 360, 45)]
+    assert backend.last_source.startswith("embedded (openai distrusted after 2 failures in a row, the last: Deadline")
+    assert sum("circuit breaker open" in line for line in logs) == 1
+    assert sum("falling back" in line for line in logs) == 1  # the first view's: the breaker speaks for the second
+    assert backend.breaker.state().failures == 2 and backend.breaker.open
+
+
+def test_a_valid_answer_resets_the_vlm_breaker(make):
+    backend, _, _ = make(("status", 400), ("answer", RESPONSES["valid"]), ("status", 400), max_failures=2)
+    for _ in range(3):
+        backend.describe(FRAME)
+    assert not backend.breaker.open and backend.breaker.state().failures == 2
