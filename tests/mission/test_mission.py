@@ -15,13 +15,15 @@ from types import SimpleNamespace
 import cv2
 import pytest
 
-from oceanplan.config import Config, MissionConfig, MotionConfig, SearchConfig
+import sim
+from oceanplan.config import Config, LLMConfig, MissionConfig, MotionConfig, RemoteConfig, SearchConfig
 from oceanplan.errors import InputError
 from oceanplan.files import TEMPORARY
 from oceanplan.mission.__main__ import main, run_mission
 from oceanplan.mission.events import read_events
 from oceanplan.mission.folder import claim
 from oceanplan.task.engines import ENGINES
+from tests.hostile_server import hostile_server
 
 COMMAND = "Search the aborted warship"
 
@@ -236,3 +238,36 @@ def test_a_rerun_takes_the_next_folder_and_a_full_disk_costs_pictures_not_the_re
     assert "camera.gif not written" in caplog.text and f"photo {out.relative_to(tmp_path)}/{photos[0]}" in caplog.text
     assert {"map.png", "trajectory.png", "report_warship.json"} <= {p.name for p in out.iterdir()}
     assert not (out / "camera.gif").exists() and not list(out.rglob(TEMPORARY)) and not list(out.rglob("*.png.*"))
+
+
+def test_a_remote_planner_whose_plans_are_blocked_is_distrusted(tmp_path, monkeypatch):
+    """The model's answer is well formed, but it claims the warship detected while nothing is in view: each
+    phase its plan is blocked by a violated precondition, and after two the embedded planner takes over."""
+    monkeypatch.setenv("NO_PROXY", "127.0.0.1")
+    lie = json.dumps(
+        {
+            "heuristic": "Directly survey the warship",
+            "target": "warship",
+            "s_init": "(not (approached warship)) (detected warship) (not (reported warship))",
+            "s_goal": "(reported warship)",
+        }
+    )
+    with hostile_server("lie", content=lie) as server:
+        remote = RemoteConfig(base_url=server.url, api_key_env="OCEANPLAN_UNSET_KEY", max_failures=2)
+        config = dataclasses.replace(
+            short(llm=LLMConfig(backend="openai", remote=remote)), mission=MissionConfig(max_phases=3, video_frames=0)
+        )
+        tiny = (Path(sim.__file__).parent / "scenarios" / "tiny.toml").read_text()
+        empty = tmp_path / "no_warship.toml"  # no warship to find: every phase's lie stays blocked
+        empty.write_text(tiny[: tiny.index('[[objects]]\nkind = "warship"')])
+        report = run_mission(COMMAND, str(empty), seed=3, out=tmp_path / "out", config=config)
+        assert len(server.requests) == 2
+    assert report["remote"] == {
+        "llm": {
+            "failures": 2,
+            "breaker_open": True,
+            "reason": "its heuristic failed: its plan was blocked: approach(warship): (detected warship) does not hold",
+        }
+    }
+    phases = [e for e in read_events(tmp_path / "out" / "events.jsonl") if e["kind"] == "phase"]
+    assert [e["explanation"].startswith("answer of model 'default'") for e in phases] == [True, True, False]
