@@ -24,7 +24,8 @@ from oceanplan.task import engines
 from oceanplan.task.htn import auv_htn, goal_network
 from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
 from oceanplan.task.problem import atom, with_task
-from oceanplan.task.slots import PlacePool
+from oceanplan.task.places import with_places
+from oceanplan.task.slots import OutsidePhase, PlacePool
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep, Timings
 
 NEGATIVE = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
@@ -158,11 +159,18 @@ class PlanningSession:
         """A validated plan for `task` (default: the base problem's own state and goal). With `places`
         (a mission phase's areas, replacing the base problem's) the task is planned over the session's
         pool of areas and its plan renamed back; a new `base` is prepared afresh."""
-        t0 = time.perf_counter()
         if places is not None:
             if task is None:
                 raise InputError("a phase's places need the task that names them", where="planner")
-            base, task = self._pool.enter(places, task)
+            try:
+                return self._solve(*self._pool.enter(places, task), pooled=True)
+            except OutsidePhase:  # rare: the phase's own problem, in a session of its own (the pool stays)
+                with PlanningSession(with_places(self._pool.domain, places), self.planner, self.htn) as own:
+                    return own.solve(task)
+        return self._solve(base, task, pooled=False)
+
+    def _solve(self, base: Problem | None, task: PlanningTask | None, pooled: bool) -> Plan:
+        t0 = time.perf_counter()
         if base is not None and base is not self.base:
             self.base, self._original, self._prepared, self._goal = base, None, None, None
         original = self._set_task(task)
@@ -179,7 +187,7 @@ class PlanningSession:
             self.check(original, plan)
         validate_s = time.perf_counter() - t2
         parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
-        if places is not None:
+        if pooled:
             steps, methods = self._pool.leave(steps, methods)
         return Plan(steps, self.planner, self.validate, Timings(parse_s, compile_s, search_s, validate_s), methods)
 

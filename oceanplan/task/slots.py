@@ -5,7 +5,9 @@ they the planner's objects, every phase would be a new problem to prepare (groun
 the HTN): most of a phase's planning time. The session plans instead over a pool of area objects
 that never changes (`pool_area_0`, `pool_area_1`, ...) and renames at its boundary: the phase's places
 onto the pool on the way in, the plan's arguments back on the way out. The renaming is a
-bijection on the phase's places; a plan naming a pool object the phase did not use is refused.
+bijection on the phase's places. A plan naming a pool object the phase did not use (a goal that any
+area would serve: the planner may pick an unused one) raises OutsidePhase, and the session solves
+that phase's own problem instead.
 """
 
 from __future__ import annotations
@@ -22,6 +24,10 @@ from oceanplan.types import Literal, PlanningTask, PlanStep
 POOL_PREFIX = "pool_area_"
 POOL_STEP = 8
 """The pool grows in steps of this many objects when a phase offers more places than it holds."""
+
+
+class OutsidePhase(InvalidPlanError):
+    """The plan goes to a pool area that stands for none of the phase's places."""
 
 
 class PlacePool:
@@ -60,6 +66,6 @@ class PlacePool:
     def _out(self, name: str) -> str:
         if name.startswith(POOL_PREFIX) and name[len(POOL_PREFIX) :].isdigit():
             if name not in self._outward:
-                raise InvalidPlanError(f"the plan goes to {name}, a place this phase does not offer")
+                raise OutsidePhase(f"the plan goes to {name}, a place this phase does not offer")
             return self._outward[name]
         return name

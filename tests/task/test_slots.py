@@ -70,3 +70,17 @@ def test_phases_with_new_places_and_goals_reuse_one_preparation(htn):
             if i == 0:
                 prepared = session._prepared
             assert session._prepared is prepared, "a new phase must not prepare the problem again"
+
+
+@pytest.mark.parametrize("htn", [False, True])
+def test_a_goal_any_area_serves_still_goes_to_one_of_the_phases_places(htn):
+    base = _base()
+    names = ["region_1_1", "region_2_2"]
+    with PlanningSession(base, htn=htn) as session:
+        session.solve(_phase(base, names, "", "(explored region_2_2) (detected warship)"), places=tuple(names))
+        plan = session.solve(_phase(base, names, "(explored region_2_2)", "(reported warship)"), places=tuple(names))
+        pooled = session._prepared
+        later = session.solve(_phase(base, names, "", "(explored region_1_1) (detected warship)"), places=tuple(names))
+    assert plan.steps[0].action == "navigate" and plan.steps[0].args[1] == "region_1_1"
+    assert plan.valid and later.valid
+    assert session._prepared is pooled  # the pool's preparation outlives the phase solved on its own
