@@ -127,7 +127,11 @@ class LLMConfig:
     """CPU threads of torch in the embedded model's worker process (0: torch's default). One thread keeps a
     phase under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
     ground_threshold: float = field(default=0.55, metadata=within(-1.0, 1.0))
-    """Least cosine similarity between a command's words and a target's names to ground it."""
+    """Least cosine similarity between the head noun of a command's object (or of its reference) and a target's
+    names to ground it (`oceanplan.llm.grounding`)."""
+    ground_margin: float = field(default=0.05, metadata=within(0.0, 1.0))
+    """A head is refused when another target, or a non-target thing, matches it within this much of its best
+    target: a near-tie is ambiguous, and a pilot is better asked than answered with the wrong object."""
     temperature: float = field(default=0.1, metadata=positive())
     """Softmax temperature of the no-task-planner ablation's sampled action sequences."""
     prior_temperature: float = field(default=0.05, metadata=positive())

@@ -114,6 +114,7 @@ def test_the_defaults_written_out_load_back(tmp_path):
         ("[llm]\nseed = -1\n", "[llm]: seed must be an integer in [0, 4294967295], got -1"),
         ("[llm]\nseed = 4294967296\n", "[llm]: seed must be an integer in [0, 4294967295], got 4294967296"),
         ("[llm]\nground_threshold = 1.5\n", "[llm]: ground_threshold must be a finite number in [-1, 1], got 1.5"),
+        ("[llm]\nground_margin = -0.1\n", "[llm]: ground_margin must be a finite number in [0, 1], got -0.1"),
         ("[llm]\ntemperature = 0\n", "[llm]: temperature must be a finite number > 0, got 0.0"),
         ("[llm.remote]\ntimeout_s = -1\n", "[llm.remote]: timeout_s must be a finite number > 0, got -1.0"),
         ("[vlm.remote]\nretries = -1\n", "[vlm.remote]: retries must be an integer >= 0, got -1"),

@@ -64,4 +64,14 @@
   <other>airplane</other>
   <other>treasure</other>
   <other>mine</other>
+  <other>seaweed</other>
+  <other>seagrass</other>
+  <other>crab</other>
+  <other>lobster</other>
+  <other>seal</other>
+  <other>oil rig</other>
+  <other>car</other>
+  <other>shipping container</other>
+  <other>fishing net</other>
+  <other>aircraft</other>
 </marine_knowledge>

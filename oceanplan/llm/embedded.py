@@ -60,7 +60,7 @@ class EmbeddedPlanner:
         self.config = config or LLMConfig()
         check_against(knowledge, target_names(problem))
         self.encoder = Encoder(self.config.threads)
-        self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold)
+        self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold, self.config.ground_margin)
         self.labels = {t.name: t.label for t in knowledge.targets}
         self.encoder.prefetch(
             [h.where for t in knowledge.targets for h in t.hints]

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from oceanplan.llm.grounding import RELATION
 from oceanplan.llm.knowledge import load_knowledge
+from oceanplan.llm.phrases import RELATION
 from oceanplan.map.picture import Truth, save_picture
 from oceanplan.mission.outputs import versions, write_report
 from sim.pictures import map_image, save_png, save_video

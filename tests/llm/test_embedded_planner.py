@@ -63,7 +63,7 @@ def test_paraphrases_and_synonyms_ground(embedded, command, target, reference):
     [
         ("find the submarine", "'submarine' is closest to 'submarine'"),
         ("bake a cake", "cannot ground the command 'bake a cake'"),
-        ("find my keys", "known targets: warship, glider, coral reef"),
+        ("find my keys", "'keys' matches no target and no known thing"),
         ("!!!", "has no words to ground"),
     ],
 )
