@@ -34,9 +34,10 @@ from typing import NoReturn
 
 import numpy as np
 
+from oceanplan.config import LLMConfig
 from oceanplan.errors import InputError
 from oceanplan.llm.encoder import Encoder
-from oceanplan.llm.knowledge import Knowledge
+from oceanplan.llm.knowledge import Knowledge, load_knowledge
 from oceanplan.llm.phrases import Phrase, parse
 
 SPELLING_RATIO = 0.8
@@ -240,3 +241,10 @@ class Grounder:
             f"cannot ground the command {command!r}: {what}: {verdict.why}{note}; the closest known targets: {closest}",
             where="llm",
         )
+
+
+def ground_command(command: str, config: LLMConfig) -> Grounding:
+    """Ground `command` with the config's knowledge file and thresholds, as the embedded planner will: a
+    mission checks this before it touches its output folder, so a misread command never starts one."""
+    knowledge = load_knowledge(config.knowledge or None)
+    return Grounder(Encoder(config.threads), knowledge, config.ground_threshold, config.ground_margin).ground(command)

@@ -26,6 +26,7 @@ from pathlib import Path
 from oceanplan.config import Config, check_config, load_config
 from oceanplan.errors import OceanPlanError
 from oceanplan.llm import encoder
+from oceanplan.llm.grounding import ground_command
 from oceanplan.llm.planner import find_backend
 from oceanplan.mission.console import Console
 from oceanplan.mission.folder import claim
@@ -96,6 +97,8 @@ def run_mission(
         encoder.start(config.llm.threads)  # the model loads on another core while the rest is checked and set up
     check_names(config, source)
     scen = resolve(scenario, seed)  # what OceanWorld would build: an unknown scenario stops here
+    if find_backend(config.llm.backend).embeds:  # a command naming no known target, or two, starts nothing
+        ground_command(command, config.llm)
     default = Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
     with claim(out, default, overwrite) as folder:  # a folder in use is refused before the heavy imports
         if folder.path != (out or default):

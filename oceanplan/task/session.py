@@ -23,8 +23,8 @@ from oceanplan.errors import InputError, InvalidPlanError, NoPlanError
 from oceanplan.task import engines
 from oceanplan.task.htn import auv_htn, goal_network
 from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
-from oceanplan.task.problem import atom, with_task
 from oceanplan.task.places import with_places
+from oceanplan.task.problem import atom, with_task
 from oceanplan.task.slots import OutsidePhase, PlacePool
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep, Timings
 

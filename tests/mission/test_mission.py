@@ -271,3 +271,11 @@ def test_a_remote_planner_whose_plans_are_blocked_is_distrusted(tmp_path, monkey
     }
     phases = [e for e in read_events(tmp_path / "out" / "events.jsonl") if e["kind"] == "phase"]
     assert [e["explanation"].startswith("answer of model 'default'") for e in phases] == [True, True, False]
+
+
+def test_a_command_naming_a_non_target_starts_no_mission(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["Find the sunken airplane", "--scenario", "tiny", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "'airplane' is closest to 'airplane'" in err and "not a target" in err and "Traceback" not in err
+    assert not out.exists()  # refused before the output folder is claimed
