@@ -58,7 +58,7 @@ SITUATIONS = {
 VARIANTS = {
     "full": "full",
     "no-llm": "no LLM planner (random direction)",
-    "no-task-planner": "no task planner (model orders the actions)",
+    "no-task-planner": "no task planner (embedded sampler: one action per word)",
 }
 PAPER = {1: {"ratio": "no LLM ≈ 3×", "invalid": "6/10"}, 2: {"ratio": "no LLM ≈ 2×", "invalid": "7/10"}}
 """The paper's figures beside the ablation (as in oceanplan/experiments/summary.py)."""

@@ -154,10 +154,19 @@ class LLMConfig:
     remote: RemoteConfig = field(default_factory=RemoteConfig)
     """The chat server of the openai backend (and of the openai proposer)."""
     proposer: str = field(default="embedded", metadata={"choices": ("embedded", "openai")})
-    """Who orders the actions in the no-task-planner ablation: embedded (sampled) or openai (the chat model)."""
+    """Who orders the actions in the no-task-planner ablation: embedded (one action sampled per word of the
+    heuristic: no planning) or openai (the chat model of [llm.remote]). `with_backend` sets openai for an openai
+    config's ablation."""
     seed: int = field(default=0, metadata=within(0, SEED_MAX))
     """Seed of the ablation backends' random choices (no-llm directions, no-task-planner sequences); the
     experiments set it to each run's world seed."""
+
+    def with_backend(self, backend: str) -> LLMConfig:
+        """This config with `backend` in place of its own (an ablation, a `--backend` option). The
+        no-task-planner ablation of an openai config keeps the chat model to order the actions, so that it
+        differs from the full system by the missing task planner alone."""
+        proposer = "openai" if backend == "no-task-planner" and self.backend == "openai" else self.proposer
+        return dataclasses.replace(self, backend=backend, proposer=proposer)
 
 
 @dataclass(frozen=True)

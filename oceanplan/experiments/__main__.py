@@ -24,6 +24,7 @@ import os
 import sys
 from pathlib import Path
 
+from oceanplan.config import load_config
 from oceanplan.errors import InputError, OceanPlanError
 from oceanplan.experiments import search
 from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
@@ -107,10 +108,13 @@ def specs_for(args) -> list[RunSpec]:
     if args.runs > len(seeds):
         raise InputError(f"--runs {args.runs} needs as many seeds, got {len(seeds)}", where="--seeds")
     command, scenario = COMMANDS[args.mission]
+    # an openai config's no-task-planner runs keep its chat model to order the actions (LLMConfig.with_backend)
+    proposer = load_config(args.config).llm.with_backend("no-task-planner").proposer
+    variants = {**VARIANTS, "no-task-planner": (*VARIANTS["no-task-planner"], ("llm", "proposer", proposer))}
     # each run's random choices (the no-LLM directions, the sampled sequences) follow its world seed
     return [
         RunSpec(name, command, scenario, s, str(out / f"{name}-{s}"), args.config, (*overrides, ("llm", "seed", s)))
-        for name, overrides in VARIANTS.items()
+        for name, overrides in variants.items()
         for s in seeds[: args.runs]
     ]
 

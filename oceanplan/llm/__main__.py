@@ -130,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"because: {result['explanation']}")
     if "proposal" in result:
         p = result["proposal"]
-        print(f"proposed plan (no task planner): {p['plan']} -> {'valid' if p['valid'] else p['reason']}")
+        verdict = "valid" if p["valid"] else p["reason"]
+        print(f"proposed plan (no task planner, by the {p['proposer']}): {p['plan']} -> {verdict}")
     return 0
 
 

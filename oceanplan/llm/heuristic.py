@@ -17,11 +17,13 @@ from oceanplan.types import PlanningTask, PlanStep
 
 @dataclass(frozen=True)
 class Proposal:
-    """An action sequence the model proposed without the task planner, and the validator's verdict."""
+    """An action sequence proposed without the task planner, the validator's verdict, and who proposed it
+    (the chat model and its attempt, or the embedded sampler and why)."""
 
     steps: tuple[PlanStep, ...]
     valid: bool
     reason: str
+    proposer: str = "embedded sampler"
 
     def __str__(self) -> str:
         return "[" + ", ".join(map(str, self.steps)) + "]"
@@ -71,6 +73,7 @@ class Heuristic:
                 "plan": str(self.proposal),
                 "valid": self.proposal.valid,
                 "reason": self.proposal.reason,
+                "proposer": self.proposal.proposer,
             }
         return data
 

@@ -77,15 +77,17 @@ def _openai(ctx: PlannerContext) -> LLMPlanner:
 
 
 def _no_task_planner(ctx: PlannerContext) -> LLMPlanner:
-    from oceanplan.chat import ChatClient
+    """The ablation: with proposer openai the chat model gives both the heuristic and the sequence (one
+    client, one breaker), the embedded planner and sampler standing in when it fails."""
     from oceanplan.llm.no_task_planner import ChatProposer, EmbeddedProposer, NoTaskPlanner
+    from oceanplan.llm.openai_backend import OpenAIPlanner
 
-    if ctx.config.proposer == "openai":
-        chat = ChatClient(ctx.config.remote, ctx.log)
-        return NoTaskPlanner(_openai(ctx), ctx.problem, ChatProposer(chat, ctx.problem))
     embedded = _embedded(ctx)
-    proposer = EmbeddedProposer(embedded.encoder, ctx.problem, ctx.config.temperature, ctx.config.seed)
-    return NoTaskPlanner(embedded, ctx.problem, proposer)
+    sampler = EmbeddedProposer(embedded.encoder, ctx.config.temperature, ctx.config.seed)
+    if ctx.config.proposer == "openai":
+        remote = OpenAIPlanner(ctx.problem, ctx.knowledge, ctx.config, log=ctx.log, fallback=lambda: embedded)
+        return NoTaskPlanner(remote, ctx.problem, ChatProposer(remote.chat, remote.breaker, sampler))
+    return NoTaskPlanner(embedded, ctx.problem, sampler)
 
 
 def _no_llm(ctx: PlannerContext) -> LLMPlanner:
@@ -132,9 +134,12 @@ def make_planner(
     log: Callable[[str], object] | None = None,
     backend: str | None = None,
 ) -> LLMPlanner:
-    """Build the configured backend (or `backend`, overriding the config) over `problem`."""
+    """Build the configured backend (or `backend`, overriding the config: `LLMConfig.with_backend`) over
+    `problem`."""
     config = config or LLMConfig()
-    entry = find_backend(backend or config.backend)
+    if backend:
+        config = config.with_backend(backend)
+    entry = find_backend(config.backend)
     ctx = PlannerContext(
         problem or default_problem(), load_knowledge(config.knowledge or None), config, log or LOG.info
     )

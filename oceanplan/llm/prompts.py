@@ -1,12 +1,17 @@
-"""Prompts for chat models: the domain, the knowledge file, the paper's query-response examples.
+"""Prompts for chat models: the domain, the knowledge file, three query-response examples.
 
-The examples' s_init/s_goal are built by the same functions as the embedded backend's, so both
-backends structure heuristics alike.
+The examples are made-up situations, one per decision the planner makes (survey a target in view; pick a
+place by memory and knowledge; pass over an object that lacks what the command places it by), and none is a
+shipped mission's command or scene: examples taken from the missions would hand the model the answers it is
+measured on (tests/llm/test_prompts.py checks both). Their queries are written by `user_prompt`, the live
+prompt's own function, and their s_init/s_goal by the embedded backend's templates, so both backends
+structure heuristics alike.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 
 from openai.types.chat import ChatCompletionMessageParam, ChatCompletionUserMessageParam
 from unified_planning.model import Problem
@@ -14,7 +19,8 @@ from unified_planning.model import Problem
 from oceanplan.llm.heuristic import explore_text, survey_text
 from oceanplan.llm.knowledge import Knowledge
 from oceanplan.llm.semantic_map import SemanticMap
-from oceanplan.types import SceneDescription
+from oceanplan.map.places import Place
+from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
 
 
 def _domain(problem: Problem) -> str:
@@ -41,28 +47,97 @@ def _answer(heuristic: str, target: str, texts: tuple[str, str]) -> str:
     return json.dumps({"heuristic": heuristic, "target": target, "s_init": texts[0], "s_goal": texts[1]})
 
 
+def _place(name: str, text: str, kind: str = "frontier") -> Place:
+    """A candidate place as the map offers it; only its name and words reach the prompt."""
+    return Place(name, 0.0, 0.0, kind, 0.0, 0.0, 0.0, 0.0, text)
+
+
+def _view(objects: tuple[Observation, ...], landscape: str, area: str) -> SceneDescription:
+    return SceneDescription(objects, (LandscapeDescriptor(landscape, area),))
+
+
+@dataclass(frozen=True)
+class Example:
+    """One made-up phase: what the pilot typed, what the vehicle sees and remembers, and the answer."""
+
+    command: str
+    scene: SceneDescription
+    semantic_map: SemanticMap
+    answer: str
+
+    @property
+    def query(self) -> str:
+        return user_prompt(self.command, self.scene, self.semantic_map)
+
+
+def _example(
+    command: str,
+    scene: SceneDescription,
+    places: tuple[Place, ...],
+    answer: str,
+    earlier: tuple[SceneDescription, ...] = (),
+    explored: tuple[str, ...] = (),
+) -> Example:
+    """An example whose semantic map holds the `earlier` phases' scenes, then this one's with its places."""
+    semantic_map = SemanticMap()
+    for seen in earlier:
+        semantic_map = semantic_map.update(seen)
+    return Example(command, scene, semantic_map.update(scene, places, explored), answer)
+
+
+CANYON = (
+    "an unexplored narrow canyon on deepening seabed about 260 m north-west, 1.5 ha, 2.6 % of the target probability"
+)
 EXAMPLES = (
-    (
-        "Command: Search the aborted warship\nObjects in view: a warship center-far\nLandscapes in view: none",
-        _answer("Directly survey the warship", "warship", survey_text("warship")),
-    ),
-    (
-        "Command: Search the coral reef\nObjects in view: none\n"
-        "Landscapes in view: a bright plain on the left; a dark rocky hill on the right",
-        _answer(
-            "Explore the bright plain on the left: coral reefs grow on bright shallow plains with ample sunlight",
-            "coral_reef",
-            explore_text("coral_reef", "left"),
+    _example(
+        "Inspect the coral reef",
+        _view((Observation("coral_reef", "center-far", 0.86),), "bright plain", "front"),
+        (
+            _place(
+                "region_6_9", "a partly explored bright plain about 30 m north, 0.5 ha, 9.4 % of the target probability"
+            ),
+            _place(
+                "region_5_8", "an unexplored dark rocky hill about 60 m west, 1 ha, 0.6 % of the target probability"
+            ),
         ),
+        _answer("Directly survey the coral reef", "coral_reef", survey_text("coral_reef")),
     ),
-    (
-        "Command: Search the glider near coral reef\nObjects in view: a warship right-far; a glider right-far\n"
-        "Landscapes in view: none",
+    _example(
+        "Find the lost sea glider",
+        _view((), "dark rocky hill", "front"),
+        (
+            _place("region_14_2", "the warship seen (confidence 0.78) about 90 m south-east", "sighting"),
+            _place(
+                "region_10_6",
+                "an unexplored bright plain about 120 m north-west, 2 ha, 2.1 % of the target probability",
+            ),
+            _place("region_12_5", "a dark rocky hill about 40 m north, 0.5 ha, 0.3 % of the target probability"),
+        ),
         _answer(
-            "Search the left area for the other glider near the coral reef", "glider", explore_text("glider", "left")
+            "Search the warship seen about 90 m south-east for the glider: gliders are often deployed near wrecks "
+            "and ships to monitor them",
+            "glider",
+            explore_text("glider", "region_14_2", ("region_12_5",)),
+        ),
+        earlier=(_view((Observation("warship", "right-far", 0.78),), "dark rocky hill", "right"),),
+        explored=("region_12_5",),
+    ),
+    _example(
+        "Look for the shipwreck with a glider beside it",
+        _view((Observation("warship", "left-far", 0.74),), "bright plain", "left"),
+        (
+            _place("region_3_12", CANYON),
+            _place("region_6_10", "the warship seen (confidence 0.74) about 40 m west", "sighting"),
+        ),
+        _answer(
+            f"The warship in view has no glider beside it: search {CANYON} for another warship: warships and wrecks "
+            "lie on the dark deep seabed and at the bottom of canyons",
+            "warship",
+            explore_text("warship", "region_3_12"),
         ),
     ),
 )
+"""Made-up phases, none a shipped mission's (see the module docstring)."""
 
 
 def system_prompt(problem: Problem, knowledge: Knowledge) -> str:
@@ -89,8 +164,8 @@ def messages(
     problem: Problem, knowledge: Knowledge, command: str, scene: SceneDescription, semantic_map: SemanticMap
 ) -> list[ChatCompletionMessageParam]:
     out: list[ChatCompletionMessageParam] = [{"role": "system", "content": system_prompt(problem, knowledge)}]
-    for query, response in EXAMPLES:
-        out += [{"role": "user", "content": query}, {"role": "assistant", "content": response}]
+    for example in EXAMPLES:
+        out += [{"role": "user", "content": example.query}, {"role": "assistant", "content": example.answer}]
     out.append({"role": "user", "content": user_prompt(command, scene, semantic_map)})
     return out
 

@@ -331,6 +331,7 @@ class Mission:
                 plan=str(heuristic.proposal),
                 valid=heuristic.proposal.valid,
                 reason=heuristic.proposal.reason,
+                proposer=heuristic.proposal.proposer,
             )
             plan = Plan(heuristic.proposal.steps, self.llm.name, heuristic.proposal.valid)
         else:

@@ -82,6 +82,17 @@ def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):
     assert [s.config().llm.seed for s in specs if s.label == "no-llm"] == [10, 11, 12]  # independent draws
 
 
+def test_an_openai_configs_ablation_has_the_chat_model_order_the_actions(tmp_path):
+    config = tmp_path / "c.toml"
+    config.write_text('[llm]\nbackend = "openai"\n')
+    args = argparse.Namespace(experiment="ablation", mission=1, runs=1, seeds="5", config=str(config), out=tmp_path)
+    llm = {s.label: s.config().llm for s in specs_for(args)}
+    assert (llm["full"].backend, llm["no-task-planner"].backend) == ("openai", "no-task-planner")
+    assert llm["no-task-planner"].proposer == "openai"
+    args.config = None
+    assert {s.label: s.config().llm.proposer for s in specs_for(args)}["no-task-planner"] == "embedded"
+
+
 def test_summary_ratios_and_invalid_plan_counts():
     reports = [
         {

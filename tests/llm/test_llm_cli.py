@@ -67,7 +67,7 @@ def test_no_task_planner_backend_prints_its_proposal(capsys):
         main(["ground", "Search the aborted warship", "--seen", "warship center-far", "--backend", "no-task-planner"])
         == 0
     )
-    assert "proposed plan (no task planner): [" in capsys.readouterr().out
+    assert "proposed plan (no task planner, by the embedded sampler): [" in capsys.readouterr().out
 
 
 def test_openai_backend_without_a_server_falls_back_and_logs(tmp_path, capsys, monkeypatch):
@@ -98,6 +98,16 @@ def test_openai_backend_without_a_server_falls_back_and_logs(tmp_path, capsys, m
     assert data["backend"].startswith("embedded (fallback from openai: APIConnectionError")
     text = log.read_text()
     assert "llm prompt to http://127.0.0.1:9/v1" in text and "falling back" in text and "sk-cli-SECRET" not in text
+
+
+def test_no_task_planner_on_an_openai_config_asks_the_chat_model_and_says_who_proposed(tmp_path, capsys):
+    config = tmp_path / "c.toml"
+    config.write_text('[llm]\nbackend = "openai"\n[llm.remote]\nbase_url = "http://127.0.0.1:9/v1"\nretries = 0\n')
+    argv = ["ground", "survey the wreck", "--seen", "warship center-far", "--backend", "no-task-planner"]
+    assert main([*argv, "--config", str(config), "--log", str(tmp_path / "llm.log")]) == 0
+    out = capsys.readouterr().out
+    assert "proposed plan (no task planner, by the embedded sampler (fallback from openai: APIConnectionError" in out
+    assert "You order the actions" in (tmp_path / "llm.log").read_text()  # the chat model was asked
 
 
 def test_a_server_echoing_the_authorization_header_never_gets_the_key_printed(tmp_path, capfd, monkeypatch):

@@ -39,3 +39,17 @@ def test_proposer_is_one_of_the_known(tmp_path):
     path.write_text('[llm]\nproposer = "gpt"\n')
     with pytest.raises(InputError, match="proposer = 'gpt' is not one of: embedded, openai"):
         load_config(path)
+
+
+def test_an_openai_configs_no_task_planner_ablation_keeps_its_chat_model():
+    """`with_backend` is how an ablation or `--backend` replaces the configured backend."""
+    openai = LLMConfig(backend="openai", seed=3)
+    ablation = openai.with_backend("no-task-planner")
+    assert (ablation.backend, ablation.proposer, ablation.seed, ablation.remote) == (
+        "no-task-planner",
+        "openai",
+        3,
+        openai.remote,
+    )
+    assert LLMConfig().with_backend("no-task-planner").proposer == "embedded"
+    assert openai.with_backend("no-llm").proposer == "embedded"

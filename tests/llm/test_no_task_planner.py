@@ -1,21 +1,38 @@
-"""The "LLM without task planner" ablation: proposals from action names only, judged by UP's validator."""
+"""The "LLM without task planner" ablation: proposals from action names only, judged by UP's validator.
+
+The chat proposer is tested end to end: an openai config's ablation built by `make_planner`, against the
+loopback server replaying scripted chat completions.
+"""
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import pytest
 
+from oceanplan.chat import Guarded
+from oceanplan.config import LLMConfig, RemoteConfig
 from oceanplan.errors import InputError
 from oceanplan.llm.heuristic import Heuristic, structured, survey_text
-from oceanplan.llm.no_task_planner import EmbeddedProposer, NoTaskPlanner, parse_steps
+from oceanplan.llm.no_task_planner import ChatProposer, EmbeddedProposer, NoTaskPlanner, parse_steps
+from oceanplan.llm.planner import make_planner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import Observation, SceneDescription
+from tests.replay_server import replay_server
 
 SCENE = SceneDescription((Observation("warship", "center-far"),))
+COMMAND = "Search the aborted warship"
 PAPERS_WRONG_PLAN = (
     '{"plan": ["navigate(ecomapper, front)", "sense(ecomapper, warship)", "approach(warship)", '
     '"navigate(ecomapper, front)", "sense(ecomapper, warship)", "capture(warship)", '
     '"report(warship)"]}'
 )
+RESPONSES = {
+    **json.loads((Path(__file__).parent / "data" / "chat_responses.json").read_text()),
+    "plan_backwards": 'Sure:\n```json\n{"plan": ["capture(warship)", "approach(warship)", "report(warship)"]}\n```',
+    "plan_nested": '{"plan": ' + "[" * 40 + "]" * 40 + "}",
+}
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +41,7 @@ def survey(auv_problem):
 
 
 def ablation(embedded, problem, seed=0):
-    return NoTaskPlanner(embedded, problem, EmbeddedProposer(embedded.encoder, problem, 0.1, seed))
+    return NoTaskPlanner(embedded, problem, EmbeddedProposer(embedded.encoder, 0.1, seed))
 
 
 def test_validator_accepts_the_task_planners_plan_and_rejects_the_papers_wrong_one(embedded, auv_problem, survey):
@@ -45,6 +62,9 @@ def test_validator_accepts_the_task_planners_plan_and_rejects_the_papers_wrong_o
         ('{"plan": ["approach(left)"]}', "'left' is not a target"),
         ('{"plan": "approach(warship)"}', "expected a list of action strings"),
         ('{"plan": [', "invalid JSON"),
+        ("[" * 70_000, "the answer is 70000 characters long"),
+        (RESPONSES["plan_nested"], "JSON nested deeper than 32 levels"),
+        (json.dumps({"plan": ["report(warship)"] * 65}), "the plan has 65 steps; at most 64 are accepted"),
     ],
 )
 def test_unusable_proposals_are_named(auv_problem, text, fragment):
@@ -56,9 +76,94 @@ def test_proposals_are_seeded_and_judged(embedded, auv_problem):
     runs = []
     for _ in range(2):
         judge = ablation(embedded, auv_problem, seed=7)
-        runs.append([judge.plan("Search the aborted warship", SCENE, SemanticMap()) for _ in range(10)])
+        runs.append([judge.plan(COMMAND, SCENE, SemanticMap()) for _ in range(10)])
     assert [h.proposal for h in runs[0]] == [h.proposal for h in runs[1]]
     assert {s.action for h in runs[0] for s in h.proposal.steps} <= {a.name for a in auv_problem.actions}
     for h in runs[0]:
         assert h.backend == "no-task-planner" and h.text == "Directly survey the warship"
         assert h.proposal.valid == judge.validate(h, h.proposal.steps)[0]
+        assert h.proposal.proposer == "embedded sampler"
+
+
+@pytest.fixture()
+def server(monkeypatch):
+    monkeypatch.setenv("NO_PROXY", "127.0.0.1")
+    monkeypatch.setenv("OCEANPLAN_TEST_KEY", "sk-test-ablation")
+    with replay_server(RESPONSES) as httpd:
+        yield httpd
+
+
+def chat_ablation(server, auv_problem, *script, **remote):
+    """The ablation an openai config's experiments run (`with_backend`), on the replay server; and its log."""
+    settings = {
+        "base_url": f"http://127.0.0.1:{server.server_port}/v1",
+        "model": "replay",
+        "api_key_env": "OCEANPLAN_TEST_KEY",
+        "timeout_s": 2.0,
+        "retries": 0,
+        "reprompts": 1,
+        **remote,
+    }
+    config = LLMConfig(backend="openai", remote=RemoteConfig(**settings)).with_backend("no-task-planner")
+    assert (config.backend, config.proposer) == ("no-task-planner", "openai")
+    server.script = list(script)
+    logs: list[str] = []
+    planner = make_planner(config, auv_problem, log=logs.append)
+    assert isinstance(planner, NoTaskPlanner) and isinstance(planner.proposer, ChatProposer)
+    return planner, logs
+
+
+def test_an_openai_ablation_has_the_chat_model_order_the_actions(server, auv_problem):
+    planner, logs = chat_ablation(
+        server,
+        auv_problem,
+        ("answer", "bare_json"),
+        ("answer", "plan_backwards"),
+        ("answer", "bare_json"),
+        ("answer", "plan_valid"),
+    )
+    first, second = (planner.plan(COMMAND, SCENE, SemanticMap()) for _ in range(2))
+    assert first.backend == second.backend == "no-task-planner" and first.text == "Directly survey the warship"
+    # the model's own order, judged and not repaired
+    assert str(first.proposal) == "[capture(warship), approach(warship), report(warship)]"
+    assert (first.proposal.valid, first.proposal.reason) == (False, "inapplicable action capture(warship)")
+    assert str(second.proposal) == "[approach(warship), capture(warship), report(warship)]" and second.proposal.valid
+    assert first.proposal.proposer == "openai model 'replay' at attempt 1"
+    # the heuristic's request, then the sequence's: actions and parameters, never what they need or do
+    assert len(server.requests) == 4
+    system, user = server.requests[1]["body"]["messages"]
+    assert "navigate(auv - auv, area - area)" in system["content"] and "front - area" in system["content"]
+    assert "precondition" not in system["content"] and "approached" not in system["content"]
+    assert user["content"] == "Plan heuristic: Directly survey the warship (target: warship)."
+    assert isinstance(planner, Guarded) and not planner.breaker.open  # the report's `remote` reads it
+    assert any(line.startswith("llm prompt") and "You order the actions" in line for line in logs)
+
+
+def test_rejected_sequences_are_sent_back_then_the_sampler_proposes_saying_so(server, auv_problem, embedded):
+    planner, logs = chat_ablation(
+        server, auv_problem, ("answer", "bare_json"), ("answer", "prose_only"), ("answer", "plan_nested")
+    )
+    h = planner.plan(COMMAND, SCENE, SemanticMap())
+    assert len(server.requests) == 3  # the heuristic, the sequence and one re-prompt (reprompts = 1)
+    resent = server.requests[2]["body"]["messages"]
+    assert resent[-2] == {"role": "assistant", "content": RESPONSES["prose_only"]}
+    assert "rejected: proposed plan: no JSON plan in the answer" in resent[-1]["content"]
+    assert h.proposal.proposer == (
+        "embedded sampler (fallback from openai: invalid answer: proposed plan: "
+        "JSON nested deeper than 32 levels (at column 41))"
+    )
+    # what the sampler with the config's temperature and seed gives for this heuristic
+    steps, _ = EmbeddedProposer(embedded.encoder, 0.1, 0).propose(h, auv_problem)
+    assert h.proposal.steps == steps and steps
+    assert any("llm proposer falling back to the embedded sampler" in line for line in logs)
+
+
+def test_the_proposer_shares_the_planners_breaker(server, auv_problem):
+    """A server that fails the heuristic and then the sequence has failed twice: with max_failures = 2 it is
+    not asked again, for either."""
+    planner, _ = chat_ablation(server, auv_problem, ("status", 400), ("status", 400), max_failures=2)
+    first, second = (planner.plan(COMMAND, SCENE, SemanticMap()) for _ in range(2))
+    assert len(server.requests) == 2
+    assert first.proposal.proposer.startswith("embedded sampler (fallback from openai: BadRequestError")
+    assert second.proposal.proposer.startswith("embedded sampler (openai distrusted after 2 failures in a row")
+    assert planner.breaker.state().failures == 2 and planner.breaker.open

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from oceanplan.config import LLMConfig, RemoteConfig
+from oceanplan.llm import prompts
 from oceanplan.llm.openai_backend import OpenAIPlanner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.types import Observation, SceneDescription
@@ -77,7 +78,7 @@ def test_valid_answers_amid_chatter_are_used(make, server, name):
     assert request["path"] == "/v1/chat/completions" and request["auth"] == f"Bearer {KEY}"
     messages = request["body"]["messages"]
     assert messages[0]["role"] == "system" and "(detected ?t - target)" in messages[0]["content"]
-    assert "Directly survey the warship" in messages[2]["content"]  # the paper's query-response example
+    assert messages[2]["content"] == prompts.EXAMPLES[0].answer  # the made-up query-response examples
     assert "a warship center-far" in messages[-1]["content"]
     assert any(line.startswith("llm prompt") for line in logs) and any("llm response" in line for line in logs)
     assert not any(KEY in line for line in logs)
@@ -127,27 +128,6 @@ def test_client_errors_and_garbage_fall_back_without_retrying(make, server, step
     h = plan(planner)
     assert h.backend.startswith("embedded (fallback from openai") and sleeps == []
     assert len(server.requests) == 1 and not any(KEY in line for line in logs)
-
-
-def test_chat_proposer_plans_are_judged_not_repaired(make, server, auv_problem):
-    from oceanplan.llm.no_task_planner import ChatProposer, NoTaskPlanner
-
-    planner, _, _ = make(
-        ("answer", "bare_json"),
-        ("answer", "plan_valid"),
-        ("answer", "bare_json"),
-        ("answer", "plan_paper_wrong"),
-        ("answer", "bare_json"),
-        ("answer", "plan_unknown_action"),
-    )
-    ablation = NoTaskPlanner(planner, auv_problem, ChatProposer(planner.chat, auv_problem))
-    proposals = [plan(ablation).proposal for _ in range(3)]
-    assert [p.valid for p in proposals] == [True, False, False]
-    assert str(proposals[0]) == "[approach(warship), capture(warship), report(warship)]"
-    assert proposals[1].reason == "inapplicable action navigate(ecomapper, front)"
-    assert proposals[2].reason.startswith("unusable answer: proposed plan: unknown action 'survey(warship)'")
-    prompt = server.requests[1]["body"]["messages"][0]["content"]
-    assert "approach(t - target)" in prompt and "precondition" not in prompt and "Directly survey" in prompt
 
 
 def test_a_hung_server_costs_a_budget_per_phase_until_the_breaker_opens(make):
