@@ -353,11 +353,11 @@ def load(name_or_path: str | Path, seed: int | None = None) -> Scenario:
 
 def resolve(scenario: Scenario | str | Path, seed: int | None = None) -> Scenario:
     """What a world built from ``scenario`` with ``seed`` runs: a Scenario as it is; a generated name
-    (``procedural:...``) is generated from ``seed``; a shipped name or a file loads as it is (the world's
+    (``random``, ``procedural:...``) is generated from ``seed``; a shipped name or a file loads as it is (the world's
     seed then replaces only the noise, currents and seeded draws)."""
     if isinstance(scenario, Scenario):
         return scenario
-    return load(scenario, seed if str(scenario).startswith(PROCEDURAL) else None)
+    return load(scenario, seed if is_generated(str(scenario)) else None)
 
 
 def random_scenario(seed: int, size_m: float = 2000.0) -> Scenario:

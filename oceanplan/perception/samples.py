@@ -28,12 +28,18 @@ STANDOFF_M = 1.0
 SCENARIOS = ("mission1", "mission2", "tiny")
 
 
-def frames(count: int, seeds: range, rng: np.random.Generator, scenarios: tuple[str, ...] = SCENARIOS):
+def frames(
+    count: int,
+    seeds: range,
+    rng: np.random.Generator,
+    scenarios: tuple[str, ...] = SCENARIOS,
+    generated: str = "random",
+):
     """Yield (scenario name, rgb, ground truth in view, kinds in view beyond visibility, true landscape kinds of
     the left, front and right thirds 15 m ahead, the seabed frame, and the kinds where its thirds' centre
-    rays meet the seabed (None: not within the far plane)) for `count` frames, from the random worlds
-    `seeds` and the named `scenarios`."""
-    names = [("random", s) for s in seeds] + [(name, None) for name in scenarios]
+    rays meet the seabed (None: not within the far plane)) for `count` frames, from the `generated` worlds
+    (`random` or `procedural:<family>`) of `seeds` and the named `scenarios`."""
+    names = [(generated, s) for s in seeds] + [(name, None) for name in scenarios]
     per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
     made = 0
     for (name, seed), quota in zip(names, per_world):
@@ -77,11 +83,17 @@ def frames(count: int, seeds: range, rng: np.random.Generator, scenarios: tuple[
             world.close()
 
 
-def sense_views(count: int, seeds: range, rng: np.random.Generator, scenarios: tuple[str, ...] = SCENARIOS[:2]):
+def sense_views(
+    count: int,
+    seeds: range,
+    rng: np.random.Generator,
+    scenarios: tuple[str, ...] = SCENARIOS[:2],
+    generated: str = "random",
+):
     """Yield (level frame, its seabed frame, kinds visible in each) for `count` views of a sense sweep taken
     level at the missions' cruise depth (9 m), within 25 m across of an object or, one in three, 40-120 m
     away: what the missions detect from. The mission worlds with objects on canyon floors come first."""
-    names = [(name, None) for name in scenarios] + [("random", s) for s in seeds]
+    names = [(name, None) for name in scenarios] + [(generated, s) for s in seeds]
     per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
     for (name, seed), quota in zip(names, per_world):
         world = OceanWorld(name, seed=seed)
@@ -105,6 +117,28 @@ def sense_views(count: int, seeds: range, rng: np.random.Generator, scenarios: t
                 k += 1
         finally:
             world.close()
+
+
+def anywhere(count: int, name: str, seed: int, rng: np.random.Generator):
+    """Yield (rgb, kinds visible, kinds faint or too small to count) for `count` frames from random places of
+    a whole world, 1.5-10 m above the seabed, level or pitched down to it: mostly bare canyons, hills and
+    plains far from any object, the ground a long search crosses and a detector must not see targets in."""
+    world = OceanWorld(name, seed=seed)
+    try:
+        size_m, k = world.scenario.size_m, 0
+        while k < count:
+            x, y = rng.uniform(0.05, 0.95, 2) * size_m
+            z = min(float(world.heights.height_at(x, y)) + rng.uniform(1.5, 10.0), -1.0)
+            world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), 0.0)
+            size = SIZES[k % len(SIZES)]
+            pitch = SEABED_PITCH if k % 2 else rng.uniform(-0.3, 0.1)
+            seen = world.objects_in_view(size, size, pitch_offset=pitch)
+            least = max(3, round(VLMConfig().min_area * size * size))
+            rgb = world.camera(size, size, pitch_offset=pitch).rgb
+            yield rgb, {v.kind for v in seen if v.pixels >= least}, {v.kind for v in seen} | beyond(world)
+            k += 1
+    finally:
+        world.close()
 
 
 def beyond(world: OceanWorld) -> set[str]:

@@ -5,14 +5,18 @@
 
 Candidates are what the embedded detector finds with a check that accepts every blob (colour evidence
 from CANDIDATE_CONFIDENCE on), in level frames (`samples.frames`) and in both frames of sense views
-(`samples.sense_views`) of the random worlds `first_world`... only: never the benchmark's worlds (200
-on) nor the mission scenarios. A candidate is positive when ground truth shows its class in that frame
-(at least the detector's least area) and negative when it shows none of it; a class present only as
-specks or beyond the visibility range is left out, as the benchmark leaves it. The last `val_worlds`
-worlds are held out: the threshold is the one that maximises min(precision, recall) on them, the objects
-no candidate covered counting as misses. Writes the weights and a JSON of the config, the loss curve and
-the validation figures. The defaults were chosen on the validation worlds' loss: with half the frames,
-or twice the epochs, the network fitted its training blobs and lost precision on the held-out ones.
+(`samples.sense_views`) of the random worlds `first_world`... and of the procedural worlds
+`first_procedural`... of each family (development seeds, never the search benchmark's), with frames
+from random places of those whole worlds (`samples.anywhere`: bare canyons and hills, where a detector
+fit on the random worlds alone saw warships); never the benchmark's worlds (200 on) nor the mission
+scenarios. A candidate is positive when ground truth shows its class in that frame (at least the
+detector's least area) and negative when it shows none of it; a class present only as specks or beyond
+the visibility range is left out, as the benchmark leaves it. The last `val_worlds` random worlds and
+the last procedural world of each family are held out: the threshold is the one that maximises
+min(precision, recall) on them, the objects no candidate covered counting as misses. Writes the
+weights and a JSON of the config, the loss curve and the validation figures. The defaults were chosen
+on the validation worlds' loss: with half the frames, or twice the epochs, the network fitted its
+training blobs and lost precision on the held-out ones.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ from tqdm import tqdm
 from oceanplan.config import VLMConfig
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.references import REFERENCE_DIR, load_references
-from oceanplan.perception.samples import frames, sense_views
+from oceanplan.perception.samples import anywhere, frames, sense_views
 from oceanplan.perception.verifier import CLASSES, Candidate, Verifier, network
 
 
@@ -48,6 +52,18 @@ class TrainConfig:
     """Level frames placed around objects and in random directions (as the benchmark places them)."""
     views: int = 960
     """Sense views at the cruise depth: each gives a level and a seabed frame."""
+    families: str = "wreck,glider-reef"
+    """Procedural families (comma list, `sim.procedural`) whose worlds add frames; empty: random worlds only."""
+    first_procedural: int = 2000
+    """Seed of the first procedural world of each family (development seeds, 0-9999)."""
+    procedural_worlds: int = 4
+    """Procedural worlds per family; the last is held out with the validation worlds."""
+    procedural_frames: int = 400
+    """Level frames around objects per family (as `frames` places them)."""
+    procedural_views: int = 120
+    """Sense views per family."""
+    anywhere: int = 80
+    """Frames from random places of each procedural world (`samples.anywhere`)."""
     placement_seed: int = 1
     """Seed of the camera placements (the benchmark uses 2)."""
     hidden: int = 32
@@ -64,14 +80,28 @@ class TrainConfig:
     """Folder the weights and their JSON go to; empty: the shipped references folder the detector loads from."""
 
 
-PRESETS = {"smoke": {"worlds": 2, "val_worlds": 1, "frames": 12, "views": 4, "epochs": 5}}
+PRESETS = {
+    "smoke": {
+        "worlds": 2,
+        "val_worlds": 1,
+        "frames": 12,
+        "views": 4,
+        "epochs": 5,
+        "families": "wreck",
+        "procedural_worlds": 1,
+        "procedural_frames": 3,
+        "procedural_views": 2,
+        "anywhere": 3,
+    }
+}
 
 
 @dataclass(frozen=True)
 class Frame:
     """One labelled frame: its world, the candidates found, the classes truly visible and those left out."""
 
-    world: int
+    world: str
+    """`random:<seed>` or `procedural:<family>:<seed>`: what the validation split holds out."""
     candidates: tuple[Candidate, ...]
     visible: frozenset[str]
     ignored: frozenset[str]
@@ -96,21 +126,43 @@ def collect(cfg: TrainConfig) -> list[Frame]:
     rng = np.random.default_rng(cfg.placement_seed)
     out: list[Frame] = []
 
-    def add(world: int, rgb: np.ndarray, visible: set[str], ignored: set[str]) -> None:
+    def add(world: str, rgb: np.ndarray, visible: set[str], ignored: set[str]) -> None:
         recorder.found.clear()
         detector.detect(rgb)
         out.append(Frame(world, tuple(recorder.found), frozenset(visible), frozenset(ignored - visible)))
 
-    per_frames, per_views = max(1, cfg.frames // cfg.worlds), max(1, cfg.views // cfg.worlds)
-    for world in tqdm(range(cfg.first_world, cfg.first_world + cfg.worlds), desc="worlds", unit="world"):
-        one = range(world, world + 1)
-        for _, rgb, seen, far, *_ in frames(per_frames, one, rng, scenarios=()):
-            least = max(3, round(config.min_area * rgb.shape[0] * rgb.shape[1]))
-            add(world, rgb, {v.kind for v in seen if v.pixels >= least}, {v.kind for v in seen} | far)
-        for rgb, seabed, level, below in sense_views(per_views, one, rng, scenarios=()):
-            add(world, rgb, level, set())
-            add(world, seabed, below, set())
+    def add_worlds(generated: str, seeds: range, n_frames: int, n_views: int) -> None:
+        for seed in tqdm(seeds, desc=generated, unit="world"):
+            one, world = range(seed, seed + 1), f"{generated}:{seed}"
+            for _, rgb, seen, far, *_ in frames(n_frames, one, rng, scenarios=(), generated=generated):
+                least = max(3, round(config.min_area * rgb.shape[0] * rgb.shape[1]))
+                add(world, rgb, {v.kind for v in seen if v.pixels >= least}, {v.kind for v in seen} | far)
+            for rgb, seabed, level, below in sense_views(n_views, one, rng, scenarios=(), generated=generated):
+                add(world, rgb, level, set())
+                add(world, seabed, below, set())
+            if generated.startswith("procedural:"):
+                for rgb, visible, ignored in anywhere(cfg.anywhere, generated, seed, rng):
+                    add(world, rgb, visible, ignored)
+
+    add_worlds(
+        "random",
+        range(cfg.first_world, cfg.first_world + cfg.worlds),
+        max(1, cfg.frames // cfg.worlds),
+        max(1, cfg.views // cfg.worlds),
+    )
+    n = max(1, cfg.procedural_worlds)
+    for family in _families(cfg):
+        add_worlds(
+            f"procedural:{family}",
+            range(cfg.first_procedural, cfg.first_procedural + n),
+            max(1, cfg.procedural_frames // n),
+            max(1, cfg.procedural_views // n),
+        )
     return out
+
+
+def _families(cfg: TrainConfig) -> list[str]:
+    return [f for f in cfg.families.split(",") if f] if cfg.procedural_worlds > 0 else []
 
 
 def rows(data: list[Frame]) -> tuple[np.ndarray, np.ndarray]:
@@ -149,7 +201,9 @@ def scores(verifier: Verifier, data: list[Frame], threshold: float) -> dict:
 def train(cfg: TrainConfig) -> tuple[Verifier, dict]:
     t0 = time.perf_counter()
     data = collect(cfg)
-    held = set(range(cfg.first_world + cfg.worlds - cfg.val_worlds, cfg.first_world + cfg.worlds))
+    last = cfg.first_world + cfg.worlds
+    held = {f"random:{w}" for w in range(last - cfg.val_worlds, last)}
+    held |= {f"procedural:{f}:{cfg.first_procedural + cfg.procedural_worlds - 1}" for f in _families(cfg)}
     fit, val = [f for f in data if f.world not in held], [f for f in data if f.world in held]
     x, y = rows(fit)
     torch.manual_seed(cfg.seed)
