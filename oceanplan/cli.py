@@ -1,15 +1,22 @@
-"""The `oceanplan` console script: `oceanplan solve ...` and the other subcommands."""
+"""The `oceanplan` console script: `oceanplan solve ...` and the other subcommands.
+
+Each subcommand ends as its own CLI does: one line on stderr and exit 2 for bad input, 3 for an internal
+error, `--debug` for the traceback (`oceanplan.errors.cli_main`).
+"""
 
 from __future__ import annotations
 
 import sys
 from collections.abc import Callable
 
+from oceanplan.errors import cli_main
+
 
 def _solve(argv: list[str]) -> int:
     from oceanplan.solve import main
 
-    return main(argv)
+    # solve's parser has no --debug of its own: the console script's guard below reads it
+    return main([a for a in argv if a != "--debug"])
 
 
 def _llm(argv: list[str]) -> int:
@@ -38,8 +45,8 @@ COMMANDS: dict[str, Callable[[list[str]], int]] = {
 }
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
+@cli_main
+def main(argv: list[str]) -> int:
     if not argv or argv[0] not in COMMANDS:
         print(f"usage: oceanplan {{{','.join(COMMANDS)}}} ...", file=sys.stderr)
         return 0 if argv and argv[0] in ("-h", "--help") else 2

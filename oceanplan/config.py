@@ -137,7 +137,7 @@ class LLMConfig:
     """Backend name: embedded (offline sentence embeddings, default), openai, no-task-planner, no-llm."""
     knowledge: str = ""
     """Marine-knowledge XML file; empty means the shipped oceanplan/data/marine_knowledge.xml."""
-    threads: int = field(default=1, metadata=at_least(0))
+    threads: int = field(default=1, metadata=within(0, 1024))
     """CPU threads of torch in the embedded model's worker process (0: torch's default). One thread keeps a
     phase under 50 ms when other processes load the cores; two are ~2x faster only on idle cores."""
     ground_threshold: float = field(default=0.55, metadata=within(-1.0, 1.0))
@@ -247,7 +247,7 @@ class MissionConfig:
     """Simulated seconds before the mission gives up (its battery: two hours)."""
     video_frames: int = field(default=400, metadata=at_least(0))
     """At most this many forward-camera frames go into the mission video (0: no video)."""
-    torch_threads: int = field(default=1, metadata=at_least(0))
+    torch_threads: int = field(default=1, metadata=within(0, 1024))
     """CPU threads of torch in the mission's process: the navigate policy and the detection verifier (0:
     torch's default). Their batches of one gain nothing from more; one leaves the other core to the
     language model's worker, and to the other runs of an experiment."""
@@ -321,7 +321,7 @@ def _check_value(where: str, key: str, value: Any, kind: Any, spec: dataclasses.
             return value
         return tuple(_check_value(where, f"{key}[{i}]", v, element, spec) for i, v in enumerate(value))
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
-        value = float(value)
+        value = float(value) if abs(value) < 2**1023 else math.inf  # refused below, as infinity is
     if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
         raise InputError(f"{key} must be a {kind.__name__}, got {value!r}", where=where)
     allowed = spec.metadata.get("choices")
@@ -359,18 +359,38 @@ def _section(defaults: Any, data: Any, path: str, name: str = "") -> Any:
     return dataclasses.replace(defaults, **values)
 
 
+MAX_CONFIG_BYTES = 1_000_000
+"""The largest config file read (a full one takes a few KB): a bigger one is refused unread."""
+
+
+def _read_toml(path: Path) -> Any:
+    """The decoded TOML of `path`; a missing, unreadable, oversized, binary or malformed file is an InputError."""
+    try:
+        with path.open("rb") as stream:
+            raw = stream.read(MAX_CONFIG_BYTES + 1)
+    except FileNotFoundError:
+        raise InputError("no such config file", where=str(path)) from None
+    except IsADirectoryError:
+        raise InputError("is a folder; expected a TOML config file", where=str(path)) from None
+    except OSError as exc:
+        raise InputError(f"cannot read the config file: {exc.strerror or exc}", where=str(path)) from None
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise InputError(f"larger than {MAX_CONFIG_BYTES} bytes; expected a TOML config file", where=str(path))
+    try:
+        return tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not UTF-8 text (byte {exc.start}); expected a TOML config file", where=str(path)) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"not valid TOML: {exc}", where=str(path)) from None
+    except RecursionError:
+        raise InputError("not valid TOML: nested too deeply", where=str(path)) from None
+
+
 def load_config(path: Path | str | None) -> Config:
     """Read a TOML config; `None` gives the defaults. Errors name the file, section and key."""
     if path is None:
         return Config()
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError("no such config file", where=str(path)) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"not valid TOML: {exc}", where=str(path)) from None
-    return _section(Config(), data, str(path))
+    return _section(Config(), _read_toml(Path(path)), str(path))
 
 
 def check_config(config: Config, source: str = "config") -> Config:

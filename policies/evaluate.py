@@ -22,7 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 import sim  # noqa: F401  (registers OceanNavigate-v0)
-from policies.navigate import NavigatePolicy, load_navigate_policy
+from policies.navigate import NavigatePolicy, PolicyError, load_navigate_policy
 from policies.scripted import ScriptedNavigator
 from sim.oracle import OracleNavigator, blind_policy, navigate_env
 
@@ -146,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         policy = load_navigate_policy(args.policy)
-    except FileNotFoundError as exc:
+    except PolicyError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     results = evaluate_all(args.seeds, policy)

@@ -8,20 +8,25 @@ metres, a step covers a few).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim.ranges import positive, within
 from sim.terrain import fbm
+
+MAX_CURRENT_MPS = 3.0
+"""The strongest current a scenario may set, east, north or in its eddies: beyond the strongest tidal races,
+and half again the vehicle's top speed."""
 
 
 @dataclass(frozen=True)
 class CurrentSpec:
     """Mean current (m/s, east and north), eddy speed amplitude (m/s) and eddy size (m)."""
 
-    mean: tuple[float, float] = (0.0, 0.0)
-    eddy_mps: float = 0.0
-    scale_m: float = 400.0
+    mean: tuple[float, float] = field(default=(0.0, 0.0), metadata=within(-MAX_CURRENT_MPS, MAX_CURRENT_MPS))
+    eddy_mps: float = field(default=0.0, metadata=within(0.0, MAX_CURRENT_MPS))
+    scale_m: float = field(default=400.0, metadata=positive())
 
 
 class CurrentField:

@@ -15,16 +15,20 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from sim.ranges import at_least, finite, one_of, positive, within
+
+SIDES = ("left", "right")
+
 
 @dataclass(frozen=True)
 class Trigger:
     """Fires at ``time_s`` of sim time, or when the vehicle comes within ``radius_m`` of
     ``(x, y)``; with neither set it fires at once."""
 
-    time_s: float | None = None
-    x: float | None = None
-    y: float | None = None
-    radius_m: float = 10.0
+    time_s: float | None = field(default=None, metadata=at_least(0.0))
+    x: float | None = field(default=None, metadata=finite())
+    y: float | None = field(default=None, metadata=finite())
+    radius_m: float = field(default=10.0, metadata=positive())
 
     def met(self, t: float, x: float, y: float) -> bool:
         if self.time_s is not None and t < self.time_s:
@@ -38,7 +42,7 @@ class Trigger:
 class ThrusterDegradation:
     """Thrust multiplied by ``factor`` (0.2: the speed falls to a fifth) from the trigger on."""
 
-    factor: float = 0.2
+    factor: float = field(default=0.2, metadata=within(0.0, 1.0, open_hi=True))
     trigger: Trigger = field(default_factory=Trigger)
 
 
@@ -47,10 +51,10 @@ class LateralGust:
     """Water pushing sideways at up to ``speed_mps``, to the vehicle's ``side`` ("left"/"right") at
     onset; ramps up in ``ramp_s`` (the radical acceleration), holds, then ramps down."""
 
-    speed_mps: float = 3.0
-    side: str = "left"
-    ramp_s: float = 1.0
-    duration_s: float = 4.0
+    speed_mps: float = field(default=3.0, metadata=positive())
+    side: str = field(default="left", metadata=one_of(SIDES))
+    ramp_s: float = field(default=1.0, metadata=positive())
+    duration_s: float = field(default=4.0, metadata=positive())
     trigger: Trigger = field(default_factory=Trigger)
 
     def profile(self, since_onset_s: float) -> float:
@@ -66,11 +70,11 @@ class MovingObstacle:
     """At onset the object ``name`` (a glider) is put ``distance_m`` ahead and ``lateral_m`` to the
     ``side``, and glides across the vehicle's path at ``speed_mps``."""
 
-    name: str = "glider"
-    distance_m: float = 8.0
-    lateral_m: float = 3.0
-    side: str = "left"
-    speed_mps: float = 0.6
+    name: str = field(default="glider", metadata={"key": "object"})
+    distance_m: float = field(default=8.0, metadata=positive())
+    lateral_m: float = field(default=3.0, metadata=at_least(0.0))
+    side: str = field(default="left", metadata=one_of(SIDES))
+    speed_mps: float = field(default=0.6, metadata=positive())
     trigger: Trigger = field(default_factory=Trigger)
 
 

@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from sim._bullet import p
+from sim.ranges import MAX_DEPTH_M, at_least, finite, inside, one_of, within
 
 OBJECT_KINDS = ("warship", "glider", "coral_reef")
 
@@ -33,14 +34,14 @@ class ObjectSpec:
     """An object in a scenario. ``z`` None puts it on the seabed (the glider 4 m above it);
     ``path`` is a loop of (x, y) waypoints the object visits at ``speed_mps`` after its start."""
 
-    kind: str
+    kind: str = field(metadata=one_of(OBJECT_KINDS))
     name: str
-    x: float
-    y: float
-    z: float | None = None
-    yaw: float = 0.0
-    path: tuple[tuple[float, float], ...] = ()
-    speed_mps: float = 0.3
+    x: float = field(metadata=inside())
+    y: float = field(metadata=inside())
+    z: float | None = field(default=None, metadata=within(-MAX_DEPTH_M, 0.0))
+    yaw: float = field(default=0.0, metadata=finite(key="yaw_deg"))
+    path: tuple[tuple[float, float], ...] = field(default=(), metadata=finite())
+    speed_mps: float = field(default=0.3, metadata=at_least(0.0))
 
 
 @dataclass(frozen=True)

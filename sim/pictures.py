@@ -17,6 +17,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from sim.exits import BadInput, add_debug, cli_main
+from sim.seeds import seed_arg
 from sim.terrain import REGION_KINDS
 
 REGION_RGB = {"plain": (232, 214, 160), "hill": (110, 100, 92), "canyon": (176, 104, 76)}
@@ -174,23 +176,47 @@ def reference_images(size: int = 128) -> dict[str, np.ndarray]:
     return images
 
 
-def main(argv: list[str] | None = None) -> int:
+def map_px(text: str) -> int:
+    """A map edge option's argparse ``type``: 16 to 8192 pixels (a bigger map would not fit in memory)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if not 16 <= value <= 8192:
+        raise argparse.ArgumentTypeError(f"expected a map edge from 16 to 8192 pixels, got {text!r}")
+    return value
+
+
+def _seconds(text: str) -> int:
+    """``--seconds``: a scripted run of 1 to 3600 whole seconds."""
+    try:
+        value = int(float(text))
+    except (ValueError, OverflowError):
+        value = 0
+    if not 1 <= value <= 3600:
+        raise argparse.ArgumentTypeError(f"expected 1 to 3600 seconds, got {text!r}")
+    return value
+
+
+@cli_main
+def main(argv: list[str]) -> int:
     from sim.scenario import names
     from sim.vehicle import Control
     from sim.world import OceanWorld
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", choices=names())
-    ap.add_argument("--seed", type=int)
-    ap.add_argument("--seconds", type=float, default=60.0, help="length of the scripted run")
+    ap.add_argument("--seed", type=seed_arg)
+    ap.add_argument("--seconds", type=_seconds, default=60, help="length of the scripted run (1 to 3600 s)")
     ap.add_argument("--out", default="out", help="folder for <scenario>_map.png and <scenario>_camera.gif")
     ap.add_argument("--references", action="store_true", help="also write reference_<name>.png images")
-    ap.add_argument("--map-px", type=int, default=800, help="map width and height in pixels")
+    ap.add_argument("--map-px", type=map_px, default=800, help="map width and height in pixels, 16 to 8192")
+    add_debug(ap)
     args = ap.parse_args(argv)
     world = OceanWorld(args.scenario, seed=args.seed)
     frames = []
     heading0 = world.state.yaw
-    for k in range(int(args.seconds)):  # a gentle S-curve, 6 m above the seabed ahead, over obstacles
+    for k in range(args.seconds):  # a gentle S-curve, 6 m above the seabed ahead, over obstacles
         s = world.state
         heading = heading0 + 0.6 * math.sin(k / 15.0)
         ahead = max(
@@ -204,11 +230,14 @@ def main(argv: list[str] | None = None) -> int:
         world.step(Control(heading, pitch, 1.5), 1.0)
         frames.append(world.camera(128, 128).rgb)
     out = Path(args.out)
-    print(save_png(out / f"{world.scenario.name}_map.png", map_image(world, args.map_px)))
-    print(save_video(out / f"{world.scenario.name}_camera.gif", frames, fps=8, scale=2))
-    if args.references:
-        for name, rgb in reference_images().items():
-            print(save_png(out / f"reference_{name}.png", rgb))
+    try:
+        print(save_png(out / f"{world.scenario.name}_map.png", map_image(world, args.map_px)))
+        print(save_video(out / f"{world.scenario.name}_camera.gif", frames, fps=8, scale=2))
+        if args.references:
+            for name, rgb in reference_images().items():
+                print(save_png(out / f"reference_{name}.png", rgb))
+    except OSError as exc:
+        raise BadInput(f"{out}: cannot write the pictures: {exc.strerror or exc}") from None
     return 0
 
 

@@ -5,33 +5,37 @@
 Shipped scenarios live in ``sim/scenarios/`` inside the package (found through importlib.resources,
 so an installed wheel has them); :func:`names` lists them, :func:`load` takes a name or a path.
 ``random`` and ``procedural:<family>`` (:mod:`sim.procedural`) are generated from the seed instead of read
-from a file. Every key is checked: an unknown key, a wrong type or an out-of-range value raises
-:class:`ScenarioError` naming the file, the key and what was expected; :func:`check` then tests that the
-world is usable (start and targets reachable at cruise depth).
+from a file. Every key is checked: an unknown key or a wrong type (of any list element too) as the file is
+read, then every value by :func:`validate` against the rule its dataclass field declares (:mod:`sim.ranges`:
+finite, in range, a known kind); either raises :class:`ScenarioError` naming the file, the key, the value
+and what was expected. :func:`resolve`, through which the mission and every world take their scenario, runs
+the same :func:`validate`; :func:`check` then tests that the world is usable (start and targets reachable
+at cruise depth), as ``python -m sim FILE`` does.
 
-:class:`Scenario`, :class:`Start`, :func:`check` and :func:`start_heading` live in :mod:`sim.spec` and are
-re-exported here.
+:class:`Scenario`, :class:`Start`, :func:`check`, :func:`validate` and :func:`start_heading` live in
+:mod:`sim.spec` and are re-exported here.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import tomllib
-from collections.abc import Callable
 from dataclasses import replace
 from importlib import resources
 from pathlib import Path
-from typing import Any, TypedDict
+from typing import Any
 
 import numpy as np
 
 from sim import procedural
 from sim.currents import CurrentSpec
-from sim.faults import FAULT_TYPES, Fault, MovingObstacle, Trigger
+from sim.faults import FAULT_TYPES, Fault, LateralGust, MovingObstacle, ThrusterDegradation, Trigger
 from sim.objects import OBJECT_KINDS, ObjectSpec
+from sim.seeds import SEED_MAX
 from sim.sensors import NoiseSpec
-from sim.spec import Scenario, ScenarioError, Start, check, start_heading
+from sim.spec import Scenario, ScenarioError, Start, check, shown, start_heading, validate
 from sim.terrain import REGION_KINDS, RegionDisc
 from sim.vehicle import VehicleParams
 
@@ -49,62 +53,73 @@ __all__ = [
     "reseed",
     "resolve",
     "start_heading",
+    "validate",
 ]
 
 _NUM = (int, float)
+_NAMES = {_NUM: "a number", int: "an integer", str: "a string", list: "a list"}
+_PAIR = "a list of two numbers [x, y]"
 
 
-class _Rule(TypedDict):
-    """A check and what it expects, shared by several keys: ``get(key, types, **rule)``."""
-
-    check: Callable[[Any], bool]
-    expected: str
+def _number(value: Any) -> bool:
+    """A JSON/TOML number (true and false are not)."""
+    return isinstance(value, _NUM) and not isinstance(value, bool)
 
 
 class _Section:
     """Typed access to one table of a scenario file; every read key is ticked off so leftovers can
-    be reported as unknown."""
+    be reported as unknown. Types are checked here, as they are read; ranges by :func:`validate`."""
 
-    def __init__(self, source: str, path: str, data):
+    def __init__(self, source: str, path: str, data: Any):
         if not isinstance(data, dict):
-            raise ScenarioError(f"{source}: '{path}' must be a table, got {type(data).__name__}")
+            what = f"'{path}' must be a table" if path else "the file must hold a table of keys"
+            raise ScenarioError(f"{source}: {what}, got {type(data).__name__}")
         self.source, self.path, self.data = source, path, data
         self.used: set[str] = set()
 
     def _key(self, key: str) -> str:
         return f"{self.path}.{key}" if self.path else key
 
-    def fail(self, key: str, expected: str, got=None) -> ScenarioError:
-        tail = "" if got is None else f", got {got!r}"
+    def fail(self, key: str, expected: str, got: Any = None) -> ScenarioError:
+        tail = "" if got is None else f", got {shown(got)}"
         return ScenarioError(f"{self.source}: key '{self._key(key)}': expected {expected}{tail}")
 
-    def get(self, key: str, types, default=..., check=None, expected: str = ""):
+    def get(self, key: str, types: Any, default: Any = ..., check: Any = None, expected: str = "") -> Any:
         self.used.add(key)
         if key not in self.data:
             if default is ...:
                 raise ScenarioError(f"{self.source}: missing key '{self._key(key)}' ({expected or 'required'})")
             return default
         value = self.data[key]
-        if isinstance(value, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
-            raise self.fail(key, expected or str(types), value)
-        if not isinstance(value, types) or (check is not None and not check(value)):
-            raise self.fail(key, expected or getattr(types, "__name__", str(types)), value)
-        return float(value) if types is _NUM else value
+        wanted = types if isinstance(types, tuple) else (types,)
+        if (isinstance(value, bool) and bool not in wanted) or not isinstance(value, types):
+            raise self.fail(key, expected or _NAMES.get(types, str(types)), value)
+        if check is not None and not check(value):
+            raise self.fail(key, expected, value)
+        return self.number(key, value) if types is _NUM else value
+
+    def number(self, key: str, value: int | float) -> float:
+        try:
+            return float(value)
+        except OverflowError:  # a JSON integer of hundreds of digits
+            raise self.fail(key, "a finite number", value) from None
+
+    def _pair(self, key: str, value: Any) -> tuple[float, float]:
+        if not isinstance(value, list) or len(value) != 2 or not all(_number(a) for a in value):
+            raise self.fail(key, _PAIR, value)
+        return self.number(key, value[0]), self.number(key, value[1])
 
     def section(self, key: str) -> _Section:
         self.used.add(key)
         return _Section(self.source, self._key(key), self.data.get(key, {}))
 
-    def point(self, key: str, default=...) -> tuple[float, float]:
-        value = self.get(
-            key,
-            list,
-            default,
-            lambda v: len(v) == 2 and all(isinstance(a, _NUM) for a in v),
-            "a list of two numbers [x, y]",
-        )
-        x, y = value
-        return float(x), float(y)
+    def point(self, key: str, default: list[float]) -> tuple[float, float]:
+        return self._pair(key, self.get(key, list, default, expected=_PAIR))
+
+    def points(self, key: str) -> tuple[tuple[float, float], ...]:
+        """A list of [x, y] waypoints, each checked: ``path = [[1, "a"]]`` names ``path[0]``."""
+        value = self.get(key, list, [], expected="a list of [x, y] waypoints")
+        return tuple(self._pair(f"{key}[{k}]", q) for k, q in enumerate(value))
 
     def done(self) -> None:
         extra = sorted(set(self.data) - self.used)
@@ -114,16 +129,12 @@ class _Section:
             )
 
 
-def _positive(v) -> bool:
-    return v > 0
-
-
 def _trigger(sec: _Section) -> Trigger:
     t = Trigger(
-        time_s=sec.get("time_s", _NUM, None, lambda v: v >= 0, "a time >= 0 s"),
+        time_s=sec.get("time_s", _NUM, None),
         x=sec.get("x", _NUM, None),
         y=sec.get("y", _NUM, None),
-        radius_m=sec.get("radius_m", _NUM, 10.0, _positive, "a radius > 0 m"),
+        radius_m=sec.get("radius_m", _NUM, 10.0),
     )
     if (t.x is None) != (t.y is None):
         raise sec.fail("x", "both x and y for a place trigger")
@@ -134,45 +145,31 @@ def _trigger(sec: _Section) -> Trigger:
 def _fault(sec: _Section) -> Fault:
     kind = sec.get("type", str, ..., lambda v: v in FAULT_TYPES, f"one of {sorted(FAULT_TYPES)}")
     trigger = _trigger(sec.section("trigger"))
-    side = _Rule(check=lambda v: v in ("left", "right"), expected='"left" or "right"')
+    f: Fault
     if kind == "thruster_degradation":
-        f = FAULT_TYPES[kind](
-            factor=sec.get("factor", _NUM, 0.2, lambda v: 0 <= v < 1, "a factor in [0, 1)"), trigger=trigger
-        )
+        f = ThrusterDegradation(factor=sec.get("factor", _NUM, 0.2), trigger=trigger)
     elif kind == "lateral_gust":
-        f = FAULT_TYPES[kind](
-            speed_mps=sec.get("speed_mps", _NUM, 3.0, _positive, "a speed > 0 m/s"),
-            side=sec.get("side", str, "left", **side),
-            ramp_s=sec.get("ramp_s", _NUM, 1.0, _positive, "a time > 0 s"),
-            duration_s=sec.get("duration_s", _NUM, 4.0, _positive, "a time > 0 s"),
+        f = LateralGust(
+            speed_mps=sec.get("speed_mps", _NUM, 3.0),
+            side=sec.get("side", str, "left"),
+            ramp_s=sec.get("ramp_s", _NUM, 1.0),
+            duration_s=sec.get("duration_s", _NUM, 4.0),
             trigger=trigger,
         )
     else:
-        f = FAULT_TYPES[kind](
+        f = MovingObstacle(
             name=sec.get("object", str, "glider"),
-            distance_m=sec.get("distance_m", _NUM, 8.0, _positive, "a distance > 0 m"),
-            lateral_m=sec.get("lateral_m", _NUM, 3.0, lambda v: v >= 0, "a distance >= 0 m"),
-            side=sec.get("side", str, "left", **side),
-            speed_mps=sec.get("speed_mps", _NUM, 0.6, _positive, "a speed > 0 m/s"),
+            distance_m=sec.get("distance_m", _NUM, 8.0),
+            lateral_m=sec.get("lateral_m", _NUM, 3.0),
+            side=sec.get("side", str, "left"),
+            speed_mps=sec.get("speed_mps", _NUM, 0.6),
             trigger=trigger,
         )
     sec.done()
     return f
 
 
-def parse(data: dict, source: str = "<scenario>") -> Scenario:
-    """Build a :class:`Scenario` from already-decoded TOML/JSON data."""
-    top = _Section(source, "", data)
-    name = top.get("name", str, Path(source).stem)
-    world = top.section("world")
-    size = world.get("size_m", _NUM, 2000.0, lambda v: 100 <= v <= 100_000, "a size in [100, 100000] m")
-    tile_m = world.get("tile_m", _NUM, 48.0, lambda v: 8 <= v <= 512, "a tile size in [8, 512] m")
-    samples = world.get("tile_samples", int, 25, lambda v: 5 <= v <= 129, "an integer in [5, 129]")
-    visibility = world.get("visibility_m", _NUM, 25.0, lambda v: v >= 15, "a visibility >= 15 m")
-    world.done()
-    seed = top.get("seed", int, 0)
-    st = top.section("start")
-    inside = _Rule(check=lambda v: 0 <= v <= size, expected=f"a coordinate inside the {size:g} m world [0, {size:g}]")
+def _start(st: _Section, size: float, seed: int) -> Start:
     heading = st.get(
         "heading_deg",
         (int, float, str),
@@ -181,58 +178,70 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
         'a heading in degrees or "random"',
     )
     start = Start(
-        st.get("x", _NUM, size / 2, **inside),
-        st.get("y", _NUM, size / 2, **inside),
-        st.get("depth_m", _NUM, 8.0, lambda v: v >= 0, "a depth >= 0 m"),
-        0.0 if heading == "random" else math.radians(heading),
+        st.get("x", _NUM, size / 2),
+        st.get("y", _NUM, size / 2),
+        st.get("depth_m", _NUM, 8.0),
+        0.0 if heading == "random" else math.radians(st.number("heading_deg", heading)),
         heading == "random",
     )
-    start = replace(start, heading=start_heading(start, seed)) if start.random_heading else start
     st.done()
-    regions = []
-    for k, r in enumerate(top.get("regions", list, [], expected="a list of region tables")):
-        sec = _Section(source, f"regions[{k}]", r)
-        kind = sec.get("kind", str, ..., lambda v: v in REGION_KINDS, f"one of {list(REGION_KINDS)}")
-        regions.append(
-            RegionDisc(
-                kind,
-                sec.get("x", _NUM),
-                sec.get("y", _NUM),
-                sec.get("radius_m", _NUM, ..., _positive, "a radius > 0 m"),
-            )
-        )
-        sec.done()
-    objects = []
-    for k, o in enumerate(top.get("objects", list, [], expected="a list of object tables")):
-        sec = _Section(source, f"objects[{k}]", o)
-        kind = sec.get("kind", str, ..., lambda v: v in OBJECT_KINDS, f"one of {list(OBJECT_KINDS)}")
-        path = sec.get(
-            "path",
-            list,
-            [],
-            lambda v: all(isinstance(q, list) and len(q) == 2 for q in v),
-            "a list of [x, y] waypoints",
-        )
-        objects.append(
-            ObjectSpec(
-                kind,
-                sec.get("name", str, f"{kind}{k}"),
-                sec.get("x", _NUM, **inside),
-                sec.get("y", _NUM, **inside),
-                sec.get("z", _NUM, None),
-                math.radians(sec.get("yaw_deg", _NUM, 0.0)),
-                tuple((float(a), float(b)) for a, b in path),
-                sec.get("speed_mps", _NUM, 0.3, lambda v: v >= 0, "a speed >= 0 m/s"),
-            )
-        )
-        sec.done()
+    return replace(start, heading=start_heading(start, seed)) if start.random_heading else start
+
+
+def _region(sec: _Section) -> RegionDisc:
+    region = RegionDisc(
+        sec.get("kind", str, ..., expected=f"one of {list(REGION_KINDS)}"),
+        sec.get("x", _NUM),
+        sec.get("y", _NUM),
+        sec.get("radius_m", _NUM, ..., expected="a radius > 0 m"),
+    )
+    sec.done()
+    return region
+
+
+def _object(sec: _Section, k: int) -> ObjectSpec:
+    kind = sec.get("kind", str, ..., expected=f"one of {list(OBJECT_KINDS)}")
+    spec = ObjectSpec(
+        kind,
+        sec.get("name", str, f"{kind}{k}"),
+        sec.get("x", _NUM),
+        sec.get("y", _NUM),
+        sec.get("z", _NUM, None),
+        math.radians(sec.get("yaw_deg", _NUM, 0.0)),
+        sec.points("path"),
+        sec.get("speed_mps", _NUM, 0.3),
+    )
+    sec.done()
+    return spec
+
+
+def _tables(top: _Section, key: str, what: str) -> list[_Section]:
+    """The tables of a list key (``[[objects]]``), each named by its index."""
+    items = top.get(key, list, [], expected=f"a list of {what} tables")
+    return [_Section(top.source, f"{key}[{k}]", item) for k, item in enumerate(items)]
+
+
+def parse(data: Any, source: str = "<scenario>") -> Scenario:
+    """Build a :class:`Scenario` from already-decoded TOML/JSON data: every key's type is checked as it is
+    read (every element of a list too) and unknown keys are refused; :func:`validate` then checks every
+    value (finite, in range, a known kind), so a file meets the checks any world meets."""
+    top = _Section(source, "", data)
+    name = top.get("name", str, Path(source).stem)
+    world = top.section("world")
+    size = world.get("size_m", _NUM, 2000.0)
+    tile_m = world.get("tile_m", _NUM, 48.0)
+    samples = world.get("tile_samples", int, 25)
+    visibility = world.get("visibility_m", _NUM, 25.0)
+    world.done()
+    # checked here too, not only by validate: a random start heading is drawn from it first
+    seed = top.get("seed", int, 0, lambda v: 0 <= v <= SEED_MAX, f"an integer from 0 to {SEED_MAX}")
+    start = _start(top.section("start"), size, seed)
+    regions = tuple(_region(sec) for sec in _tables(top, "regions", "region"))
+    objects = tuple(_object(sec, k) for k, sec in enumerate(_tables(top, "objects", "object")))
     names_seen = [o.name for o in objects]
     if len(set(names_seen)) != len(names_seen):
         raise ScenarioError(f"{source}: key 'objects': names must be unique, got {names_seen}")
-    faults = tuple(
-        _fault(_Section(source, f"faults[{k}]", f))
-        for k, f in enumerate(top.get("faults", list, [], expected="a list of fault tables"))
-    )
+    faults = tuple(_fault(sec) for sec in _tables(top, "faults", "fault"))
     for k, f in enumerate(faults):
         if isinstance(f, MovingObstacle) and f.name not in names_seen:
             raise ScenarioError(
@@ -241,38 +250,20 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
             )
     cur = top.section("current")
     current = CurrentSpec(
-        cur.point("mean", (0.0, 0.0)),
-        cur.get("eddy_mps", _NUM, 0.0, lambda v: 0 <= v <= 3, "a speed in [0, 3] m/s"),
-        cur.get("scale_m", _NUM, 400.0, _positive, "a length > 0 m"),
+        cur.point("mean", [0.0, 0.0]), cur.get("eddy_mps", _NUM, 0.0), cur.get("scale_m", _NUM, 400.0)
     )
     cur.done()
     veh = top.section("vehicle")
     vehicle = VehicleParams(
-        min_depth_m=veh.get("min_depth_m", _NUM, 0.0, lambda v: v >= 0, "a depth >= 0 m"),
-        buoyancy_rise_mps=veh.get("buoyancy_rise_mps", _NUM, 0.02),
+        min_depth_m=veh.get("min_depth_m", _NUM, 0.0), buoyancy_rise_mps=veh.get("buoyancy_rise_mps", _NUM, 0.02)
     )
     veh.done()
     cam = top.section("camera")
-    size_px = (
-        cam.get("width", int, 64, lambda v: 8 <= v <= 1024, "an integer in [8, 1024]"),
-        cam.get("height", int, 64, lambda v: 8 <= v <= 1024, "an integer in [8, 1024]"),
-    )
-    fov = cam.get("fov_deg", _NUM, 80.0, lambda v: 20 <= v <= 150, "a field of view in [20, 150] degrees")
+    size_px = (cam.get("width", int, 64), cam.get("height", int, 64))
+    fov = cam.get("fov_deg", _NUM, 80.0)
     cam.done()
     noise_sec = top.section("noise")
-    # every noise key is a magnitude: standard deviations, and the compass bias whose sign the seed draws
-    noise = NoiseSpec(
-        **{
-            k: noise_sec.get(
-                k,
-                _NUM,
-                getattr(NoiseSpec(), k),
-                lambda v: v >= 0,
-                "a bias >= 0 degrees (the seed draws its sign)" if k == "heading_bias_deg" else "a std >= 0",
-            )
-            for k in NoiseSpec.__dataclass_fields__
-        }
-    )
+    noise = NoiseSpec(**{k.name: noise_sec.get(k.name, _NUM, k.default) for k in dataclasses.fields(NoiseSpec)})
     noise_sec.done()
     scen = Scenario(
         name=name,
@@ -280,8 +271,8 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
         size_m=size,
         start=start,
         description=top.get("description", str, ""),
-        regions=tuple(regions),
-        objects=tuple(objects),
+        regions=regions,
+        objects=objects,
         faults=faults,
         current=current,
         vehicle=vehicle,
@@ -293,7 +284,7 @@ def parse(data: dict, source: str = "<scenario>") -> Scenario:
         tile_samples=samples,
     )
     top.done()
-    return scen
+    return validate(scen, source)
 
 
 def _shipped() -> dict[str, resources.abc.Traversable]:
@@ -321,11 +312,49 @@ def reseed(scen: Scenario, seed: int) -> Scenario:
     return replace(scen, seed=int(seed), start=start)
 
 
+MAX_BYTES = 1_000_000
+"""The largest scenario file read (the shipped ones take a few KB): a bigger one is refused unread."""
+
+
+def _read(path: Path) -> str:
+    """The text of a scenario file; a missing, unreadable, oversized or binary file is a ScenarioError."""
+    try:
+        with path.open("rb") as stream:
+            raw = stream.read(MAX_BYTES + 1)
+    except FileNotFoundError:
+        raise ScenarioError(f"{path}: no such scenario file (shipped scenarios: {', '.join(names())})") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"{path}: is a folder; expected a scenario file (TOML or JSON)") from None
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read the scenario file: {e.strerror or e}") from None
+    if len(raw) > MAX_BYTES:
+        raise ScenarioError(f"{path}: larger than {MAX_BYTES} bytes; expected a scenario file (TOML or JSON)")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ScenarioError(
+            f"{path}: not UTF-8 text (byte {e.start}); expected a scenario file (TOML or JSON)"
+        ) from None
+
+
+def _decode(text: str, source: str) -> Any:
+    kind = "JSON" if source.endswith(".json") else "TOML"
+    try:
+        return json.loads(text) if kind == "JSON" else tomllib.loads(text)
+    except ValueError as e:  # the decode errors, and JSON integers longer than Python converts
+        raise ScenarioError(f"{source}: not valid {kind}: {e}") from None
+    except RecursionError:
+        raise ScenarioError(f"{source}: not valid {kind}: nested too deeply") from None
+
+
 def load(name_or_path: str | Path, seed: int | None = None) -> Scenario:
     """A shipped scenario by name, ``random`` or ``procedural:<family>`` (generated from ``seed``,
-    default 0), or a TOML/JSON file path. ``seed``, when given, replaces the file's seed."""
+    default 0), or a TOML/JSON file path. ``seed``, when given, replaces the file's seed. What it returns
+    has passed :func:`validate`; anything else raises :class:`ScenarioError`."""
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX):
+        raise ScenarioError(f"{name_or_path}: expected a seed from 0 to {SEED_MAX}, got {seed!r}")
     if str(name_or_path) == "random":
-        return random_scenario(0 if seed is None else seed)
+        return validate(random_scenario(0 if seed is None else seed))
     if str(name_or_path).startswith(PROCEDURAL):
         family = str(name_or_path)[len(PROCEDURAL) :]
         if family not in procedural.FAMILIES:
@@ -333,30 +362,24 @@ def load(name_or_path: str | Path, seed: int | None = None) -> Scenario:
                 f"{name_or_path}: unknown procedural family {family!r} "
                 f"(allowed: {', '.join(PROCEDURAL + f for f in procedural.FAMILIES)})"
             )
-        return procedural.generate(family, 0 if seed is None else seed)
+        return validate(procedural.generate(family, 0 if seed is None else seed), str(name_or_path))
     shipped = _shipped()
     if str(name_or_path) in shipped:
         entry = shipped[str(name_or_path)]
         source, text = f"sim/scenarios/{entry.name}", entry.read_text()
     else:
-        path = Path(name_or_path)
-        if not path.is_file():
-            raise ScenarioError(f"{path}: no such scenario file (shipped scenarios: {', '.join(names())})")
-        source, text = str(path), path.read_text()
-    try:
-        data = json.loads(text) if source.endswith(".json") else tomllib.loads(text)
-    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as e:
-        raise ScenarioError(f"{source}: not valid {'JSON' if source.endswith('.json') else 'TOML'}: {e}") from e
-    scen = parse(data, source)
+        source, text = str(name_or_path), _read(Path(name_or_path))
+    scen = parse(_decode(text, source), source)
     return scen if seed is None else reseed(scen, seed)
 
 
 def resolve(scenario: Scenario | str | Path, seed: int | None = None) -> Scenario:
-    """What a world built from ``scenario`` with ``seed`` runs: a Scenario as it is; a generated name
-    (``procedural:...``) is generated from ``seed``; a shipped name or a file loads as it is (the world's
-    seed then replaces only the noise, currents and seeded draws)."""
+    """What a world built from ``scenario`` with ``seed`` runs, checked by :func:`validate` (the check the
+    mission and ``python -m sim`` share): a Scenario as it is; a generated name (``procedural:...``) is
+    generated from ``seed``; a shipped name or a file loads as it is (the world's seed then replaces only
+    the noise, currents and seeded draws)."""
     if isinstance(scenario, Scenario):
-        return scenario
+        return validate(scenario)
     return load(scenario, seed if str(scenario).startswith(PROCEDURAL) else None)
 
 

@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import overload
 
 import numpy as np
+
+from sim.ranges import at_least
 
 GRAVITY = 9.81
 WATER_DENSITY = 1025.0
@@ -23,16 +25,18 @@ ATMOSPHERE_KPA = 101.325
 class NoiseSpec:
     """Standard deviations of the sensor noise (all Gaussian, seeded per world), and the compass bias."""
 
-    camera: float = 2.0
+    camera: float = field(default=2.0, metadata=at_least(0.0))
     """Pixel noise in 0-255 units."""
-    accel: float = 0.02
-    gyro: float = 0.002
-    attitude: float = 0.003
-    dvl: float = 0.01
-    laser: float = 0.02
-    depth: float = 0.02
-    gps: float = 1.5
-    heading_bias_deg: float = 0.0
+    accel: float = field(default=0.02, metadata=at_least(0.0))
+    gyro: float = field(default=0.002, metadata=at_least(0.0))
+    attitude: float = field(default=0.003, metadata=at_least(0.0))
+    dvl: float = field(default=0.01, metadata=at_least(0.0))
+    laser: float = field(default=0.02, metadata=at_least(0.0))
+    depth: float = field(default=0.02, metadata=at_least(0.0))
+    gps: float = field(default=1.5, metadata=at_least(0.0))
+    heading_bias_deg: float = field(
+        default=0.0, metadata=at_least(0.0, text="a finite bias >= 0 degrees (the seed draws its sign)")
+    )
     """A constant compass (IMU yaw) bias in degrees, its sign drawn from the world seed: real compasses
     carry one, so dead reckoning on the DVL and the compass drifts sideways with distance run. The
     procedural worlds set COMPASS_BIAS_DEG; the shipped scenarios keep 0 until their results are re-measured."""

@@ -1,5 +1,6 @@
-"""The world a scenario describes (:class:`Scenario`, its :class:`Start`) and :func:`check`, which tests that
-a world is usable.
+"""The world a scenario describes (:class:`Scenario`, its :class:`Start`), :func:`validate`, which checks every
+value of one against the rule its field declares (:mod:`sim.ranges`), and :func:`check`, which tests that a
+world is usable.
 
 Apart from the loader :mod:`sim.scenario` (which re-exports these names) because the generators of
 :mod:`sim.procedural` build on them while the loader dispatches to the generators: in one module, loader
@@ -8,21 +9,32 @@ and generators would import each other.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from sim.currents import CurrentSpec
+from sim.exits import BadInput
 from sim.faults import Fault
 from sim.objects import LIFT_M, RADIUS_M, ObjectSpec
+from sim.ranges import MAX_DEPTH_M, Rule, at_least, finite, inside, integer, within
+from sim.seeds import SEED_MAX
 from sim.sensors import NoiseSpec
 from sim.terrain import RegionDisc, Terrain, WorldTerrain
 from sim.vehicle import VehicleParams
 
 
-class ScenarioError(ValueError):
-    """An invalid scenario: the message names the source, the key and what was expected."""
+class ScenarioError(BadInput):
+    """An invalid scenario: the message names the source, the key and what was expected (a CLI exits 2)."""
+
+
+def shown(value: Any) -> str:
+    """``repr(value)`` for a message, cut to 80 characters: a file's value may be a megabyte long."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 @dataclass(frozen=True)
@@ -32,10 +44,10 @@ class Start:
     (:func:`start_heading`), so a mission cannot lean on one fixed first view; ``heading`` then holds
     the draw for the scenario's own seed."""
 
-    x: float
-    y: float
-    depth_m: float
-    heading: float = 0.0
+    x: float = field(metadata=inside())
+    y: float = field(metadata=inside())
+    depth_m: float = field(metadata=within(0.0, MAX_DEPTH_M))
+    heading: float = field(default=0.0, metadata=finite(key="heading_deg"))
     random_heading: bool = False
 
 
@@ -52,8 +64,8 @@ class Scenario:
     ready terrain object (the navigate courses build one in code)."""
 
     name: str
-    seed: int
-    size_m: float
+    seed: int = field(metadata=integer(0, SEED_MAX))
+    size_m: float = field(metadata=within(10.0, 100_000.0, key="world.size_m"))
     start: Start
     description: str = ""
     regions: tuple[RegionDisc, ...] = ()
@@ -62,12 +74,48 @@ class Scenario:
     current: CurrentSpec = field(default_factory=CurrentSpec)
     vehicle: VehicleParams = field(default_factory=VehicleParams)
     noise: NoiseSpec = field(default_factory=NoiseSpec)
-    visibility_m: float = 25.0
-    camera_size: tuple[int, int] = (64, 64)
-    camera_fov_deg: float = 80.0
-    tile_m: float = 48.0
-    tile_samples: int = 25
+    visibility_m: float = field(default=25.0, metadata=at_least(15.0, key="world.visibility_m"))
+    camera_size: tuple[int, int] = field(
+        default=(64, 64), metadata=integer(8, 1024, key=("camera.width", "camera.height"))
+    )
+    camera_fov_deg: float = field(default=80.0, metadata=within(20.0, 150.0, key="camera.fov_deg"))
+    tile_m: float = field(default=48.0, metadata=within(8.0, 512.0, key="world.tile_m"))
+    tile_samples: int = field(default=25, metadata=integer(5, 129, key="world.tile_samples"))
     terrain: Terrain | None = field(default=None, compare=False)
+
+
+def validate(scen: Scenario, source: str | None = None) -> Scenario:
+    """Check every value of ``scen`` against the rule its field declares and return it, else raise
+    :class:`ScenarioError` for the first that breaks one, naming ``source`` (default: the scenario's name),
+    the key as a scenario file writes it (``objects[2].z``, ``world.size_m``), the value and what was
+    expected: NaN, infinity, a number out of range, a wrong type or an unknown kind. Files, generated worlds
+    and worlds built in code all pass here before a world is built from them."""
+    _check_fields(scen, source or scen.name, "", scen.size_m)
+    return scen
+
+
+def _check_fields(obj: Any, source: str, path: str, size_m: float) -> None:
+    """The fields of one dataclass, in declaration order (so the world size is checked before the
+    coordinates measured against it), tables and lists of tables recursively."""
+    for f in dataclasses.fields(obj):
+        value, name = getattr(obj, f.name), f.metadata.get("key", f.name)
+        key = name if not path or isinstance(name, tuple) else f"{path}.{name}"
+        if dataclasses.is_dataclass(value):
+            _check_fields(value, source, key, size_m)
+        elif isinstance(value, tuple) and value and all(dataclasses.is_dataclass(v) for v in value):
+            for k, item in enumerate(value):
+                _check_fields(item, source, f"{key}[{k}]", size_m)
+        elif "rule" in f.metadata and not (value is None and f.default is None):
+            _check_value(f.metadata["rule"], value, source, key, size_m)
+
+
+def _check_value(rule: Rule, value: Any, source: str, key: str | tuple[str, ...], size_m: float) -> None:
+    """One value, or each element of a tuple of them (``key`` a tuple: one name per element)."""
+    if isinstance(value, tuple | list) and not rule.choices:
+        for k, item in enumerate(value):
+            _check_value(rule, item, source, key[k] if isinstance(key, tuple) else f"{key}[{k}]", size_m)
+    elif not rule.holds(value, size_m):
+        raise ScenarioError(f"{source}: key '{key}': expected {rule.expected(size_m)}, got {shown(value)}")
 
 
 def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scenario:

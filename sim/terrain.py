@@ -20,10 +20,12 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
+
+from sim.ranges import finite, one_of, positive
 
 REGION_KINDS = ("plain", "hill", "canyon")
 
@@ -83,10 +85,10 @@ class Terrain(Protocol):
 class RegionDisc:
     """A landscape a scenario pins in place: ``kind`` inside ``radius_m`` of (x, y)."""
 
-    kind: str
-    x: float
-    y: float
-    radius_m: float
+    kind: str = field(metadata=one_of(REGION_KINDS))
+    x: float = field(metadata=finite())
+    y: float = field(metadata=finite())
+    radius_m: float = field(metadata=positive())
 
 
 class WorldTerrain:

@@ -13,7 +13,9 @@ positive; **pitch positive = nose up (climbing)**; roll positive = right side do
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from sim.ranges import MAX_DEPTH_M, at_least, positive, within
 
 
 @dataclass(frozen=True)
@@ -29,21 +31,21 @@ class Control:
 class VehicleParams:
     """Order-of-magnitude EcoMapper figures (YSI EcoMapper: 1.5-1.6 m, 0.147 m diameter, ~1-2 m/s)."""
 
-    length_m: float = 1.6
-    radius_m: float = 0.075
-    clearance_m: float = 0.25
+    length_m: float = field(default=1.6, metadata=positive())
+    radius_m: float = field(default=0.075, metadata=positive())
+    clearance_m: float = field(default=0.25, metadata=at_least(0.0))
     """Hull closer than this to the seabed counts as a collision (hull radius plus a margin)."""
-    max_speed: float = 2.0
-    surge_tau_s: float = 1.0
+    max_speed: float = field(default=2.0, metadata=positive())
+    surge_tau_s: float = field(default=1.0, metadata=positive())
     """Time constant of surge speed toward the commanded speed (drag against thrust)."""
-    max_yaw_rate: float = math.radians(30.0)
-    max_pitch_rate: float = math.radians(30.0)
-    max_pitch: float = math.radians(45.0)
-    buoyancy_rise_mps: float = 0.02
-    """Rise rate from slight positive buoyancy (a safety feature of real AUVs)."""
-    min_depth_m: float = 0.0
+    max_yaw_rate: float = field(default=math.radians(30.0), metadata=positive())
+    max_pitch_rate: float = field(default=math.radians(30.0), metadata=positive())
+    max_pitch: float = field(default=math.radians(45.0), metadata=within(0.0, math.pi / 2))
+    buoyancy_rise_mps: float = field(default=0.02, metadata=within(-1.0, 1.0))
+    """Rise rate from slight positive buoyancy (a safety feature of real AUVs); negative sinks."""
+    min_depth_m: float = field(default=0.0, metadata=within(0.0, MAX_DEPTH_M))
     """Top of the operating envelope: the depth controller keeps the vehicle at least this deep."""
-    ascent_rate_mps: float = 0.5
+    ascent_rate_mps: float = field(default=0.5, metadata=positive())
     """Vertical speed of :meth:`sim.world.OceanWorld.surface` / ``dive``."""
 
 

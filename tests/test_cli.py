@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+from pathlib import Path
 
 import pytest
 
@@ -132,3 +133,92 @@ def test_every_seed_option_refuses_a_bad_seed_with_exit_2(tmp_path, capsys, monk
     err = capsys.readouterr().err
     assert done.value.code == 2 and "Traceback" not in err and not list(tmp_path.iterdir())
     assert f"error: argument --seed: expected a seed, an integer from 0 to 4294967295, got '{seed}'\n" in err
+
+
+def _one_line_exit_2(capsys, argv, *fragments):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1 and "Traceback" not in err, err
+    assert all(f in err for f in fragments), err
+
+
+BAD_INPUT = [
+    ("config", b"\x89PNG\r\n\x1a\n\x00\xff" * 20, "not UTF-8 text (byte 0); expected a TOML config file"),
+    ("config", None, "is a folder; expected a TOML config file"),
+    ("scenario", bytes(range(256)), "not UTF-8 text (byte 128); expected a scenario file (TOML or JSON)"),
+    ("scenario", b'[[objects]]\nkind = "glider"\nx = 1\ny = 1\npath = ["a", "b"]\n', "key 'objects[0].path[0]'"),
+    ("scenario", b"[start]\nheading_deg = nan\n", "key 'start.heading_deg': expected a finite number, got nan"),
+]
+
+
+@pytest.mark.parametrize(
+    ("option", "content", "fragment"),
+    BAD_INPUT,
+    ids=["binary config", "folder config", "binary scenario", "path as strings", "nan heading"],
+)
+def test_a_mission_refuses_a_bad_file_in_one_line_before_its_folder(tmp_path, capsys, option, content, fragment):
+    path = tmp_path / "input.toml"
+    if content is None:
+        path.mkdir()
+    else:
+        path.write_bytes(content)
+    argv = [a for a in MISSION if a != "tiny"] if option == "scenario" else MISSION
+    argv = [*argv[:3], str(path), *argv[3:]] if option == "scenario" else [*argv, "--config", str(path)]
+    _one_line_exit_2(capsys, [*argv, "--out", str(tmp_path / "out")], fragment)
+    assert not (tmp_path / "out").exists()
+
+
+def _policy_config(tmp_path, pt: bytes | None, sidecar: bytes | None) -> Path:
+    """A config naming a policy beside it: the shipped files, or `pt`/`sidecar` in their place (`pt` b"": no
+    policy file at all)."""
+    from policies.navigate import SHIPPED
+
+    policy = tmp_path / "policy.pt"
+    if pt != b"":
+        policy.write_bytes(SHIPPED.read_bytes() if pt is None else pt)
+    policy.with_suffix(".json").write_bytes(SHIPPED.with_suffix(".json").read_bytes() if sidecar is None else sidecar)
+    config = tmp_path / "c.toml"
+    config.write_text(f'[llm]\nbackend = "no-llm"\n[motion]\npolicy = "{policy}"\n')
+    return config
+
+
+@pytest.mark.parametrize(
+    ("pt", "sidecar", "fragment"),
+    [
+        (b"", None, "navigate policy file not found: "),
+        (b"PK\x03\x04 not a zip", None, "policy.pt: not a saved policy state_dict ("),
+        (None, b'{"network": ', "policy.json: not a valid policy sidecar (JSON)"),
+        (
+            None,
+            b'{"network": {"image_size": [64, 64], "channels": [16, 32, 32], "features_dim": 99999999}}',
+            "network.features_dim: expected an integer from 1 to 4096",
+        ),
+    ],
+    ids=["missing", "corrupt .pt", "corrupt JSON", "huge network"],
+)
+def test_a_mission_with_a_missing_or_corrupt_policy_exits_2_naming_it(tmp_path, capsys, pt, sidecar, fragment):
+    config = _policy_config(tmp_path, pt, sidecar)
+    argv = [*MISSION, "--config", str(config), "--out", str(tmp_path / "out")]
+    _one_line_exit_2(capsys, argv, "error: [motion] policy: ", fragment)
+
+
+def test_an_internal_error_is_exit_3_in_one_line_and_debug_shows_it(tmp_path, capsys, monkeypatch):
+    import oceanplan.mission.__main__ as mission_main
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("resolver broke")
+
+    monkeypatch.setattr(mission_main, "resolve", broken)
+    argv = [*MISSION, "--out", str(tmp_path / "out")]
+    assert main(argv) == 3
+    assert capsys.readouterr().err == (
+        "internal error: RuntimeError: resolver broke; rerun with --debug for the traceback\n"
+    )
+    assert main([*argv, "--debug"]) == 3
+    err = capsys.readouterr().err
+    assert "Traceback (most recent call last)" in err and err.endswith("internal error: RuntimeError: resolver broke\n")
+
+
+def test_solve_takes_debug_through_the_console_script(capsys):
+    assert main(["solve", "--json", "--debug"]) == 0
+    assert "report(warship)" in capsys.readouterr().out

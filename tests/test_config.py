@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from dataclasses import dataclass, field
 from typing import get_type_hints
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from oceanplan.config import (
     Config,
@@ -118,9 +121,9 @@ def test_the_defaults_written_out_load_back(tmp_path):
         ("[motion]\nphotos = 0\n", "[motion]: photos must be an integer >= 1, got 0"),
         ("[mission]\nmax_sim_time_s = nan\n", "[mission]: max_sim_time_s must be a finite number > 0, got nan"),
         ("[mission]\nmax_phases = -1\n", "[mission]: max_phases must be an integer >= 1, got -1"),
-        ("[mission]\ntorch_threads = -1\n", "[mission]: torch_threads must be an integer >= 0, got -1"),
+        ("[mission]\ntorch_threads = -1\n", "[mission]: torch_threads must be an integer in [0, 1024], got -1"),
         ("[mission]\nvideo_frames = -1\n", "[mission]: video_frames must be an integer >= 0, got -1"),
-        ("[llm]\nthreads = -2\n", "[llm]: threads must be an integer >= 0, got -2"),
+        ("[llm]\nthreads = -2\n", "[llm]: threads must be an integer in [0, 1024], got -2"),
         ("[llm]\nseed = -1\n", "[llm]: seed must be an integer in [0, 4294967295], got -1"),
         ("[llm]\nseed = 4294967296\n", "[llm]: seed must be an integer in [0, 4294967295], got 4294967296"),
         ("[llm]\nground_threshold = 1.5\n", "[llm]: ground_threshold must be a finite number in [-1, 1], got 1.5"),
@@ -212,3 +215,100 @@ def test_a_config_built_in_code_is_checked_as_a_file_is():
     nan = dataclasses.replace(Config(), mission=MissionConfig(max_sim_time_s=float("nan")))
     with pytest.raises(InputError, match=r"runner \[mission\]: max_sim_time_s must be a finite number"):
         check_config(nan, "runner")
+
+
+@pytest.mark.parametrize(
+    ("content", "fragment"),
+    [
+        (bytes(range(256)), "not UTF-8 text (byte 128); expected a TOML config file"),
+        (b"\x89PNG\r\n\x1a\n" + bytes(64), "not UTF-8 text"),
+        (b"a = " + b"[" * 100_000, "not valid TOML: nested too deeply"),
+        (b"x" * 1_000_001, "larger than 1000000 bytes"),
+        (b"[llm]\nthreads = 9223372036854775807\n", "threads must be an integer in [0, 1024]"),
+        (b"[mission]\nmax_sim_time_s = nan\n", "max_sim_time_s must be a finite number"),
+    ],
+    ids=["binary", "png", "deep", "huge", "int too big", "nan"],
+)
+def test_a_malformed_config_file_is_an_input_error_naming_it(tmp_path, content, fragment):
+    path = tmp_path / "c.toml"
+    path.write_bytes(content)
+    with pytest.raises(InputError) as err:
+        load_config(path)
+    assert str(err.value).startswith(f"{path}") and fragment in str(err.value) and len(str(err.value)) < 500
+
+
+def test_a_folder_is_not_a_config(tmp_path):
+    with pytest.raises(InputError, match="is a folder; expected a TOML config file"):
+        load_config(tmp_path)
+
+
+def _toml(value) -> str:
+    """A TOML literal of a value the strategies draw (tomllib reads, the standard library does not write)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return (
+            "nan" if value != value else "inf" if value == math.inf else "-inf" if value == -math.inf else repr(value)
+        )
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(map(_toml, value)) + "]"
+    return "{" + ", ".join(f"{json.dumps(k)} = {_toml(v)}" for k, v in value.items()) + "}"
+
+
+def _fields(cls) -> list[str]:
+    return [f.name for f in dataclasses.fields(cls)]
+
+
+TOML_SECTIONS = {f.name: _fields(get_type_hints(Config)[f.name]) for f in dataclasses.fields(Config)}
+TOML_KEYS = sorted({key for keys in TOML_SECTIONS.values() for key in keys} | {"remote", "nope"})
+TOML_SCALARS = (
+    st.booleans()
+    | st.integers(-(2**63), 2**63 - 1)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.sampled_from(["embedded", "openai", "pyperplan", "learnt", "rules", "belief", "scripted", ""])
+    | st.text(max_size=8)
+)
+TOML_VALUES = st.recursive(
+    TOML_SCALARS,
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.sampled_from(TOML_KEYS), inner, max_size=3),
+    max_leaves=8,
+)
+TOML_TABLES = st.dictionaries(
+    st.sampled_from([*TOML_SECTIONS, "nope"]),
+    st.dictionaries(st.sampled_from(TOML_KEYS), TOML_VALUES, max_size=4),
+    max_size=4,
+)
+FUZZ = settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+
+
+def _loaded_or_named(path) -> None:
+    try:
+        config = load_config(path)
+    except InputError as exc:
+        assert str(exc).startswith(str(path))
+        return
+    assert check_config(config) == config  # what loads passes the same checks when built in code
+
+
+@FUZZ
+@given(tables=TOML_TABLES)
+def test_any_config_of_known_shape_loads_checked_or_names_the_file(tmp_path_factory, tables):
+    path = tmp_path_factory.mktemp("fuzz") / "c.toml"
+    path.write_text(
+        "".join(
+            f"[{name}]\n" + "".join(f"{k} = {_toml(v)}\n" for k, v in keys.items()) for name, keys in tables.items()
+        )
+    )
+    _loaded_or_named(path)
+
+
+@FUZZ
+@given(text=st.text(max_size=300) | st.binary(max_size=300).map(lambda b: b.decode("latin-1")))
+def test_any_config_text_loads_checked_or_names_the_file(tmp_path_factory, text):
+    path = tmp_path_factory.mktemp("fuzz") / "c.toml"
+    path.write_text(text, encoding="utf-8")
+    _loaded_or_named(path)

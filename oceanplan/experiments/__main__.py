@@ -13,7 +13,8 @@ the search benchmark); the summary table is printed and saved as summary.json (a
 the ablation). `search` runs each planner (all six unless `--planner`, repeatable or a comma list)
 on the procedural worlds `procedural:<family>` and scores them by PAR-1 (a failed run counts its whole
 budget), against the oracle and the lawnmower. Every experiment exits 1 when any run errored (the summary is
-still written), 2 on bad input (a seed outside 0 to 2**32-1, an empty selection).
+still written), 2 on bad input (a seed outside 0 to 2**32-1, an empty selection, an `--out` that cannot be
+written), 3 on an internal error; each error ends with one line on stderr (`--debug`: its traceback as well).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import os
 import sys
 from pathlib import Path
 
-from oceanplan.errors import InputError, OceanPlanError
+from oceanplan.errors import InputError, add_debug, cli_main
 from oceanplan.experiments import search
 from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
 from oceanplan.experiments.summary import ablation_chart, mission3_checks, summarize
@@ -67,6 +68,7 @@ def _common() -> argparse.ArgumentParser:
     common.add_argument("--runner", choices=list(RUNNERS), default="process")
     common.add_argument("--out", type=Path)
     common.add_argument("--json", action="store_true")
+    add_debug(common)
     return common
 
 
@@ -135,35 +137,41 @@ def errored_exit(reports: list[dict], out: Path) -> int:
     return 1
 
 
+def out_folder(out: Path) -> Path:
+    """`out`, made with its parents before any run starts: an `--out` that cannot be a folder (a file, under a
+    file, read-only) is bad input, found before the runs rather than after them."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot make the output folder: {exc.strerror or exc}", where=str(out)) from None
+    return out
+
+
+def write_summary(out: Path, summary: dict, reports: list[dict]) -> None:
+    (out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
+
+
 def search_main(args) -> int:
     """The search benchmark."""
-    try:
-        selection = search.selection(args.family, args.planner, seed_range(args.seeds))
-        out = args.out or search.default_out(selection.families)
-        reports = run_all(search.specs_for(selection, out, args.config), args.jobs, args.runner, _progress)
-    except OceanPlanError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return exc.exit_code
+    selection = search.selection(args.family, args.planner, seed_range(args.seeds))
+    out = out_folder(args.out or search.default_out(selection.families))
+    reports = run_all(search.specs_for(selection, out, args.config), args.jobs, args.runner, _progress)
     summary = search.summarize_search(reports)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
+    write_summary(out, summary, reports)
     print(json.dumps(summary, indent=2) if args.json else summary["table"])
     return errored_exit(reports, out)
 
 
-def main(argv: list[str] | None = None) -> int:
+@cli_main
+def main(argv: list[str]) -> int:
     args = _parser().parse_args(argv)
     if args.experiment == "search":
         return search_main(args)
     name = args.experiment if args.experiment != "ablation" else f"ablation-mission{args.mission}"
     args.out = args.out or Path("runs") / "experiments" / name
-    try:
-        specs = specs_for(args)
-        reports = run_all(specs, args.jobs, args.runner, _progress)
-    except OceanPlanError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return exc.exit_code
-    args.out.mkdir(parents=True, exist_ok=True)
+    specs = specs_for(args)
+    out_folder(args.out)
+    reports = run_all(specs, args.jobs, args.runner, _progress)
     summary = summarize(reports)
     if args.experiment == "mission3":
         summary["checks"] = mission3_checks(reports)
@@ -172,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     if args.experiment == "ablation":
         summary["chart"] = str(ablation_chart(summary, args.mission, args.out / "ablation.png"))
-    (args.out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
+    write_summary(args.out, summary, reports)
     print(json.dumps(summary, indent=2) if args.json else summary["table"])
     return errored_exit(reports, args.out)
 

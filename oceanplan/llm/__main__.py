@@ -3,7 +3,8 @@
     python -m oceanplan.llm ground "COMMAND" [--seen "warship center-far"] [--landscape "bright plain left"]
                                    [--explored AREA] [--backend NAME] [--config FILE] [--log FILE] [--json]
 
-Exit codes: 0 done, 2 bad input or a command naming nothing the planner can ground, 3 an internal error.
+Exit codes: 0 done, 2 bad input or a command naming nothing the planner can ground, 3 an internal error;
+each error ends with one line on stderr (`--debug`: its traceback as well).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import json
 import sys
 from pathlib import Path
 
-from oceanplan.errors import InputError, OceanPlanError
+from oceanplan.errors import InputError, add_debug, cli_main
 from oceanplan.types import AREAS
 
 
@@ -46,6 +47,7 @@ def _parser() -> argparse.ArgumentParser:
     ground.add_argument("--config", type=Path, help="TOML configuration file")
     ground.add_argument("--log", type=Path, metavar="FILE", help="append the model's prompts and responses here")
     ground.add_argument("--json", action="store_true", help="machine-readable output")
+    add_debug(ground)
     return parser
 
 
@@ -110,14 +112,11 @@ def _places_around(planner, command: str, scene) -> tuple:
     return tuple(sorted(places, key=lambda p: -p.score))
 
 
-def main(argv: list[str] | None = None) -> int:
+@cli_main
+def main(argv: list[str]) -> int:
     args = _parser().parse_args(argv)
-    try:
-        with contextlib.ExitStack() as closing:
-            result = run(args, closing)
-    except OceanPlanError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return exc.exit_code
+    with contextlib.ExitStack() as closing:
+        result = run(args, closing)
     if args.json:
         print(json.dumps(result, indent=2))
         return 0

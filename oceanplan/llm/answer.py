@@ -59,6 +59,8 @@ def extract_json(text: str) -> dict:
                 value, _ = decoder.raw_decode(source, start)
             except json.JSONDecodeError as exc:
                 first_error = first_error or exc
+            except ValueError:  # a number of more digits than Python converts (sys.get_int_max_str_digits)
+                raise InputError("the JSON holds a number too long to read", where=WHERE) from None
             except RecursionError:  # check_json_depth should make this unreachable
                 raise InputError(f"JSON nested too deeply (at most {MAX_JSON_DEPTH} levels)", where=WHERE) from None
             else:

@@ -24,7 +24,7 @@ from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import PlanValidator
 
-from oceanplan.chat import ChatClient
+from oceanplan.chat import ChatClient, check_answer_size, check_json_depth
 from oceanplan.errors import InputError
 from oceanplan.llm.encoder import Encoder
 from oceanplan.llm.heuristic import Heuristic, Proposal
@@ -39,14 +39,19 @@ WHERE = "proposed plan"
 
 
 def parse_steps(text: str, problem: Problem) -> tuple[PlanStep, ...]:
-    """A chat answer {"plan": ["approach(warship)", ...]} (or a bare list) as steps over the domain."""
+    """A chat answer {"plan": ["approach(warship)", ...]} (or a bare list) as steps over the domain. The answer
+    is bounded (size, JSON depth) before it is decoded, as every model answer is (`oceanplan.chat`)."""
+    check_answer_size(text, WHERE)
     start = min((i for i in (text.find("{"), text.find("[")) if i != -1), default=-1)
     if start == -1:
         raise InputError(f"no JSON plan in the answer {text[:40]!r}", where=WHERE)
+    check_json_depth(text, start, WHERE)
     try:
         value, _ = json.JSONDecoder().raw_decode(text, start)
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON at column {exc.colno}: {exc.msg}", where=WHERE) from None
+    except ValueError:  # a number of more digits than Python converts (sys.get_int_max_str_digits)
+        raise InputError("the JSON holds a number too long to read", where=WHERE) from None
     items = value.get("plan") if isinstance(value, dict) else value
     if not isinstance(items, list) or not all(isinstance(i, str) for i in items):
         raise InputError(f"expected a list of action strings, got {items!r}", where=WHERE)

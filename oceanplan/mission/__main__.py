@@ -3,8 +3,9 @@
 Writes to the output folder: events.jsonl (flushed per event), report.json, trajectory.png (the
 trajectory over the top-down map), camera.gif (the forward camera), photos/ and the report and
 rescue records of the actions. Exit codes: 0 mission done, 1 mission ended without success,
-2 bad input (an unknown scenario, a bad config value, a command naming nothing groundable, an output
-folder in use, holding an earlier run, or not writable).
+2 bad input (an unknown or invalid scenario, a bad config value, a missing or corrupt policy, a command
+naming nothing groundable, an output folder in use, holding an earlier run, or not writable), 3 an
+internal error; each error ends with one line on stderr (`--debug`: its traceback as well).
 
 Output folders: one run owns its folder (a lock; a second run on it is refused), and an earlier run's
 files are never truncated. `--out DIR` holding an earlier run is refused unless `--overwrite`, which
@@ -24,7 +25,7 @@ import time
 from pathlib import Path
 
 from oceanplan.config import Config, check_config, load_config
-from oceanplan.errors import OceanPlanError
+from oceanplan.errors import InputError, add_debug, cli_main
 from oceanplan.llm import encoder
 from oceanplan.llm.grounding import ground_command
 from oceanplan.llm.planner import find_backend
@@ -40,7 +41,7 @@ def _parser() -> argparse.ArgumentParser:
         description=__doc__.splitlines()[0],
         epilog="One run at a time owns an output folder (a second run on it exits 2), and an earlier run's "
         "files are never truncated: see --out and --overwrite. Exit codes: 0 mission done, 1 ended without "
-        "success, 2 bad input.",
+        "success, 2 bad input, 3 an internal error.",
     )
     parser.add_argument("command", help='the pilot\'s command, e.g. "Search the aborted warship"')
     parser.add_argument("--scenario", default="mission1", help="a shipped scenario name or a TOML/JSON file")
@@ -60,6 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--quiet", action="store_true", help="no live console view")
     parser.add_argument("--json", action="store_true", help="print report.json on stdout")
+    add_debug(parser)
     return parser
 
 
@@ -96,7 +98,10 @@ def run_mission(
     if find_backend(config.llm.backend, where=f"{source} [llm]").embeds:
         encoder.start(config.llm.threads)  # the model loads on another core while the rest is checked and set up
     check_names(config, source)
-    scen = resolve(scenario, seed)  # what OceanWorld would build: an unknown scenario stops here
+    try:  # what OceanWorld would build, checked as `python -m sim` checks it: a bad scenario stops here
+        scen = resolve(scenario, seed)
+    except ScenarioError as exc:
+        raise InputError(f"scenario {exc}") from None
     if find_backend(config.llm.backend).embeds:  # a command naming no known target, or two, starts nothing
         ground_command(command, config.llm)
     default = Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
@@ -124,19 +129,14 @@ def run_mission(
     return report
 
 
-def main(argv: list[str] | None = None) -> int:
+@cli_main
+def main(argv: list[str]) -> int:
     args = _parser().parse_args(argv)
     console = None if args.quiet or args.json else Console()
     try:
         report = run_mission(
             args.command, args.scenario, args.config, args.seed, args.out, console, overwrite=args.overwrite
         )
-    except OceanPlanError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return exc.exit_code
-    except ScenarioError as exc:
-        print(f"error: scenario {exc}", file=sys.stderr)
-        return 2
     finally:
         if console:
             console.close()

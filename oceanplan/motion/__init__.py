@@ -14,13 +14,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 from oceanplan.config import MotionConfig
+from oceanplan.errors import InputError
 from oceanplan.motion.corrections import CORRECTIONS, avoid_obstacle, counter_lateral_acceleration
 from oceanplan.motion.dead_reckoning import DeadReckoner
 from oceanplan.motion.executor import Detector, ExecutionContext, Executor, Status
 from oceanplan.motion.navigate import NavigateExecutor
 from oceanplan.motion.perceive import ApproachExecutor, SenseExecutor
 from oceanplan.motion.records import CaptureExecutor, ReportExecutor, RescueExecutor
-from policies import load_navigate_policy
+from policies import PolicyError, load_navigate_policy
 from sim import OceanWorld
 
 EXECUTORS: dict[str, Callable[..., Executor]] = {
@@ -37,11 +38,15 @@ EXECUTORS: dict[str, Callable[..., Executor]] = {
 def make_context(
     world: OceanWorld, detector: Detector, output_dir: Path | str, config: MotionConfig | None = None
 ) -> ExecutionContext:
-    """Resources for a mission: dead reckoning from the launch point, the configured navigate policy."""
+    """Resources for a mission: dead reckoning from the launch point, the configured navigate policy (a missing
+    or corrupt one is an InputError naming the file)."""
     config = config or MotionConfig()
     start = world.scenario.start
     estimator = DeadReckoner(start.x, start.y, -start.depth_m, world.time)
-    policy = None if config.policy == "scripted" else load_navigate_policy(config.policy or None)
+    try:
+        policy = None if config.policy == "scripted" else load_navigate_policy(config.policy or None)
+    except PolicyError as exc:
+        raise InputError(str(exc), where="[motion] policy") from None
     return ExecutionContext(world, detector, estimator, Path(output_dir), policy, config, cruise_z=-start.depth_m)
 
 

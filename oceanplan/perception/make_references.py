@@ -24,6 +24,7 @@ import cv2
 import numpy as np
 
 from oceanplan.config import MotionConfig
+from oceanplan.errors import add_debug, cli_main
 from oceanplan.perception.landscape import SEABED_EDGE
 from oceanplan.perception.references import CLASSES, REFERENCE_DIR
 from sim import OceanWorld
@@ -230,9 +231,11 @@ def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASS
     return record
 
 
-def main(argv: list[str] | None = None) -> int:
+@cli_main
+def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=REFERENCE_DIR, help="folder for the PNGs and references.json")
+    add_debug(parser)
     args = parser.parse_args(argv)
     record = write_references(args.out)
     print(f"wrote {len(record['objects'])} object views and {len(LANDSCAPES)} landscapes to {args.out}")

@@ -14,7 +14,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from oceanplan.errors import InputError
+from oceanplan.errors import InputError, one_line
 
 REFERENCE_DIR = Path(__file__).parent / "references"
 CLASSES = ("coral_reef", "glider", "warship")
@@ -58,17 +58,35 @@ def _read(path: Path, flags: int) -> np.ndarray:
 
 @functools.cache
 def load_references(folder: Path = REFERENCE_DIR) -> References:
-    """Read `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` from `folder` (cached)."""
+    """Read `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` from `folder` (cached). A
+    missing, corrupt or inconsistent file (a view outside its sheet, a key missing) is an InputError naming
+    the folder."""
     try:
-        record = json.loads((folder / "references.json").read_text())
-    except (FileNotFoundError, json.JSONDecodeError) as exc:
-        raise InputError(f"no valid references.json ({exc})", where=str(folder)) from None
-    w, h = record["frame"]
+        record = json.loads((folder / "references.json").read_bytes())
+    except (OSError, ValueError, RecursionError) as exc:  # missing, not JSON or not UTF-8, nested too deeply
+        raise InputError(f"no valid references.json ({one_line(exc)})", where=str(folder)) from None
+    try:
+        return _references(folder, record)
+    except (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError, AttributeError) as exc:
+        raise InputError(
+            f"references.json does not describe its images ({type(exc).__name__}: {one_line(exc)}); "
+            "run python -m oceanplan.perception.make_references",
+            where=str(folder),
+        ) from None
+
+
+def _references(folder: Path, record: dict) -> References:
+    w, h = (int(v) for v in record["frame"])
+    if not (8 <= w <= 1024 and 8 <= h <= 1024):
+        raise ValueError(f"frame {w}x{h} is not 8 to 1024 pixels a side")
     views = []
     for kind in CLASSES:
         sheet = cv2.cvtColor(_read(folder / f"{kind}.png", cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
         for item in (o for o in record["objects"] if o["kind"] == kind):
-            cell = sheet[item["row"] * h : (item["row"] + 1) * h, item["col"] * w : (item["col"] + 1) * w]
+            row, col = int(item["row"]), int(item["col"])
+            cell = sheet[row * h : (row + 1) * h, col * w : (col + 1) * w]
+            if row < 0 or col < 0 or cell.shape[:2] != (h, w):
+                raise ValueError(f"the {kind} view at row {row}, column {col} lies outside {kind}.png")
             views.append(
                 ReferenceView(
                     kind,
@@ -87,7 +105,11 @@ def load_references(folder: Path = REFERENCE_DIR) -> References:
 def _cells(bgr: np.ndarray, kinds: list[str]) -> tuple[tuple[str, np.ndarray], ...]:
     """(kind, RGB cell) of a sheet with one row of square cells per kind."""
     sheet = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+    if not kinds or not all(isinstance(k, str) for k in kinds):
+        raise ValueError(f"expected a list of landscape names, got {kinds!r}")
     e = sheet.shape[0] // len(kinds)
+    if e < 1:
+        raise ValueError(f"a sheet of {sheet.shape[0]} rows cannot hold {len(kinds)} landscapes")
     return tuple(
         (kind, np.ascontiguousarray(sheet[r * e : (r + 1) * e, c * e : (c + 1) * e]))
         for r, kind in enumerate(kinds)

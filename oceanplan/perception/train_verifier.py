@@ -30,6 +30,7 @@ import torch
 from tqdm import tqdm
 
 from oceanplan.config import VLMConfig
+from oceanplan.errors import add_debug, cli_main
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.perception.samples import frames, sense_views
@@ -183,11 +184,13 @@ def train(cfg: TrainConfig) -> tuple[Verifier, dict]:
     return verifier, record
 
 
-def main(argv: list[str] | None = None) -> int:
+@cli_main
+def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--smoke", action="store_true", help="a tiny run (seconds), for tests")
     for f in dataclasses.fields(TrainConfig):
         ap.add_argument("--" + f.name.replace("_", "-"), type=type(f.default), default=None)
+    add_debug(ap)
     args = ap.parse_args(argv)
     values: dict[str, Any] = {**(PRESETS["smoke"] if args.smoke else {})}
     values.update(

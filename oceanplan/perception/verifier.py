@@ -16,12 +16,13 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 from torch import nn
 
-from oceanplan.errors import InputError
+from oceanplan.errors import InputError, one_line
 from oceanplan.perception.colour import LABELS
 
 CLASSES = LABELS[:-1]
@@ -45,6 +46,10 @@ FEATURES = (
     "contrast",
 )
 WEIGHTS, META = "verifier.pt", "verifier.json"
+MAX_HIDDEN = 1024
+"""The widest hidden layer a verifier.json may ask for (the shipped one has 32): a hostile one must not
+build a network too big for memory."""
+MAX_FILE_BYTES = 16 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -128,13 +133,55 @@ class Verifier:
                 '`python -m oceanplan.perception.train_verifier` or set vlm.verifier = "rules"',
                 where="vlm.verifier",
             )
-        meta = json.loads(meta_path.read_text())
-        if meta.get("features") != list(FEATURES):
+        meta = _meta(meta_path)
+        net = network(meta["hidden"])
+        try:
+            if weights.stat().st_size > MAX_FILE_BYTES:
+                raise ValueError(f"larger than {MAX_FILE_BYTES} bytes")
+            net.load_state_dict(torch.load(weights, map_location="cpu", weights_only=True))
+        except Exception as exc:  # torch raises pickle, zip, EOF and runtime errors for a file it cannot use
+            # its first sentence only: the rest of a weights-only refusal suggests loading the file as code
+            reason = one_line(exc).split(". ", 1)[0][:200]
             raise InputError(
-                f"{meta_path}: trained on features {meta.get('features')}, this version reads "
-                f"{list(FEATURES)}; train it again",
+                f"{weights}: not the weights of the network {META} describes ({type(exc).__name__}: {reason}); "
+                "train it again",
                 where="vlm.verifier",
-            )
-        net = network(int(meta["hidden"]))
-        net.load_state_dict(torch.load(weights, weights_only=True))
+            ) from None
         return cls(net, np.array(meta["mean"]), np.array(meta["scale"]), meta["threshold"])
+
+
+def _meta(path: Path) -> dict[str, Any]:
+    """verifier.json, checked before a network is built from it: the features this version reads, a bounded
+    width, finite scaling (no zero scale) and a threshold in [0, 1]; else an InputError naming the file."""
+
+    def refuse(what: str) -> InputError:
+        return InputError(f"{path}: {what}; train it again", where="vlm.verifier")
+
+    try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise refuse(f"larger than {MAX_FILE_BYTES} bytes")
+        meta = json.loads(path.read_bytes())
+    except (OSError, ValueError, RecursionError) as exc:  # unreadable, not JSON or not UTF-8, nested too deeply
+        raise refuse(f"not a readable verifier JSON ({one_line(exc)})") from None
+    if not isinstance(meta, dict):
+        raise refuse("expected a JSON object")
+    if meta.get("features") != list(FEATURES):
+        raise refuse(f"trained on features {meta.get('features')}, this version reads {list(FEATURES)}")
+    hidden = meta.get("hidden")
+    if isinstance(hidden, bool) or not isinstance(hidden, int) or not 1 <= hidden <= MAX_HIDDEN:
+        raise refuse(f"'hidden' must be an integer from 1 to {MAX_HIDDEN}, got {hidden!r}")
+    for key in ("mean", "scale"):
+        value = meta.get(key)
+        if not (
+            isinstance(value, list)
+            and len(value) == len(FEATURES)
+            and all(isinstance(v, int | float) and not isinstance(v, bool) and -1e30 < v < 1e30 for v in value)
+            and (key == "mean" or all(v != 0 for v in value))
+        ):
+            raise refuse(
+                f"{key!r} must be {len(FEATURES)} numbers within ±1e30" + (", none 0" if key == "scale" else "")
+            )
+    threshold = meta.get("threshold")
+    if isinstance(threshold, bool) or not isinstance(threshold, int | float) or not 0.0 <= threshold <= 1.0:
+        raise refuse(f"'threshold' must be a number in [0, 1], got {threshold!r}")
+    return meta

@@ -127,6 +127,8 @@ def _json_object(text: str) -> dict:
         value, _ = json.JSONDecoder().raw_decode(body[start:])
     except json.JSONDecodeError as exc:
         raise InputError(f"malformed JSON ({exc.msg} at column {exc.colno})", where="vision answer") from None
+    except ValueError:  # a number of more digits than Python converts (sys.get_int_max_str_digits)
+        raise InputError("the JSON holds a number too long to read", where="vision answer") from None
     except RecursionError:  # check_json_depth should make this unreachable
         raise InputError(f"JSON nested too deeply (at most {MAX_JSON_DEPTH} levels)", where="vision answer") from None
     if not isinstance(value, dict):

@@ -71,6 +71,27 @@ def test_a_bad_seed_selection_exits_2_before_any_run(tmp_path, capsys, monkeypat
     assert err.startswith("error: --seeds: ") and "Traceback" not in err and not (tmp_path / "summary.json").exists()
 
 
+@pytest.mark.parametrize("experiment", ["mission1", "search"])
+def test_an_out_that_cannot_be_a_folder_exits_2_before_any_run(tmp_path, capsys, monkeypatch, experiment):
+    monkeypatch.setattr(cli, "run_all", lambda *a, **k: pytest.fail("no runs into an impossible --out"))
+    file = tmp_path / "file.txt"
+    file.write_text("keep")
+    assert cli.main([experiment, "--seeds", "3", "--out", str(file / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {file / 'sub'}: cannot make the output folder: ") and err.count("\n") == 1
+
+
+def test_an_internal_error_is_exit_3_in_one_line(tmp_path, capsys, monkeypatch):
+    def broken(*args, **kwargs):
+        raise MemoryError("no room for the pool")
+
+    monkeypatch.setattr(cli, "run_all", broken)
+    assert cli.main(["mission1", "--seeds", "3", "--out", str(tmp_path)]) == 3
+    assert capsys.readouterr().err == (
+        "internal error: MemoryError: no room for the pool; rerun with --debug for the traceback\n"
+    )
+
+
 def test_ablation_runs_every_variant_on_the_same_seeds(tmp_path):
     args = argparse.Namespace(experiment="ablation", mission=2, runs=3, seeds="10-19", config=None, out=tmp_path)
     specs = specs_for(args)

@@ -235,3 +235,21 @@ def test_an_answer_nested_up_to_the_cap_still_parses(auv_problem):
     parsed = parse_answer("Here it is:\n```json\n" + json.dumps(dict(VALID[2], **extra)) + "\n```", auv_problem)
     assert parsed.target == "glider"
     assert parse_answer(json.dumps(_deep_goal(20)), auv_problem).task.s_goal[0].predicate == "reported"
+
+
+def test_a_number_too_long_to_read_is_a_rejected_answer(auv_problem):
+    text = json.dumps(VALID[0])[:-1] + ', "n": 1' + "0" * 5000 + "}"
+    assert "llm answer: the JSON holds a number too long to read" in _reject(text, auv_problem)
+
+
+@FUZZ
+@given(
+    depth=st.integers(0, 3000),
+    opener=st.sampled_from(["[", '{"s_goal": ', '{"a": [', "```json\n{"]),
+    tail=st.text(max_size=20),
+)
+def test_deep_answers_are_rejected_never_a_recursion_error(auv_problem, depth, opener, tail):
+    try:
+        accepted_is_sound(parse_answer(opener * depth + tail, auv_problem), auv_problem)
+    except InputError as exc:
+        assert str(exc).startswith("llm answer: ")

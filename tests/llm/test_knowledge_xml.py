@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+from xml.sax.saxutils import escape
+
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from oceanplan.errors import InputError
-from oceanplan.llm.knowledge import check_against, load_knowledge
+from oceanplan.llm.knowledge import check_against, default_knowledge_path, load_knowledge, parse_knowledge
 
 BILLION_LAUGHS = """<?xml version="1.0"?>
 <!DOCTYPE lolz [
@@ -71,3 +75,65 @@ def test_missing_file_and_foreign_target(tmp_path):
     path.write_text("<marine_knowledge><target name='submarine'/></marine_knowledge>")
     with pytest.raises(InputError, match="'submarine' is not an object of the domain"):
         check_against(load_knowledge(path), ("warship", "glider", "coral_reef"))
+
+
+FUZZ = settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+SHIPPED = default_knowledge_path().read_text(encoding="utf-8")
+TAGS = st.sampled_from(["marine_knowledge", "target", "description", "synonym", "hint", "landscape", "other", "x"])
+ATTRS = st.dictionaries(
+    st.sampled_from(["name", "label", "sonar_pd", "where", "kind"]),
+    st.sampled_from(["warship", "glider", "0.5", "nan", "inf", "1e999", "-1", "", " ", "&amp;", "plain"])
+    | st.text(alphabet=st.characters(blacklist_categories=("Cs", "Cc")), max_size=6),
+    max_size=3,
+)
+TEXT = st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=12)
+
+
+def _element(children):
+    return st.builds(
+        lambda tag, attrs, text, kids: (
+            f"<{tag}"
+            + "".join(f' {k}="{escape(v, {chr(34): "&quot;"})}"' for k, v in attrs.items())
+            + f">{escape(text)}{''.join(kids)}</{tag}>"
+        ),
+        TAGS,
+        ATTRS,
+        TEXT,
+        st.lists(children, max_size=4),
+    )
+
+
+TREES = st.recursive(TEXT.map(escape), _element, max_leaves=12)
+DOCUMENTS = TREES.map(lambda t: f"<marine_knowledge>{t}</marine_knowledge>") | _element(TREES)
+
+
+def _parsed_or_named(data: str | bytes) -> None:
+    try:
+        knowledge = parse_knowledge(data, "fuzz.xml")
+    except InputError as exc:
+        assert str(exc).startswith("fuzz.xml")
+        return
+    assert knowledge.targets and len(set(knowledge.names())) == len(knowledge.names())
+    assert all(t.sonar_pd is None or 0.0 < t.sonar_pd < 1.0 for t in knowledge.targets)
+
+
+@FUZZ
+@given(data=st.text(max_size=400) | st.binary(max_size=400) | DOCUMENTS)
+def test_any_document_is_knowledge_or_an_input_error_naming_the_file(data):
+    _parsed_or_named(data)
+
+
+@FUZZ
+@given(at=st.integers(0, len(SHIPPED)), cut=st.integers(0, 40), junk=st.text(alphabet='<>/="&;! ax\n', max_size=12))
+def test_the_shipped_file_damaged_anywhere_is_knowledge_or_an_input_error(at, cut, junk):
+    _parsed_or_named(SHIPPED[:at] + junk + SHIPPED[at + cut :])
+
+
+def test_deep_nesting_and_a_binary_file_are_input_errors(tmp_path):
+    _parsed_or_named("<marine_knowledge>" + "<other>" * 100_000 + "</other>" * 100_000 + "</marine_knowledge>")
+    path = tmp_path / "k.xml"
+    path.write_bytes(bytes(range(256)) * 10)
+    with pytest.raises(InputError, match="not well-formed XML"):
+        load_knowledge(path)
+    with pytest.raises(InputError, match="cannot read the knowledge file"):
+        load_knowledge(tmp_path)

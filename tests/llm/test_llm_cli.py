@@ -117,3 +117,30 @@ def test_a_server_echoing_the_authorization_header_never_gets_the_key_printed(tm
     assert "backend: embedded (fallback from openai: AuthenticationError: Error code: 401 - " in out
     assert "Incorrect API key provided: Bearer ***" in out and "Bearer ***" in log.read_text()
     assert "ECHOED" not in out + err + log.read_text()
+
+
+@pytest.mark.parametrize("config", ["binary", "folder"])
+def test_a_binary_or_folder_config_is_one_line_and_exit_2(tmp_path, capsys, config):
+    path = tmp_path / "c.toml"
+    if config == "folder":
+        path.mkdir()
+    else:
+        path.write_bytes(bytes(range(256)))
+    assert main(["ground", "survey the wreck", "--config", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {path}: ") and err.count("\n") == 1 and "expected a TOML config file" in err
+
+
+def test_an_internal_error_is_exit_3_and_debug_shows_the_traceback(capsys, monkeypatch):
+    import oceanplan.llm.__main__ as llm_main
+
+    def broken(args, closing):
+        raise RuntimeError("planner broke")
+
+    monkeypatch.setattr(llm_main, "run", broken)
+    assert main(["ground", "survey the wreck"]) == 3
+    assert (
+        capsys.readouterr().err == "internal error: RuntimeError: planner broke; rerun with --debug for the traceback\n"
+    )
+    assert main(["ground", "survey the wreck", "--debug"]) == 3
+    assert "Traceback (most recent call last)" in capsys.readouterr().err

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from oceanplan.errors import InputError
 from oceanplan.llm.heuristic import Heuristic, structured, survey_text
@@ -62,3 +66,40 @@ def test_proposals_are_seeded_and_judged(embedded, auv_problem):
     for h in runs[0]:
         assert h.backend == "no-task-planner" and h.text == "Directly survey the warship"
         assert h.proposal.valid == judge.validate(h, h.proposal.steps)[0]
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ('{"plan": ' + "[" * 60000, "proposed plan: JSON nested deeper than 32 levels"),
+        ('{"plan": ["' + "x" * 70000 + '"]}', "proposed plan: the answer is 70014 characters long"),
+        ('{"plan": [1' + "0" * 5000 + "]}", "proposed plan: the JSON holds a number too long to read"),
+    ],
+    ids=["deep", "oversized", "long number"],
+)
+def test_hostile_proposals_are_rejected_before_decoding(auv_problem, text, fragment):
+    with pytest.raises(InputError) as err:
+        parse_steps(text, auv_problem)
+    assert str(err.value).startswith(fragment)
+
+
+STEPS = st.lists(
+    st.sampled_from(["approach(warship)", "report(warship)", "navigate(ecomapper, left)", "sense(ecomapper, x)", "fly"])
+    | st.text(max_size=12),
+    max_size=6,
+)
+
+
+@settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    answer=st.text(max_size=300)
+    | STEPS.map(lambda s: json.dumps({"plan": s}))
+    | st.tuples(st.integers(0, 2000), st.text(max_size=10)).map(lambda t: "[" * t[0] + t[1])
+)
+def test_any_proposal_is_steps_over_the_domain_or_a_named_rejection(auv_problem, answer):
+    try:
+        steps = parse_steps(answer, auv_problem)
+    except InputError as exc:
+        assert str(exc).startswith("proposed plan: ")
+        return
+    assert all(auv_problem.has_action(s.action) for s in steps)

@@ -79,3 +79,29 @@ def test_vlm_config_section(tmp_path):
     path.write_text('[vlm]\nverifier = "sonar"\n')
     with pytest.raises(InputError, match="verifier = 'sonar' is not one of: rules, learnt"):
         load_config(path)
+
+
+@pytest.mark.parametrize(
+    ("change", "fragment"),
+    [
+        (lambda r: b"{", "no valid references.json"),
+        (lambda r: bytes(range(256)), "no valid references.json"),
+        (lambda r: {**r, "frame": "64x64"}, "references.json does not describe its images (ValueError"),
+        (lambda r: {**r, "frame": [0, 64]}, "frame 0x64 is not 8 to 1024 pixels a side"),
+        (lambda r: {k: v for k, v in r.items() if k != "objects"}, "(KeyError: 'objects')"),
+        (lambda r: {**r, "objects": [{**r["objects"][0], "row": 10**6}]}, "lies outside"),
+        (lambda r: {**r, "objects": [{**r["objects"][0], "row": -1}]}, "lies outside"),
+        (lambda r: {**r, "objects": [7]}, "(TypeError"),
+        (lambda r: {**r, "landscapes": []}, "expected a list of landscape names"),
+        (lambda r: {**r, "landscapes": ["plain"] * 10**4}, "cannot hold 10000 landscapes"),
+    ],
+    ids=["cut", "binary", "frame text", "frame 0", "no objects", "row far", "row -1", "view 7", "none", "too many"],
+)
+def test_a_corrupt_references_json_is_an_input_error_naming_the_folder(tmp_path, change, fragment):
+    for file in REFERENCE_DIR.iterdir():
+        shutil.copy(file, tmp_path / file.name)
+    changed = change(json.loads((REFERENCE_DIR / "references.json").read_text()))
+    (tmp_path / "references.json").write_bytes(changed if isinstance(changed, bytes) else json.dumps(changed).encode())
+    with pytest.raises(InputError) as err:
+        load_references(tmp_path)
+    assert str(err.value).startswith(f"{tmp_path}: ") and fragment in str(err.value)

@@ -69,3 +69,49 @@ def test_training_smoke_run_writes_a_verifier_the_detector_loads(tmp_path, tiny,
         aim(tiny, target_point(tiny, name), 8.0, 90.0)
         seen += detector.detect(tiny.camera(64, 64).rgb)
     assert all(trained.threshold <= d.confidence <= 1.0 for d in seen)  # accepted ones carry their probability
+
+
+SHIPPED_META = json.loads((REFERENCE_DIR / META).read_text())
+
+
+@pytest.mark.parametrize(
+    ("meta", "weights", "fragment"),
+    [
+        (b"{", None, "verifier.json: not a readable verifier JSON"),
+        (bytes(range(256)), None, "verifier.json: not a readable verifier JSON"),
+        (b"[" * 100_000, None, "verifier.json: not a readable verifier JSON"),
+        (b"[]", None, "verifier.json: expected a JSON object"),
+        ({"hidden": 10**9}, None, "'hidden' must be an integer from 1 to 1024, got 1000000000"),
+        ({"hidden": "32"}, None, "'hidden' must be an integer"),
+        ({"mean": [0.0] * 3}, None, f"'mean' must be {len(FEATURES)} numbers"),
+        ({"scale": [0.0] * len(FEATURES)}, None, "none 0"),
+        ({"scale": [1e999] * len(FEATURES)}, None, "'scale' must be"),
+        ({"threshold": "high"}, None, "'threshold' must be a number in [0, 1]"),
+        ({"hidden": 8}, None, "verifier.pt: not the weights of the network verifier.json describes"),
+        (None, b"not a checkpoint", "verifier.pt: not the weights of the network verifier.json describes"),
+    ],
+    ids=[
+        "cut json",
+        "binary json",
+        "deep json",
+        "json list",
+        "huge hidden",
+        "string hidden",
+        "short mean",
+        "zero scale",
+        "infinite scale",
+        "string threshold",
+        "other width",
+        "corrupt weights",
+    ],
+)
+def test_a_corrupt_verifier_is_an_input_error_naming_the_file(tmp_path, meta, weights, fragment):
+    shutil.copy(REFERENCE_DIR / WEIGHTS, tmp_path / WEIGHTS)
+    if weights is not None:
+        (tmp_path / WEIGHTS).write_bytes(weights)
+    if isinstance(meta, dict):
+        meta = json.dumps({**SHIPPED_META, **meta}).encode()
+    (tmp_path / META).write_bytes((REFERENCE_DIR / META).read_bytes() if meta is None else meta)
+    with pytest.raises(InputError, match="train it again") as err:
+        Verifier.load(tmp_path)
+    assert fragment in str(err.value) and str(err.value).startswith("vlm.verifier: ")

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from policies import load_navigate_policy
+from policies import PolicyError, load_navigate_policy
 from policies.evaluate import (
     dqn_actor,
     main,
@@ -55,7 +55,7 @@ def test_policy_predicts_single_images_and_batches(env):
 
 
 def test_missing_policy_names_the_file(tmp_path):
-    with pytest.raises(FileNotFoundError, match=r"nothing\.pt"):
+    with pytest.raises(PolicyError, match=r"nothing\.pt"):
         load_navigate_policy(tmp_path / "nothing.pt")
     assert main(["--policy", str(tmp_path / "nothing.pt")]) == 2
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import torch
 
-from policies import load_navigate_policy
+from policies import PolicyError, load_navigate_policy
 from policies.navigate import SHIPPED
 
 pytest.importorskip("stable_baselines3")
@@ -76,6 +76,6 @@ def test_policy_weights_are_read_as_data_only(tmp_path):
     planted = tmp_path / "policy.pt"
     shutil.copy(SHIPPED.with_suffix(".json"), planted.with_suffix(".json"))
     torch.save({"q_net.0.weight": Payload(marker)}, planted)
-    with pytest.raises(pickle.UnpicklingError, match="Weights only load failed"):
+    with pytest.raises(PolicyError, match="UnpicklingError: Weights only load failed"):
         load_navigate_policy(planted)
     assert not marker.exists()

@@ -41,6 +41,28 @@ def test_cli_writes_a_map_and_a_gif(tmp_path, capsys):
     assert [p.rsplit("/", 1)[1] for p in written] == ["tiny_map.png", "tiny_camera.gif"]
 
 
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--seconds", "nan"], "argument --seconds: expected 1 to 3600 seconds, got 'nan'"),
+        (["--seconds", "1e9"], "expected 1 to 3600 seconds"),
+        (["--map-px", "0"], "argument --map-px: expected a map edge from 16 to 8192 pixels, got '0'"),
+        (["--seed", "-1"], "argument --seed: expected a seed"),
+    ],
+)
+def test_cli_refuses_bad_options_with_exit_2(capsys, argv, fragment):
+    with pytest.raises(SystemExit) as done:
+        main(["tiny", *argv])
+    assert done.value.code == 2 and fragment in capsys.readouterr().err
+
+
+def test_cli_names_an_out_it_cannot_write(tmp_path, capsys):
+    (tmp_path / "file").write_text("keep")
+    assert main(["tiny", "--seconds", "1", "--map-px", "16", "--out", str(tmp_path / "file")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {tmp_path / 'file'}: cannot write the pictures: ") and err.count("\n") == 1
+
+
 def test_reference_images_show_each_object_and_landscape():
     from sim.pictures import reference_images
 

@@ -1,8 +1,10 @@
 import json
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from sim.scenario import ScenarioError, load, names, parse
+from sim.scenario import ScenarioError, load, names, parse, validate
 from sim.terrain import REGION_KINDS, WorldTerrain
 
 GOOD = """
@@ -122,3 +124,173 @@ def test_cli_lists_and_checks(tmp_path, capsys):
     assert main([str(good)]) == 0 and "ok" in capsys.readouterr().out
     assert main([str(bad)]) == 2
     assert "bad.toml" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "extra, key, expected",
+    [
+        ("[start]\nheading_deg = nan", "start.heading_deg", "a finite number, got nan"),
+        ('[[objects]]\nkind = "glider"\nx = 30\ny = 30\nz = nan', "objects[0].z", "in [-11000, 0], got nan"),
+        ('[[objects]]\nkind = "glider"\nx = 30\ny = 30\nyaw_deg = inf', "objects[0].yaw_deg", "finite"),
+        ('[[objects]]\nkind = "glider"\nx = 30\ny = 30\npath = ["a", "b"]', "objects[0].path[0]", "two numbers"),
+        ('[[objects]]\nkind = "glider"\nx = 30\ny = 30\npath = [[1, "a"]]', "objects[0].path[0]", "got [1, 'a']"),
+        ('[[objects]]\nkind = "glider"\nx = 30\ny = 30\npath = [[1, nan]]', "objects[0].path[0][1]", "finite"),
+        ("[current]\nmean = [0.03, 'a']", "current.mean", "two numbers [x, y], got [0.03, 'a']"),
+        ("[current]\nmean = [0.03, true]", "current.mean", "two numbers"),
+        ("[current]\nmean = [0.03, 9]", "current.mean[1]", "in [-3, 3], got 9.0"),
+        ("[current]\neddy_mps = nan", "current.eddy_mps", "in [0, 3], got nan"),
+        ("[noise]\ngps = -inf", "noise.gps", ">= 0, got -inf"),
+        ("[vehicle]\nbuoyancy_rise_mps = nan", "vehicle.buoyancy_rise_mps", "in [-1, 1]"),
+        ('[[regions]]\nkind = "hill"\nx = nan\ny = 1\nradius_m = 3', "regions[0].x", "finite"),
+        ('[[faults]]\ntype = "lateral_gust"\ntrigger = { time_s = nan }', "faults[0].trigger.time_s", ">= 0"),
+        ('[[faults]]\ntype = "lateral_gust"\ntrigger = { x = 1, y = inf }', "faults[0].trigger.y", "finite"),
+        ('[[faults]]\ntype = "thruster_degradation"\nfactor = 1', "faults[0].factor", "in [0, 1)"),
+        ("[camera]\nwidth = 4", "camera.width", "an integer in [8, 1024], got 4"),
+        ("[camera]\nfov_deg = nan", "camera.fov_deg", "in [20, 150]"),
+        ("[world]\ntile_m = inf", "world.tile_m", "in [8, 512]"),
+        ("seed = -1", "seed", "an integer from 0 to 4294967295, got -1"),
+        ("objects = [1, 2]", "objects[0]", "must be a table, got int"),
+    ],
+)
+def test_every_number_is_finite_and_in_range_and_every_list_element_typed(tmp_path, extra, key, expected):
+    """A [start] or [world] line is merged into GOOD's table (TOML refuses a table twice), a top-level key
+    replaces GOOD's seed line (top-level keys come before the tables)."""
+    if extra.startswith(("[start]", "[world]")):
+        text = GOOD.replace(extra.split("\n")[0], extra, 1)
+    elif not extra.startswith("["):
+        text = GOOD.replace("seed = 1", extra, 1)
+    else:
+        text = GOOD + "\n" + extra
+    path = _write(tmp_path, text)
+    with pytest.raises(ScenarioError) as err:
+        load(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: ") and f"'{key}'" in message and expected in message, message
+
+
+@pytest.mark.parametrize(
+    ("content", "suffix", "fragment"),
+    [
+        (bytes(range(256)), ".toml", "not UTF-8 text (byte 128); expected a scenario file"),
+        (b"\x89PNG\r\n\x1a\n" + bytes(100), ".json", "not UTF-8 text"),
+        (b"[" * 100_000, ".json", "not valid JSON: nested too deeply"),
+        (b"a = " + b"[" * 100_000, ".toml", "not valid TOML: nested too deeply"),
+        (b'{"start": {"x": 1' + b"0" * 5000 + b"}}", ".json", "not valid JSON"),
+        (b'{"start": {"x": 1' + b"0" * 400 + b"}}", ".json", "key 'start.x': expected a finite number, got 1000"),
+        (b'{"world": {"size_m": 1e999}}', ".json", "key 'world.size_m': expected a finite number in [10, 100000]"),
+        (b'{"start": {"heading_deg": NaN}}', ".json", "key 'start.heading_deg': expected a finite number, got nan"),
+        (b"[1, 2]", ".json", "the file must hold a table of keys, got list"),
+        (b"x" * 1_000_001, ".toml", "larger than 1000000 bytes"),
+    ],
+    ids=["binary", "png", "deep json", "deep toml", "int too long", "int too big", "1e999", "NaN", "list", "huge"],
+)
+def test_malformed_files_are_scenario_errors(tmp_path, content, suffix, fragment):
+    path = tmp_path / f"bad{suffix}"
+    path.write_bytes(content)
+    with pytest.raises(ScenarioError) as err:
+        load(path)
+    assert str(err.value).startswith(f"{path}: ") and fragment in str(err.value) and len(str(err.value)) < 400
+
+
+def test_a_folder_or_an_unreadable_file_is_a_scenario_error(tmp_path):
+    with pytest.raises(ScenarioError, match="is a folder; expected a scenario file"):
+        load(tmp_path)
+    with pytest.raises(ScenarioError, match=r"expected a seed from 0 to 4294967295, got -1"):
+        load("random", seed=-1)
+
+
+def _toml_value(draw_leaf):
+    return st.recursive(
+        draw_leaf, lambda inner: st.lists(inner, max_size=4) | st.dictionaries(KEYS, inner, max_size=4), max_leaves=12
+    )
+
+
+KEYS = st.sampled_from(
+    [
+        "name",
+        "seed",
+        "world",
+        "size_m",
+        "start",
+        "x",
+        "y",
+        "z",
+        "depth_m",
+        "heading_deg",
+        "objects",
+        "kind",
+        "path",
+        "regions",
+        "radius_m",
+        "faults",
+        "type",
+        "trigger",
+        "time_s",
+        "current",
+        "mean",
+        "noise",
+        "gps",
+        "camera",
+        "width",
+        "vehicle",
+        "yaw_deg",
+        "side",
+        "object",
+        "glider",
+        "plain",
+    ]
+) | st.text(max_size=6)
+LEAVES = (
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**400), 10**400)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.sampled_from(["glider", "warship", "plain", "left", "random", "lateral_gust", "moving_obstacle"])
+    | st.text(max_size=8)
+)
+SHAPED = st.fixed_dictionaries(
+    {},
+    optional={
+        "seed": LEAVES,
+        "world": st.fixed_dictionaries({}, optional={"size_m": LEAVES, "visibility_m": LEAVES}),
+        "start": st.dictionaries(st.sampled_from(["x", "y", "depth_m", "heading_deg"]), LEAVES),
+        "objects": st.lists(
+            st.fixed_dictionaries(
+                {"kind": st.sampled_from(["glider", "warship", "coral_reef", "whale"]), "x": LEAVES, "y": LEAVES},
+                optional={"z": LEAVES, "path": _toml_value(LEAVES), "yaw_deg": LEAVES},
+            ),
+            max_size=3,
+        ),
+        "current": st.dictionaries(st.sampled_from(["mean", "eddy_mps", "scale_m"]), _toml_value(LEAVES)),
+        "faults": st.lists(
+            st.dictionaries(st.sampled_from(["type", "side", "trigger", "factor"]), _toml_value(LEAVES))
+        ),
+    },
+)
+FUZZ = settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+
+
+@FUZZ
+@given(data=SHAPED | _toml_value(LEAVES))
+def test_any_decoded_data_gives_a_valid_scenario_or_a_scenario_error(data):
+    """Whatever a TOML or JSON file decodes to: a Scenario that `validate` accepts, or a ScenarioError with a
+    message naming the source — never another exception."""
+    try:
+        scen = parse(data, "fuzz.json")
+    except ScenarioError as exc:
+        assert str(exc).startswith("fuzz.json: ")
+        return
+    assert validate(scen) is scen
+
+
+@FUZZ
+@given(text=st.text(max_size=300) | st.binary(max_size=300).map(lambda b: b.decode("latin-1")))
+def test_any_file_text_gives_a_scenario_or_a_scenario_error(tmp_path_factory, text):
+    folder = tmp_path_factory.mktemp("fuzz", numbered=True)
+    for suffix in (".toml", ".json"):
+        path = folder / f"f{suffix}"
+        path.write_text(GOOD + text if suffix == ".toml" else text, encoding="utf-8", errors="surrogateescape")
+        try:
+            load(path)
+        except ScenarioError as exc:
+            assert str(exc).startswith(f"{path}: ")

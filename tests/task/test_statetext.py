@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from oceanplan.errors import InputError
 from oceanplan.task import statetext
@@ -101,3 +103,68 @@ def test_solve_cli_refuses_deep_init_without_a_traceback(capsys):
 
     assert main(["--init", _nested_and(5000), "--goal", "(reported warship)"]) == 2
     assert "s_init: parentheses nested deeper than 32 levels" in capsys.readouterr().err
+
+
+FUZZ = settings(max_examples=200, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+WORDS = [
+    "(",
+    ")",
+    "(",
+    ")",
+    "and",
+    "not",
+    "detected",
+    "reported",
+    "explored",
+    "navigated",
+    "replanned",
+    "warship",
+    "glider",
+    "left",
+    "ecomapper",
+    "?x",
+    "(and",
+    "((",
+    "))",
+    "whale",
+    ";",
+    "\n",
+    "\u00e9",
+]
+TOKEN_SOUP = st.lists(st.sampled_from(WORDS) | st.text(max_size=4), max_size=80).map(" ".join)
+DEEP = st.tuples(st.integers(0, 200), st.sampled_from(["(and ", "(not ", "(", "(and (not "]), TOKEN_SOUP).map(
+    lambda t: t[1] * t[0] + t[2] + ")" * t[0]
+)
+
+
+def _domain(problem):
+    fluents = {f.name: f.arity for f in problem.fluents}
+    objects = {o.name for o in problem.all_objects}
+    return fluents, objects
+
+
+@FUZZ
+@given(text=st.text(max_size=300) | TOKEN_SOUP | DEEP, role=st.sampled_from(["s_init", "s_goal"]))
+def test_any_text_parses_to_domain_literals_or_an_input_error_naming_its_role(auv_problem, text, role):
+    """Whatever a model or a pilot writes: literals over the domain's own fluents and objects, or an
+    InputError that names the role — never another exception, never a hang (the deadline)."""
+    try:
+        literals = parse_literals(text, auv_problem, role)
+    except InputError as exc:
+        assert str(exc).startswith(f"{role}: ")
+        return
+    fluents, objects = _domain(auv_problem)
+    for lit in literals:
+        assert fluents[lit.predicate] == len(lit.args) and set(lit.args) <= objects
+
+
+@FUZZ
+@given(s_init=TOKEN_SOUP | DEEP, s_goal=TOKEN_SOUP | DEEP)
+def test_any_pair_of_states_is_a_task_or_an_input_error(auv_problem, s_init, s_goal):
+    try:
+        task = parse_task(s_init, s_goal, auv_problem)
+    except InputError as exc:
+        assert str(exc).split(": ", 1)[0] in ("s_init", "s_goal")
+        return
+    again = parse_task(" ".join(map(str, task.s_init)), " ".join(map(str, task.s_goal)), auv_problem)
+    assert task.s_goal and again == task  # what was accepted prints back to the same task
