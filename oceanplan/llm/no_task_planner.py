@@ -61,6 +61,8 @@ def parse_steps(text: str, problem: Problem) -> tuple[PlanStep, ...]:
         value, _ = json.JSONDecoder().raw_decode(text, start)
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON at column {exc.colno}: {exc.msg}", where=WHERE) from None
+    except ValueError:  # a number of more digits than Python converts (sys.get_int_max_str_digits)
+        raise InputError("the JSON holds a number too long to read", where=WHERE) from None
     items = value.get("plan") if isinstance(value, dict) else value
     if not isinstance(items, list) or not all(isinstance(i, str) for i in items):
         raise InputError(f"expected a list of action strings, got {str(items)[:80]!r}", where=WHERE)

@@ -10,6 +10,8 @@ import json
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from oceanplan.chat import Guarded
 from oceanplan.config import LLMConfig, RemoteConfig
@@ -167,3 +169,40 @@ def test_the_proposer_shares_the_planners_breaker(server, auv_problem):
     assert first.proposal.proposer.startswith("embedded sampler (fallback from openai: BadRequestError")
     assert second.proposal.proposer.startswith("embedded sampler (openai distrusted after 2 failures in a row")
     assert planner.breaker.state().failures == 2 and planner.breaker.open
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ('{"plan": ' + "[" * 60000, "proposed plan: JSON nested deeper than 32 levels"),
+        ('{"plan": ["' + "x" * 70000 + '"]}', "proposed plan: the answer is 70014 characters long"),
+        ('{"plan": [1' + "0" * 5000 + "]}", "proposed plan: the JSON holds a number too long to read"),
+    ],
+    ids=["deep", "oversized", "long number"],
+)
+def test_hostile_proposals_are_rejected_before_decoding(auv_problem, text, fragment):
+    with pytest.raises(InputError) as err:
+        parse_steps(text, auv_problem)
+    assert str(err.value).startswith(fragment)
+
+
+STEPS = st.lists(
+    st.sampled_from(["approach(warship)", "report(warship)", "navigate(ecomapper, left)", "sense(ecomapper, x)", "fly"])
+    | st.text(max_size=12),
+    max_size=6,
+)
+
+
+@settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    answer=st.text(max_size=300)
+    | STEPS.map(lambda s: json.dumps({"plan": s}))
+    | st.tuples(st.integers(0, 2000), st.text(max_size=10)).map(lambda t: "[" * t[0] + t[1])
+)
+def test_any_proposal_is_steps_over_the_domain_or_a_named_rejection(auv_problem, answer):
+    try:
+        steps = parse_steps(answer, auv_problem)
+    except InputError as exc:
+        assert str(exc).startswith("proposed plan: ")
+        return
+    assert all(auv_problem.has_action(s.action) for s in steps)

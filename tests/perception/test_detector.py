@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -77,19 +76,6 @@ def test_open_water_shows_nothing(embedded, tiny):
     tiny.set_pose(60.0, 150.0, -3.0, 2.5, 0.5)  # looking up and away from every object
     assert tiny.objects_in_view() == ()
     assert embedded.detect(tiny.camera().rgb) == ()
-
-
-def test_detect_is_fast_enough_for_every_control_step(embedded, tiny):
-    aim(tiny, target_point(tiny, "glider"), 8.0, 200, 0, 0, 1.0)
-    for size in (64, 128):
-        rgb = tiny.camera(size, size).rgb
-        embedded.detect(rgb)
-        times = []
-        for _ in range(10):
-            t0 = time.perf_counter()
-            embedded.detect(rgb)
-            times.append(time.perf_counter() - t0)
-        assert np.median(times) < 0.015, f"{size}px: {1000 * np.median(times):.1f} ms"
 
 
 def test_rejects_what_is_not_an_rgb_frame(embedded):

@@ -17,6 +17,7 @@ import pytest
 import torch
 
 from oceanplan.config import VLMConfig
+from oceanplan.errors import InputError
 from oceanplan.perception import fitted
 from oceanplan.perception.embedded import EmbeddedPerception
 from oceanplan.perception.references import REFERENCE_DIR, load_references
@@ -245,6 +246,6 @@ def test_the_verifier_weights_are_read_as_data_only(tmp_path, marker):
     folder.mkdir()
     shutil.copy(REFERENCE_DIR / META, folder / META)
     torch.save(Payload(marker), folder / WEIGHTS)
-    with pytest.raises(pickle.UnpicklingError, match="Weights only load failed"):
+    with pytest.raises(InputError, match=r"not the weights of the network.*Weights only load failed"):
         Verifier.load(folder)
     assert not marker.exists()
