@@ -1,4 +1,4 @@
-"""`python -m oceanplan.solve`: good runs, IPC domains, and 10+ malformed inputs with exit codes."""
+"""`python -m oceanplan.solve`: good runs, IPC domains (HDDL ones too), 10+ malformed inputs with exit codes."""
 
 from __future__ import annotations
 
@@ -10,7 +10,9 @@ from pathlib import Path
 import pytest
 
 from oceanplan.solve import main
+from oceanplan.task.engines import ENGINES
 from oceanplan.task.pddl_io import default_domain, default_problem
+from tests.task.hddl_problems import TRANSPORT_PLAN, ipc
 
 IPC = Path(__file__).parent / "data" / "ipc"
 DOMAIN = str(default_domain())
@@ -159,4 +161,88 @@ def test_committed_htn_encoding_is_current_and_solvable(capsys, tmp_path):
         capsys, str(generated / "htn_encoded_domain.pddl"), str(generated / "htn_encoded_problem.pddl"), "--json"
     )
     plan = json.loads(out)["plan"]
-    assert code == 0 and plan[0].startswith("method_mission_search(warship")
+    assert code == 0 and plan[0].startswith("method_mission_search_s1(warship")
+
+
+# ---- HDDL input, time and size limits, internal errors ----------------------------------------
+
+
+def test_hddl_is_planned_through_its_own_hierarchy(capsys, tmp_path):
+    domain, problem = ipc("Transport")
+    code, out, _ = run(capsys, str(domain), str(problem), "--json", "--write-pddl", str(tmp_path), "--timeout", "60")
+    result = json.loads(out)
+    assert code == 0 and result["valid"] and result["hierarchical"] and result["htn"]
+    assert result["plan"] == list(TRANSPORT_PLAN) and result["stack_depth"] == 8
+    assert result["methods"][0].startswith("m_deliver_ordering_0(")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["htn_encoded_domain.pddl", "htn_encoded_problem.pddl"]
+
+
+@pytest.mark.skipif(not ENGINES["aries"].available(), reason="up-aries not installed")
+def test_hddl_natively_with_aries(capsys):
+    code, out, _ = run(capsys, *map(str, ipc("Towers")), "--planner", "aries", "--timeout", "60")
+    assert code == 0 and "(HDDL hierarchy, natively)" in out and "1 step(s), valid" in out
+
+
+def _partial_order(tmp_path: Path) -> list[str]:
+    domain, problem = ipc("Transport")
+    text = domain.read_text()
+    ordering = "\t\t:ordering (and\n\t\t\t(< task0 task1)\n\t\t\t(< task1 task2)\n\t\t\t(< task2 task3)\n\t\t)\n"
+    assert ordering in text
+    (tmp_path / "domain.hddl").write_text(text.replace(ordering, ""))
+    return [str(tmp_path / "domain.hddl"), str(problem)]
+
+
+HDDL_CASES = {
+    "partial order": (_partial_order, [], "method m_deliver_ordering_0 is partially ordered"),
+    "no-htn": (lambda t: list(map(str, ipc("Towers"))), ["--no-htn"], "drop --no-htn"),
+    "goal": (lambda t: list(map(str, ipc("Towers"))), ["--goal", "(reported warship)"], "own task network"),
+    "stack depth for PDDL": (lambda t: [DOMAIN], ["--stack-depth", "4"], "--stack-depth is for a hierarchical"),
+    "AUV HTN on blocks": (
+        lambda t: [str(IPC / "blocks_domain.pddl"), str(IPC / "blocks_problem.pddl")],
+        ["--htn"],
+        "--htn: the AUV HTN's methods need the AUV domain",
+    ),
+    "file too large": (lambda t: [DOMAIN], ["--max-input-mb", "0.001"], "over the 0.001 MB input limit"),
+}
+
+
+@pytest.mark.parametrize("case", list(HDDL_CASES))
+def test_hddl_and_limit_refusals_exit_2_with_one_line(capsys, tmp_path, case):
+    files, flags, fragment = HDDL_CASES[case]
+    code, out, err = run(capsys, *files(tmp_path), *flags)
+    assert code == 2 and fragment in err and len(err.strip().splitlines()) == 1
+    assert "Traceback" not in out + err
+
+
+@pytest.mark.parametrize("flag", ["--timeout", "--stack-depth", "--max-input-mb"])
+def test_limits_must_be_positive(capsys, flag):
+    with pytest.raises(SystemExit) as exit_:
+        main([DOMAIN, flag, "0"])
+    assert exit_.value.code == 2 and "expected a positive number" in capsys.readouterr().err
+
+
+def test_timeout_is_passed_to_the_session(capsys, monkeypatch):
+    from oceanplan.task import session
+
+    seen = []
+    real = session.PlanningSession.__init__
+
+    def spy(self, *args, **kwargs):
+        seen.append(kwargs.get("timeout"))
+        real(self, *args, **kwargs)
+
+    monkeypatch.setattr(session.PlanningSession, "__init__", spy)
+    assert run(capsys, DOMAIN, "--timeout", "12.5")[0] == 0 and seen == [12.5]
+
+
+def test_an_internal_error_exits_3_with_a_json_error_never_1(capsys, monkeypatch):
+    from oceanplan.task import session
+
+    def broken(self, *args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(session.PlanningSession, "solve", broken)
+    code, out, err = run(capsys, DOMAIN, "--json")
+    error = json.loads(out)
+    assert code == 3 and error["exit_code"] == 3 and error["internal"] and "RuntimeError: boom" in error["error"]
+    assert err.startswith("internal error: RuntimeError: boom (at test_solve.py:") and "Traceback" not in err

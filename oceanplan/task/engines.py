@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import importlib.util
+import signal
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from unified_planning.engines import Engine
+from unified_planning.engines import Engine, PlanGenerationResult, PlanGenerationResultStatus
 from unified_planning.model import AbstractProblem
 from unified_planning.shortcuts import OneshotPlanner
 
@@ -19,13 +21,16 @@ class EngineSpec:
     """How to reach one planner through unified-planning.
 
     `module` is the integration package that must be importable, `extra` the pip extra of
-    oceanplan that installs it, `hierarchical` whether it solves HTN problems natively.
+    oceanplan that installs it, `hierarchical` whether it solves HTN problems natively, `timeout`
+    whether its unified-planning integration honours `solve(problem, timeout=...)` (up-pyperplan's
+    ignores it with a warning, so `solve` below stops pyperplan with an alarm instead).
     """
 
     up_name: str
     module: str
     extra: str
     hierarchical: bool = False
+    timeout: bool = True
     summary: str = ""
     factory: Callable[[], Engine] | None = None
     """Builds the engine directly instead of asking unified-planning's factory for `up_name`."""
@@ -48,6 +53,7 @@ ENGINES: dict[str, EngineSpec] = {
         "pyperplan",
         "up_pyperplan",
         "",
+        timeout=False,
         summary="weighted A* with h_add, in process (default)",
         factory=_incremental_pyperplan(),
     ),
@@ -55,6 +61,7 @@ ENGINES: dict[str, EngineSpec] = {
         "pyperplan-opt",
         "up_pyperplan",
         "",
+        timeout=False,
         summary="A* with LM-cut, optimal",
         factory=_incremental_pyperplan(search="astar", heuristic="lmcut"),
     ),
@@ -85,3 +92,37 @@ def open_engine(name: str) -> Engine:
 
 def supports(engine: Engine, problem: AbstractProblem) -> bool:
     return type(engine).supports(problem.kind)
+
+
+class _Expired(Exception):
+    """Raised by the alarm that stops an engine which ignores its time limit."""
+
+
+def solve(engine: Engine, found: EngineSpec, problem: AbstractProblem, timeout: float | None = None):
+    """`engine.solve(problem)` within `timeout` seconds (None: no limit): passed to the engine where its
+    integration honours it, else an alarm that interrupts it (in the main thread only: signals are
+    delivered there; elsewhere such an engine runs unbounded). Out of time is status TIMEOUT."""
+    if timeout is None:
+        return engine.solve(problem)
+    if found.timeout:
+        return engine.solve(problem, timeout=timeout)
+    if threading.current_thread() is not threading.main_thread():
+        return engine.solve(problem)
+
+    armed = [True]
+
+    def expire(signum, frame):
+        if armed[0]:  # not once the engine has returned: its result stands
+            raise _Expired
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, max(timeout, 1e-3))
+    try:
+        result = engine.solve(problem)
+        armed[0] = False
+        return result
+    except _Expired:
+        return PlanGenerationResult(PlanGenerationResultStatus.TIMEOUT, None, engine.name)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)

@@ -5,8 +5,9 @@ problem, the HTN, or the HTN's STRIPS encoding, compiled for the engine's capabi
 once and kept; a state change only rewrites its initial state in place, and so does a new goal of
 positive atoms (the flat goal, or the HTN encoding's initial task network). A mission phase's places
 are renamed onto a fixed pool of areas (`oceanplan.task.slots`), so a new phase is a new state too.
-Every plan is mapped back and validated against the original flat problem: an invalid plan raises,
-it is never returned.
+Every plan is mapped back and validated against the original flat problem, and an HTN plan (from the
+encoding or aries alike) must also be a decomposition of the goal's task network (`refinement`): an
+invalid plan raises, it is never returned.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import time
 from unified_planning.engines import CompilationKind, Engine, PlanGenerationResultStatus, ValidationResultStatus
 from unified_planning.engines.results import POSITIVE_OUTCOMES
 from unified_planning.model import AbstractProblem, FNode, Problem
+from unified_planning.model.htn import HierarchicalProblem
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import Compiler, PlanValidator
 
@@ -24,7 +26,8 @@ from oceanplan.task import engines
 from oceanplan.task.htn import auv_htn, goal_network
 from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
 from oceanplan.task.places import with_places
-from oceanplan.task.problem import atom, with_task
+from oceanplan.task.problem import atom, goal_of, with_task
+from oceanplan.task.refinement import require_decomposition
 from oceanplan.task.slots import OutsidePhase, PlacePool
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep, Timings
 
@@ -40,9 +43,10 @@ class _Prepared:
 
     def __init__(self, original: Problem, engine: Engine, spec: engines.EngineSpec, htn: bool) -> None:
         self.encoding: HTNEncoding | None = None
+        self.htn: HierarchicalProblem | None = None
         source: AbstractProblem = original
         if htn:
-            source = auv_htn(original)
+            source = self.htn = auv_htn(original)
             if not spec.hierarchical:  # a stack deep enough for any one-task goal: a new goal is a new state
                 depth = max(stack_depth(source), *(stack_depth(source, [t]) for t in source.tasks))
                 self.encoding = HTNEncoding(source, depth)
@@ -92,6 +96,14 @@ class _Prepared:
                 self.problem.add_goal(atom(self.problem, goal))
         return True
 
+    def require_decomposition(self, original: Problem, steps: tuple[PlanStep, ...], planner: str) -> None:
+        """An HTN plan must decompose the task network of `original`'s goal, whichever engine found it."""
+        if self.htn is None:
+            return
+        tasks = {t.name: t for t in self.htn.tasks}
+        network = [(tasks[t], [original.object(a) for a in args]) for t, args in goal_network(goal_of(original))]
+        require_decomposition(self.htn, original, steps, planner, network)
+
     def decode(self, result, original: Problem) -> tuple[SequentialPlan, tuple[PlanStep, ...], tuple[str, ...]]:
         """The engine's plan as primitive actions of `original`, and the HTN methods used."""
         plan = result.plan
@@ -122,11 +134,19 @@ class PlanningSession:
     """Solve PlanningTasks over one domain with one engine, flat or through the HTN."""
 
     def __init__(
-        self, base: Problem, planner: str = "pyperplan", htn: bool = False, parse_s: float = 0.0, validate: bool = True
+        self,
+        base: Problem,
+        planner: str = "pyperplan",
+        htn: bool = False,
+        parse_s: float = 0.0,
+        validate: bool = True,
+        timeout: float | None = None,
     ) -> None:
-        """`validate=False` is for sub-problems whose composed plan the caller validates as a whole."""
+        """`validate=False` is for sub-problems whose composed plan the caller validates as a whole;
+        `timeout` bounds each search, in seconds (`engines.solve`)."""
         self.base = base
         self.validate = validate
+        self.timeout = timeout
         self.planner = planner
         self.htn = htn
         self._spec = engines.spec(planner)
@@ -178,13 +198,14 @@ class PlanningSession:
             self._prepared = _Prepared(original, self._engine, self._spec, self.htn)
         compile_s = time.perf_counter() - t0
         t1 = time.perf_counter()
-        result = self._engine.solve(self._prepared.problem)
+        result = engines.solve(self._engine, self._spec, self._prepared.problem, self.timeout)
         search_s = time.perf_counter() - t1
         self._check_status(result.status)
         plan, steps, methods = self._prepared.decode(result, original)
         t2 = time.perf_counter()
         if self.validate:
             self.check(original, plan)
+            self._prepared.require_decomposition(original, steps, self.planner)
         validate_s = time.perf_counter() - t2
         parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
         if pooled:

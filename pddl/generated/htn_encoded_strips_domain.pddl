@@ -1,6 +1,9 @@
 (define (domain ncrm_mission1-phase5-task-htn-strips-domain)
  (:requirements :strips :typing)
  (:types auv area target slot)
+ (:constants
+   s0 s1 s2 s3 - slot
+ )
  (:predicates 
              (navigated ?auv - auv)
              (explored ?area - area)
@@ -19,7 +22,6 @@
              (not_replanned)
              (rescued ?auv - auv)
              (top ?s - slot)
-             (succ ?lower - slot ?upper - slot)
              (task_mission ?t - target ?s - slot)
              (task_search ?t - target ?s - slot)
              (task_look ?t - target ?area - area ?s - slot)
@@ -34,100 +36,264 @@
              (do_report ?t - target ?s - slot)
              (do_rescue ?auv - auv ?s - slot)
  )
- (:action navigate
-  :parameters ( ?auv - auv ?area - area ?slot_ - slot ?below_ - slot)
-  :precondition (and (not_replanned) (not_explored ?area) (top ?slot_) (succ ?below_ ?slot_) (do_navigate ?auv ?area ?slot_))
-  :effect (and (navigated ?auv) (explored ?area) (not (env_sensed)) (not (do_navigate ?auv ?area ?slot_)) (not (top ?slot_)) (top ?below_) (not (not_explored ?area)) (not_env_sensed)))
- (:action sense
-  :parameters ( ?auv - auv ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (not_replanned) (navigated ?auv) (not_env_sensed) (top ?slot_) (succ ?below_ ?slot_) (do_sense ?auv ?t ?slot_))
-  :effect (and (env_sensed) (detected ?t) (not (do_sense ?auv ?t ?slot_)) (not (top ?slot_)) (top ?below_) (not (not_env_sensed)) (not (not_detected ?t))))
- (:action approach
-  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (not_replanned) (detected ?t) (not_approached ?t) (top ?slot_) (succ ?below_ ?slot_) (do_approach ?t ?slot_))
-  :effect (and (approached ?t) (not (do_approach ?t ?slot_)) (not (top ?slot_)) (top ?below_) (not (not_approached ?t))))
- (:action capture
-  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (not_replanned) (approached ?t) (top ?slot_) (succ ?below_ ?slot_) (do_capture ?t ?slot_))
-  :effect (and (captured ?t) (not (do_capture ?t ?slot_)) (not (top ?slot_)) (top ?below_) (not (not_captured ?t))))
- (:action report
-  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (not_replanned) (captured ?t) (top ?slot_) (succ ?below_ ?slot_) (do_report ?t ?slot_))
-  :effect (and (reported ?t) (not (do_report ?t ?slot_)) (not (top ?slot_)) (top ?below_) (not (not_reported ?t))))
- (:action rescue
-  :parameters ( ?auv - auv ?slot_ - slot ?below_ - slot)
-  :precondition (and (replanned) (top ?slot_) (succ ?below_ ?slot_) (do_rescue ?auv ?slot_))
-  :effect (and (rescued ?auv) (not (do_rescue ?auv ?slot_)) (not (top ?slot_)) (top ?below_)))
- (:action method_mission_recover
-  :parameters ( ?t - target ?slot_ - slot)
-  :precondition (and (replanned) (top ?slot_) (task_mission ?t ?slot_))
-  :effect (and (not (task_mission ?t ?slot_)) (task_recover ?slot_)))
- (:action method_mission_survey
-  :parameters ( ?t - target ?slot_ - slot)
-  :precondition (and (not_replanned) (detected ?t) (top ?slot_) (task_mission ?t ?slot_))
-  :effect (and (not (task_mission ?t ?slot_)) (task_survey ?t ?slot_)))
- (:action method_mission_search
-  :parameters ( ?t - target ?slot_ - slot ?n1_ - slot)
-  :precondition (and (not_replanned) (not_detected ?t) (top ?slot_) (task_mission ?t ?slot_) (succ ?slot_ ?n1_))
-  :effect (and (not (task_mission ?t ?slot_)) (task_survey ?t ?slot_) (task_search ?t ?n1_) (not (top ?slot_)) (top ?n1_)))
- (:action method_search_seen
-  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (detected ?t) (top ?slot_) (task_search ?t ?slot_) (succ ?below_ ?slot_))
-  :effect (and (not (task_search ?t ?slot_)) (not (top ?slot_)) (top ?below_)))
- (:action method_search_explore
-  :parameters ( ?t - target ?a - area ?auv - auv ?slot_ - slot ?n1_ - slot)
-  :precondition (and (not_detected ?t) (not_explored ?a) (top ?slot_) (task_search ?t ?slot_) (succ ?slot_ ?n1_))
-  :effect (and (not (task_search ?t ?slot_)) (do_sense ?auv ?t ?slot_) (task_explore ?a ?n1_) (not (top ?slot_)) (top ?n1_)))
- (:action method_look_seen
-  :parameters ( ?t - target ?area - area ?slot_ - slot)
-  :precondition (and (detected ?t) (top ?slot_) (task_look ?t ?area ?slot_))
-  :effect (and (not (task_look ?t ?area ?slot_)) (task_explore ?area ?slot_)))
- (:action method_look_explore
-  :parameters ( ?t - target ?area - area ?auv - auv ?slot_ - slot ?n1_ - slot)
-  :precondition (and (not_detected ?t) (not_explored ?area) (top ?slot_) (task_look ?t ?area ?slot_) (succ ?slot_ ?n1_))
-  :effect (and (not (task_look ?t ?area ?slot_)) (do_sense ?auv ?t ?slot_) (task_explore ?area ?n1_) (not (top ?slot_)) (top ?n1_)))
- (:action method_look_elsewhere
-  :parameters ( ?t - target ?area - area ?slot_ - slot)
-  :precondition (and (not_detected ?t) (explored ?area) (top ?slot_) (task_look ?t ?area ?slot_))
-  :effect (and (not (task_look ?t ?area ?slot_)) (task_search ?t ?slot_)))
- (:action method_explore_navigate
-  :parameters ( ?area - area ?auv - auv ?slot_ - slot)
-  :precondition (and (not_explored ?area) (top ?slot_) (task_explore ?area ?slot_))
-  :effect (and (not (task_explore ?area ?slot_)) (do_navigate ?auv ?area ?slot_)))
- (:action method_explore_done
-  :parameters ( ?area - area ?slot_ - slot ?below_ - slot)
-  :precondition (and (explored ?area) (top ?slot_) (task_explore ?area ?slot_) (succ ?below_ ?slot_))
-  :effect (and (not (task_explore ?area ?slot_)) (not (top ?slot_)) (top ?below_)))
- (:action method_survey_full
-  :parameters ( ?t - target ?slot_ - slot ?n1_ - slot ?n2_ - slot)
-  :precondition (and (not_approached ?t) (top ?slot_) (task_survey ?t ?slot_) (succ ?slot_ ?n1_) (succ ?n1_ ?n2_))
-  :effect (and (not (task_survey ?t ?slot_)) (do_report ?t ?slot_) (do_capture ?t ?n1_) (do_approach ?t ?n2_) (not (top ?slot_)) (top ?n2_)))
- (:action method_survey_close
-  :parameters ( ?t - target ?slot_ - slot ?n1_ - slot)
-  :precondition (and (approached ?t) (not_captured ?t) (top ?slot_) (task_survey ?t ?slot_) (succ ?slot_ ?n1_))
-  :effect (and (not (task_survey ?t ?slot_)) (do_report ?t ?slot_) (do_capture ?t ?n1_) (not (top ?slot_)) (top ?n1_)))
- (:action method_survey_captured
-  :parameters ( ?t - target ?slot_ - slot)
-  :precondition (and (captured ?t) (not_reported ?t) (top ?slot_) (task_survey ?t ?slot_))
-  :effect (and (not (task_survey ?t ?slot_)) (do_report ?t ?slot_)))
- (:action method_reach_done
-  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (approached ?t) (top ?slot_) (task_reach ?t ?slot_) (succ ?below_ ?slot_))
-  :effect (and (not (task_reach ?t ?slot_)) (not (top ?slot_)) (top ?below_)))
- (:action method_reach_approach
-  :parameters ( ?t - target ?slot_ - slot)
-  :precondition (and (detected ?t) (not_approached ?t) (top ?slot_) (task_reach ?t ?slot_))
-  :effect (and (not (task_reach ?t ?slot_)) (do_approach ?t ?slot_)))
- (:action method_reach_search
-  :parameters ( ?t - target ?slot_ - slot ?n1_ - slot)
-  :precondition (and (not_detected ?t) (top ?slot_) (task_reach ?t ?slot_) (succ ?slot_ ?n1_))
-  :effect (and (not (task_reach ?t ?slot_)) (do_approach ?t ?slot_) (task_search ?t ?n1_) (not (top ?slot_)) (top ?n1_)))
- (:action method_survey_done
-  :parameters ( ?t - target ?slot_ - slot ?below_ - slot)
-  :precondition (and (reported ?t) (top ?slot_) (task_survey ?t ?slot_) (succ ?below_ ?slot_))
-  :effect (and (not (task_survey ?t ?slot_)) (not (top ?slot_)) (top ?below_)))
- (:action method_recover_rescue
-  :parameters ( ?auv - auv ?slot_ - slot)
-  :precondition (and (replanned) (top ?slot_) (task_recover ?slot_))
-  :effect (and (not (task_recover ?slot_)) (do_rescue ?auv ?slot_)))
+ (:action navigate_s1
+  :parameters ( ?auv - auv ?area - area)
+  :precondition (and (not_replanned) (not_explored ?area) (top s1) (do_navigate ?auv ?area s1))
+  :effect (and (navigated ?auv) (explored ?area) (not (env_sensed)) (not (do_navigate ?auv ?area s1)) (not (top s1)) (top s0) (not (not_explored ?area)) (not_env_sensed)))
+ (:action navigate_s2
+  :parameters ( ?auv - auv ?area - area)
+  :precondition (and (not_replanned) (not_explored ?area) (top s2) (do_navigate ?auv ?area s2))
+  :effect (and (navigated ?auv) (explored ?area) (not (env_sensed)) (not (do_navigate ?auv ?area s2)) (not (top s2)) (top s1) (not (not_explored ?area)) (not_env_sensed)))
+ (:action navigate_s3
+  :parameters ( ?auv - auv ?area - area)
+  :precondition (and (not_replanned) (not_explored ?area) (top s3) (do_navigate ?auv ?area s3))
+  :effect (and (navigated ?auv) (explored ?area) (not (env_sensed)) (not (do_navigate ?auv ?area s3)) (not (top s3)) (top s2) (not (not_explored ?area)) (not_env_sensed)))
+ (:action sense_s1
+  :parameters ( ?auv - auv ?t - target)
+  :precondition (and (not_replanned) (navigated ?auv) (not_env_sensed) (top s1) (do_sense ?auv ?t s1))
+  :effect (and (env_sensed) (detected ?t) (not (do_sense ?auv ?t s1)) (not (top s1)) (top s0) (not (not_env_sensed)) (not (not_detected ?t))))
+ (:action sense_s2
+  :parameters ( ?auv - auv ?t - target)
+  :precondition (and (not_replanned) (navigated ?auv) (not_env_sensed) (top s2) (do_sense ?auv ?t s2))
+  :effect (and (env_sensed) (detected ?t) (not (do_sense ?auv ?t s2)) (not (top s2)) (top s1) (not (not_env_sensed)) (not (not_detected ?t))))
+ (:action sense_s3
+  :parameters ( ?auv - auv ?t - target)
+  :precondition (and (not_replanned) (navigated ?auv) (not_env_sensed) (top s3) (do_sense ?auv ?t s3))
+  :effect (and (env_sensed) (detected ?t) (not (do_sense ?auv ?t s3)) (not (top s3)) (top s2) (not (not_env_sensed)) (not (not_detected ?t))))
+ (:action approach_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (detected ?t) (not_approached ?t) (top s1) (do_approach ?t s1))
+  :effect (and (approached ?t) (not (do_approach ?t s1)) (not (top s1)) (top s0) (not (not_approached ?t))))
+ (:action approach_s2
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (detected ?t) (not_approached ?t) (top s2) (do_approach ?t s2))
+  :effect (and (approached ?t) (not (do_approach ?t s2)) (not (top s2)) (top s1) (not (not_approached ?t))))
+ (:action approach_s3
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (detected ?t) (not_approached ?t) (top s3) (do_approach ?t s3))
+  :effect (and (approached ?t) (not (do_approach ?t s3)) (not (top s3)) (top s2) (not (not_approached ?t))))
+ (:action capture_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (approached ?t) (top s1) (do_capture ?t s1))
+  :effect (and (captured ?t) (not (do_capture ?t s1)) (not (top s1)) (top s0) (not (not_captured ?t))))
+ (:action capture_s2
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (approached ?t) (top s2) (do_capture ?t s2))
+  :effect (and (captured ?t) (not (do_capture ?t s2)) (not (top s2)) (top s1) (not (not_captured ?t))))
+ (:action capture_s3
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (approached ?t) (top s3) (do_capture ?t s3))
+  :effect (and (captured ?t) (not (do_capture ?t s3)) (not (top s3)) (top s2) (not (not_captured ?t))))
+ (:action report_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (captured ?t) (top s1) (do_report ?t s1))
+  :effect (and (reported ?t) (not (do_report ?t s1)) (not (top s1)) (top s0) (not (not_reported ?t))))
+ (:action report_s2
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (captured ?t) (top s2) (do_report ?t s2))
+  :effect (and (reported ?t) (not (do_report ?t s2)) (not (top s2)) (top s1) (not (not_reported ?t))))
+ (:action report_s3
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (captured ?t) (top s3) (do_report ?t s3))
+  :effect (and (reported ?t) (not (do_report ?t s3)) (not (top s3)) (top s2) (not (not_reported ?t))))
+ (:action rescue_s1
+  :parameters ( ?auv - auv)
+  :precondition (and (replanned) (top s1) (do_rescue ?auv s1))
+  :effect (and (rescued ?auv) (not (do_rescue ?auv s1)) (not (top s1)) (top s0)))
+ (:action rescue_s2
+  :parameters ( ?auv - auv)
+  :precondition (and (replanned) (top s2) (do_rescue ?auv s2))
+  :effect (and (rescued ?auv) (not (do_rescue ?auv s2)) (not (top s2)) (top s1)))
+ (:action rescue_s3
+  :parameters ( ?auv - auv)
+  :precondition (and (replanned) (top s3) (do_rescue ?auv s3))
+  :effect (and (rescued ?auv) (not (do_rescue ?auv s3)) (not (top s3)) (top s2)))
+ (:action method_mission_recover_s1
+  :parameters ( ?t - target)
+  :precondition (and (replanned) (top s1) (task_mission ?t s1))
+  :effect (and (not (task_mission ?t s1)) (task_recover s1)))
+ (:action method_mission_recover_s2
+  :parameters ( ?t - target)
+  :precondition (and (replanned) (top s2) (task_mission ?t s2))
+  :effect (and (not (task_mission ?t s2)) (task_recover s2)))
+ (:action method_mission_recover_s3
+  :parameters ( ?t - target)
+  :precondition (and (replanned) (top s3) (task_mission ?t s3))
+  :effect (and (not (task_mission ?t s3)) (task_recover s3)))
+ (:action method_mission_survey_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (detected ?t) (top s1) (task_mission ?t s1))
+  :effect (and (not (task_mission ?t s1)) (task_survey ?t s1)))
+ (:action method_mission_survey_s2
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (detected ?t) (top s2) (task_mission ?t s2))
+  :effect (and (not (task_mission ?t s2)) (task_survey ?t s2)))
+ (:action method_mission_survey_s3
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (detected ?t) (top s3) (task_mission ?t s3))
+  :effect (and (not (task_mission ?t s3)) (task_survey ?t s3)))
+ (:action method_mission_search_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (not_detected ?t) (top s1) (task_mission ?t s1))
+  :effect (and (not (task_mission ?t s1)) (task_survey ?t s1) (task_search ?t s2) (not (top s1)) (top s2)))
+ (:action method_mission_search_s2
+  :parameters ( ?t - target)
+  :precondition (and (not_replanned) (not_detected ?t) (top s2) (task_mission ?t s2))
+  :effect (and (not (task_mission ?t s2)) (task_survey ?t s2) (task_search ?t s3) (not (top s2)) (top s3)))
+ (:action method_search_seen_s1
+  :parameters ( ?t - target)
+  :precondition (and (detected ?t) (top s1) (task_search ?t s1))
+  :effect (and (not (task_search ?t s1)) (not (top s1)) (top s0)))
+ (:action method_search_seen_s2
+  :parameters ( ?t - target)
+  :precondition (and (detected ?t) (top s2) (task_search ?t s2))
+  :effect (and (not (task_search ?t s2)) (not (top s2)) (top s1)))
+ (:action method_search_seen_s3
+  :parameters ( ?t - target)
+  :precondition (and (detected ?t) (top s3) (task_search ?t s3))
+  :effect (and (not (task_search ?t s3)) (not (top s3)) (top s2)))
+ (:action method_search_explore_s1
+  :parameters ( ?t - target ?a - area ?auv - auv)
+  :precondition (and (not_detected ?t) (not_explored ?a) (top s1) (task_search ?t s1))
+  :effect (and (not (task_search ?t s1)) (do_sense ?auv ?t s1) (task_explore ?a s2) (not (top s1)) (top s2)))
+ (:action method_search_explore_s2
+  :parameters ( ?t - target ?a - area ?auv - auv)
+  :precondition (and (not_detected ?t) (not_explored ?a) (top s2) (task_search ?t s2))
+  :effect (and (not (task_search ?t s2)) (do_sense ?auv ?t s2) (task_explore ?a s3) (not (top s2)) (top s3)))
+ (:action method_look_seen_s1
+  :parameters ( ?t - target ?area - area)
+  :precondition (and (detected ?t) (top s1) (task_look ?t ?area s1))
+  :effect (and (not (task_look ?t ?area s1)) (task_explore ?area s1)))
+ (:action method_look_seen_s2
+  :parameters ( ?t - target ?area - area)
+  :precondition (and (detected ?t) (top s2) (task_look ?t ?area s2))
+  :effect (and (not (task_look ?t ?area s2)) (task_explore ?area s2)))
+ (:action method_look_seen_s3
+  :parameters ( ?t - target ?area - area)
+  :precondition (and (detected ?t) (top s3) (task_look ?t ?area s3))
+  :effect (and (not (task_look ?t ?area s3)) (task_explore ?area s3)))
+ (:action method_look_explore_s1
+  :parameters ( ?t - target ?area - area ?auv - auv)
+  :precondition (and (not_detected ?t) (not_explored ?area) (top s1) (task_look ?t ?area s1))
+  :effect (and (not (task_look ?t ?area s1)) (do_sense ?auv ?t s1) (task_explore ?area s2) (not (top s1)) (top s2)))
+ (:action method_look_explore_s2
+  :parameters ( ?t - target ?area - area ?auv - auv)
+  :precondition (and (not_detected ?t) (not_explored ?area) (top s2) (task_look ?t ?area s2))
+  :effect (and (not (task_look ?t ?area s2)) (do_sense ?auv ?t s2) (task_explore ?area s3) (not (top s2)) (top s3)))
+ (:action method_look_elsewhere_s1
+  :parameters ( ?t - target ?area - area)
+  :precondition (and (not_detected ?t) (explored ?area) (top s1) (task_look ?t ?area s1))
+  :effect (and (not (task_look ?t ?area s1)) (task_search ?t s1)))
+ (:action method_look_elsewhere_s2
+  :parameters ( ?t - target ?area - area)
+  :precondition (and (not_detected ?t) (explored ?area) (top s2) (task_look ?t ?area s2))
+  :effect (and (not (task_look ?t ?area s2)) (task_search ?t s2)))
+ (:action method_look_elsewhere_s3
+  :parameters ( ?t - target ?area - area)
+  :precondition (and (not_detected ?t) (explored ?area) (top s3) (task_look ?t ?area s3))
+  :effect (and (not (task_look ?t ?area s3)) (task_search ?t s3)))
+ (:action method_explore_navigate_s1
+  :parameters ( ?area - area ?auv - auv)
+  :precondition (and (not_explored ?area) (top s1) (task_explore ?area s1))
+  :effect (and (not (task_explore ?area s1)) (do_navigate ?auv ?area s1)))
+ (:action method_explore_navigate_s2
+  :parameters ( ?area - area ?auv - auv)
+  :precondition (and (not_explored ?area) (top s2) (task_explore ?area s2))
+  :effect (and (not (task_explore ?area s2)) (do_navigate ?auv ?area s2)))
+ (:action method_explore_navigate_s3
+  :parameters ( ?area - area ?auv - auv)
+  :precondition (and (not_explored ?area) (top s3) (task_explore ?area s3))
+  :effect (and (not (task_explore ?area s3)) (do_navigate ?auv ?area s3)))
+ (:action method_explore_done_s1
+  :parameters ( ?area - area)
+  :precondition (and (explored ?area) (top s1) (task_explore ?area s1))
+  :effect (and (not (task_explore ?area s1)) (not (top s1)) (top s0)))
+ (:action method_explore_done_s2
+  :parameters ( ?area - area)
+  :precondition (and (explored ?area) (top s2) (task_explore ?area s2))
+  :effect (and (not (task_explore ?area s2)) (not (top s2)) (top s1)))
+ (:action method_explore_done_s3
+  :parameters ( ?area - area)
+  :precondition (and (explored ?area) (top s3) (task_explore ?area s3))
+  :effect (and (not (task_explore ?area s3)) (not (top s3)) (top s2)))
+ (:action method_survey_full_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_approached ?t) (top s1) (task_survey ?t s1))
+  :effect (and (not (task_survey ?t s1)) (do_report ?t s1) (do_capture ?t s2) (do_approach ?t s3) (not (top s1)) (top s3)))
+ (:action method_survey_close_s1
+  :parameters ( ?t - target)
+  :precondition (and (approached ?t) (not_captured ?t) (top s1) (task_survey ?t s1))
+  :effect (and (not (task_survey ?t s1)) (do_report ?t s1) (do_capture ?t s2) (not (top s1)) (top s2)))
+ (:action method_survey_close_s2
+  :parameters ( ?t - target)
+  :precondition (and (approached ?t) (not_captured ?t) (top s2) (task_survey ?t s2))
+  :effect (and (not (task_survey ?t s2)) (do_report ?t s2) (do_capture ?t s3) (not (top s2)) (top s3)))
+ (:action method_survey_captured_s1
+  :parameters ( ?t - target)
+  :precondition (and (captured ?t) (not_reported ?t) (top s1) (task_survey ?t s1))
+  :effect (and (not (task_survey ?t s1)) (do_report ?t s1)))
+ (:action method_survey_captured_s2
+  :parameters ( ?t - target)
+  :precondition (and (captured ?t) (not_reported ?t) (top s2) (task_survey ?t s2))
+  :effect (and (not (task_survey ?t s2)) (do_report ?t s2)))
+ (:action method_survey_captured_s3
+  :parameters ( ?t - target)
+  :precondition (and (captured ?t) (not_reported ?t) (top s3) (task_survey ?t s3))
+  :effect (and (not (task_survey ?t s3)) (do_report ?t s3)))
+ (:action method_reach_done_s1
+  :parameters ( ?t - target)
+  :precondition (and (approached ?t) (top s1) (task_reach ?t s1))
+  :effect (and (not (task_reach ?t s1)) (not (top s1)) (top s0)))
+ (:action method_reach_done_s2
+  :parameters ( ?t - target)
+  :precondition (and (approached ?t) (top s2) (task_reach ?t s2))
+  :effect (and (not (task_reach ?t s2)) (not (top s2)) (top s1)))
+ (:action method_reach_done_s3
+  :parameters ( ?t - target)
+  :precondition (and (approached ?t) (top s3) (task_reach ?t s3))
+  :effect (and (not (task_reach ?t s3)) (not (top s3)) (top s2)))
+ (:action method_reach_approach_s1
+  :parameters ( ?t - target)
+  :precondition (and (detected ?t) (not_approached ?t) (top s1) (task_reach ?t s1))
+  :effect (and (not (task_reach ?t s1)) (do_approach ?t s1)))
+ (:action method_reach_approach_s2
+  :parameters ( ?t - target)
+  :precondition (and (detected ?t) (not_approached ?t) (top s2) (task_reach ?t s2))
+  :effect (and (not (task_reach ?t s2)) (do_approach ?t s2)))
+ (:action method_reach_approach_s3
+  :parameters ( ?t - target)
+  :precondition (and (detected ?t) (not_approached ?t) (top s3) (task_reach ?t s3))
+  :effect (and (not (task_reach ?t s3)) (do_approach ?t s3)))
+ (:action method_reach_search_s1
+  :parameters ( ?t - target)
+  :precondition (and (not_detected ?t) (top s1) (task_reach ?t s1))
+  :effect (and (not (task_reach ?t s1)) (do_approach ?t s1) (task_search ?t s2) (not (top s1)) (top s2)))
+ (:action method_reach_search_s2
+  :parameters ( ?t - target)
+  :precondition (and (not_detected ?t) (top s2) (task_reach ?t s2))
+  :effect (and (not (task_reach ?t s2)) (do_approach ?t s2) (task_search ?t s3) (not (top s2)) (top s3)))
+ (:action method_survey_done_s1
+  :parameters ( ?t - target)
+  :precondition (and (reported ?t) (top s1) (task_survey ?t s1))
+  :effect (and (not (task_survey ?t s1)) (not (top s1)) (top s0)))
+ (:action method_survey_done_s2
+  :parameters ( ?t - target)
+  :precondition (and (reported ?t) (top s2) (task_survey ?t s2))
+  :effect (and (not (task_survey ?t s2)) (not (top s2)) (top s1)))
+ (:action method_survey_done_s3
+  :parameters ( ?t - target)
+  :precondition (and (reported ?t) (top s3) (task_survey ?t s3))
+  :effect (and (not (task_survey ?t s3)) (not (top s3)) (top s2)))
+ (:action method_recover_rescue_s1
+  :parameters ( ?auv - auv)
+  :precondition (and (replanned) (top s1) (task_recover s1))
+  :effect (and (not (task_recover s1)) (do_rescue ?auv s1)))
+ (:action method_recover_rescue_s2
+  :parameters ( ?auv - auv)
+  :precondition (and (replanned) (top s2) (task_recover s2))
+  :effect (and (not (task_recover s2)) (do_rescue ?auv s2)))
+ (:action method_recover_rescue_s3
+  :parameters ( ?auv - auv)
+  :precondition (and (replanned) (top s3) (task_recover s3))
+  :effect (and (not (task_recover s3)) (do_rescue ?auv s3)))
 )

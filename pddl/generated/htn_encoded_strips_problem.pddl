@@ -4,12 +4,8 @@
    ecomapper - auv
    left right front back - area
    warship glider coral_reef - target
-   s0 s1 s2 s3 - slot
  )
  (:init
-              (succ s0 s1)
-              (succ s1 s2)
-              (succ s2 s3)
               (not_detected warship)
               (task_mission warship s1)
               (top s1)

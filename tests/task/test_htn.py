@@ -1,4 +1,4 @@
-"""The HTN model, its STRIPS encoding, and agreement with aries."""
+"""The AUV HTN model, its STRIPS encoding, and agreement with aries."""
 
 from __future__ import annotations
 
@@ -10,10 +10,9 @@ from oceanplan.task.engines import ENGINES
 from oceanplan.task.htn import auv_htn
 from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
 from oceanplan.task.problem import rescue_task, with_task
+from oceanplan.task.refinement import decomposition
 from oceanplan.task.session import PlanningSession
 from oceanplan.task.statetext import parse_task
-from oceanplan.types import PlanStep
-from tests.task.refinement import is_refinement
 
 STATES = [
     "",
@@ -41,19 +40,7 @@ def test_encoded_plans_are_refinements_of_the_htn(auv_problem, init, goal):
     with PlanningSession(auv_problem, "pyperplan", htn=True) as session:
         plan = session.solve(task)
     assert plan.methods, "an HTN plan records its decomposition"
-    assert is_refinement(auv_htn(flat), flat, plan.steps)
-
-
-def test_checker_rejects_a_plan_that_skips_the_hierarchy(auv_problem):
-    task = parse_task("", "(reported warship)", auv_problem)
-    flat = with_task(auv_problem, task)
-    cheat = (
-        PlanStep("navigate", ("ecomapper", "left")),
-        PlanStep("sense", ("ecomapper", "warship")),
-        PlanStep("approach", ("warship",)),
-        PlanStep("report", ("warship",)),
-    )
-    assert not is_refinement(auv_htn(flat), flat, cheat)
+    assert decomposition(auv_htn(flat), flat, plan.steps) is not None
 
 
 def test_flag_two_state_decomposes_into_rescue(auv_problem):
@@ -68,8 +55,9 @@ def test_stack_depth_is_computed_from_the_hierarchy(auv_problem):
     flat = with_task(auv_problem, parse_task("", "(reported warship)", auv_problem))
     # mission → [search, survey]; search → [explore, sense]; explore → [navigate]: 3 slots at most.
     assert stack_depth(auv_htn(flat)) == 3
-    encoded = HTNEncoding(auv_htn(flat)).problem
-    assert {a.name for a in encoded.actions} >= {"navigate", "method_mission_search", "method_survey_full"}
+    names = {a.name for a in HTNEncoding(auv_htn(flat)).problem.actions}
+    assert {"navigate_s1", "navigate_s3", "method_mission_search_s1", "method_survey_full_s1"} <= names
+    assert "method_survey_full_s2" not in names, "three subtasks pushed from slot 2 would need a fourth slot"
 
 
 @pytest.mark.skipif(not ENGINES["aries"].available(), reason="up-aries not installed (pip install 'oceanplan[aries]')")
@@ -89,7 +77,7 @@ def test_aries_agrees_with_the_encoding(auv_problem, init, goal):
         PlanningSession(auv_problem, "pyperplan", htn=True) as encoded,
     ):
         ours, theirs = encoded.solve(task), native.solve(task)
-    assert is_refinement(auv_htn(flat), flat, theirs.steps)
+    assert decomposition(auv_htn(flat), flat, theirs.steps) is not None
     assert [s.action for s in ours.steps] == [s.action for s in theirs.steps]
 
 
