@@ -30,6 +30,7 @@ from oceanplan.errors import InputError, add_debug, cli_main
 from oceanplan.experiments import search
 from oceanplan.experiments.runner import RUNNERS, RunSpec, run_all
 from oceanplan.experiments.summary import ablation_chart, mission3_checks, summarize
+from oceanplan.files import replacing
 from sim.seeds import SEED_MAX, seed_arg
 
 COMMANDS = {1: ("Search the aborted warship", "mission1"), 2: ("Search the glider near coral reef", "mission2")}
@@ -152,7 +153,8 @@ def out_folder(out: Path) -> Path:
 
 
 def write_summary(out: Path, summary: dict, reports: list[dict]) -> None:
-    (out / "summary.json").write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
+    with replacing(out / "summary.json") as tmp:  # a rerun never leaves half a summary
+        tmp.write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
 
 
 def search_main(args) -> int:

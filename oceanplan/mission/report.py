@@ -115,6 +115,7 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_h
         "phases": mission.phases,
         "proposed_plans": mission.proposals,
         "invalid_plans": mission.invalid_plans,
+        "events_lost": mission.events.lost,
         "actions": dict(Counter(e.split("(")[0] for p in mission.phases for e in p["plan"])),
         "targets": targets,
         "object_kinds": kinds,

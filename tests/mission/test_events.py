@@ -67,3 +67,21 @@ def test_the_judge_reads_a_commands_reference_by_name():
     assert command_reference("Search the glider near coral reef") == "coral_reef"
     assert command_reference("inspect the wreck beside the underwater glider") == "glider"
     assert command_reference("Search the aborted warship") is None
+
+
+def test_a_full_disk_costs_the_later_events_never_the_mission(tmp_path, monkeypatch, caplog):
+    log = EventLog(tmp_path / "events.jsonl")
+    log.write("mission", 0.0)
+    real = log._file.write
+
+    def full(text: str) -> int:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(log._file, "write", full)
+    with caplog.at_level("WARNING", "oceanplan.mission"):
+        events = [log.write("phase", float(t)) for t in range(1, 4)]
+    assert [e["seq"] for e in events] == [1, 2, 3] and log.count == 4 and log.lost == 3
+    assert caplog.text.count("No space left on device") == 1  # warned once
+    monkeypatch.setattr(log._file, "write", real)
+    log.close()
+    assert [e["seq"] for e in read_events(tmp_path / "events.jsonl")] == [0]
