@@ -15,8 +15,7 @@ from oceanplan.errors import cli_main
 def _solve(argv: list[str]) -> int:
     from oceanplan.solve import main
 
-    # solve's parser has no --debug of its own: the console script's guard below reads it
-    return main([a for a in argv if a != "--debug"])
+    return main(argv)
 
 
 def _llm(argv: list[str]) -> int:

@@ -16,7 +16,7 @@ import traceback
 from pathlib import Path
 
 from oceanplan.config import load_config
-from oceanplan.errors import InputError, NoPlanError, OceanPlanError
+from oceanplan.errors import InputError, NoPlanError, OceanPlanError, add_debug
 
 
 def _positive(kind: type):
@@ -71,6 +71,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--config", type=Path, help="TOML configuration file")
     parser.add_argument("--write-pddl", type=Path, metavar="DIR", help="also write the PDDL the engine solves")
     parser.add_argument("--json", action="store_true", help="machine-readable output")
+    add_debug(parser)
     return parser
 
 
@@ -223,6 +224,8 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps({"error": str(exc), "exit_code": exc.exit_code, **extra}))
         return exc.exit_code
     except Exception as exc:  # a bug, not an answer: exit 3, never 1 (no plan) nor Python's traceback
+        if args.debug:
+            traceback.print_exc()
         message = _internal(exc)
         print(f"internal error: {message}", file=sys.stderr)
         if args.json:

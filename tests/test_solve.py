@@ -246,3 +246,5 @@ def test_an_internal_error_exits_3_with_a_json_error_never_1(capsys, monkeypatch
     error = json.loads(out)
     assert code == 3 and error["exit_code"] == 3 and error["internal"] and "RuntimeError: boom" in error["error"]
     assert err.startswith("internal error: RuntimeError: boom (at test_solve.py:") and "Traceback" not in err
+    code, _, err = run(capsys, DOMAIN, "--debug")  # the same exit code, with the traceback
+    assert code == 3 and "Traceback" in err and "RuntimeError: boom" in err and "internal error: " in err
