@@ -8,11 +8,16 @@ internal error (e.g. a plan that fails validation, or a bug: never 1).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
+import os
+import signal
 import sys
+import threading
 import time
 import traceback
+from collections.abc import Iterator
 from pathlib import Path
 
 from oceanplan.config import load_config
@@ -58,8 +63,8 @@ def _parser() -> argparse.ArgumentParser:
         "--timeout",
         type=_positive(float),
         metavar="S",
-        help="seconds for the search, all stack depths together (Fast Downward and aries are given it; "
-        "pyperplan, whose integration ignores it, is stopped by an alarm)",
+        help="seconds for the whole command: reading, encoding and search together (a slower run ends as "
+        "no plan, exit 1); the engines are given it too (pyperplan, whose integration ignores it, by an alarm)",
     )
     parser.add_argument(
         "--max-input-mb",
@@ -212,10 +217,36 @@ def _internal(exc: Exception) -> str:
     return f"{type(exc).__name__}: {exc}{where}".replace("\n", " ")
 
 
+@contextlib.contextmanager
+def _bounded(seconds: float | None) -> Iterator[None]:
+    """End the enclosed work with NoPlanError after `seconds` of wall clock, wherever it is (reading a
+    30,000-object problem, encoding, search): a watchdog thread signals the main thread, whose handler
+    raises. SIGUSR1, so that the engines' own alarm (SIGALRM) stays theirs."""
+    if seconds is None or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def expire(signum: int, frame: object) -> None:
+        raise NoPlanError(
+            f"no plan within --timeout {seconds:g} s (reading, encoding and search together)", proven=False
+        )
+
+    previous = signal.signal(signal.SIGUSR1, expire)
+    watchdog = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGUSR1))
+    watchdog.daemon = True
+    watchdog.start()
+    try:
+        yield
+    finally:
+        watchdog.cancel()
+        signal.signal(signal.SIGUSR1, previous)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        result = run(args)
+        with _bounded(args.timeout):
+            result = run(args)
     except OceanPlanError as exc:
         kind = "no plan" if isinstance(exc, NoPlanError) else "error"
         print(f"{kind}: {exc}", file=sys.stderr)

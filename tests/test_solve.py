@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -233,6 +235,21 @@ def test_timeout_is_passed_to_the_session(capsys, monkeypatch):
 
     monkeypatch.setattr(session.PlanningSession, "__init__", spy)
     assert run(capsys, DOMAIN, "--timeout", "12.5")[0] == 0 and seen == [12.5]
+
+
+def test_timeout_bounds_the_whole_command_reading_included(capsys, monkeypatch):
+    from oceanplan.task import pddl_io
+
+    def slow_read(*args, **kwargs):  # a huge problem: unified-planning's reader can take minutes
+        time.sleep(30)
+
+    monkeypatch.setattr(pddl_io, "read_problem", slow_read)
+    t0 = time.perf_counter()
+    code, out, err = run(capsys, DOMAIN, "--timeout", "0.5", "--json")
+    assert code == 1 and time.perf_counter() - t0 < 10
+    assert "no plan within --timeout 0.5 s (reading, encoding and search together)" in err
+    assert json.loads(out)["proven_unsolvable"] is False
+    assert signal.getsignal(signal.SIGUSR1) is signal.SIG_DFL  # the handler is put back
 
 
 def test_an_internal_error_exits_3_with_a_json_error_never_1(capsys, monkeypatch):
