@@ -77,6 +77,15 @@ def check_names(config: Config, source: str = "config") -> None:
     find_perception(config.vlm.backend, where=f"{source} [vlm]")
     spec(config.planner.engine, where=f"{source} [planner]")
     find_strategy(config.search.strategy, where=f"{source} [search]")
+    policy = config.motion.policy
+    if policy not in ("", "scripted"):  # its contents are checked when torch loads it, after the folder is claimed
+        missing = [p for p in (Path(policy), Path(policy).with_suffix(".json")) if not p.is_file()]
+        if missing:
+            raise InputError(
+                f"policy {policy!r}: {', '.join(map(str, missing))} is not a file (a saved .pt with its .json, "
+                '"scripted", or empty for the shipped DQN)',
+                where=f"{source} [motion]",
+            )
 
 
 def run_mission(

@@ -279,3 +279,13 @@ def test_a_command_naming_a_non_target_starts_no_mission(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "'airplane' is closest to 'airplane'" in err and "not a target" in err and "Traceback" not in err
     assert not out.exists()  # refused before the output folder is claimed
+
+
+def test_a_missing_policy_file_is_refused_before_the_output_folder(tmp_path, capsys):
+    config = tmp_path / "c.toml"
+    config.write_text(f'[motion]\npolicy = "{tmp_path / "nowhere.pt"}"\n')
+    out = tmp_path / "out"
+    assert main([COMMAND, "--scenario", "tiny", "--config", str(config), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "[motion]" in err and "nowhere.pt" in err and "is not a file" in err and "Traceback" not in err
+    assert not out.exists()
