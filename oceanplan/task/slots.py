@@ -24,6 +24,7 @@ from oceanplan.types import Literal, PlanningTask, PlanStep
 POOL_PREFIX = "pool_area_"
 POOL_STEP = 8
 """The pool grows in steps of this many objects when a phase offers more places than it holds."""
+_POOL_NAME = re.compile(rf"\b{POOL_PREFIX}\d+\b")
 
 
 class OutsidePhase(InvalidPlanError):
@@ -58,13 +59,12 @@ class PlacePool:
         self, steps: tuple[PlanStep, ...], methods: tuple[str, ...]
     ) -> tuple[tuple[PlanStep, ...], tuple[str, ...]]:
         """A plan's steps and HTN methods with the phase's place names back."""
-        unused = re.compile(rf"\b{POOL_PREFIX}\d+\b")
         back = tuple(PlanStep(s.action, tuple(self._out(a) for a in s.args)) for s in steps)
-        named = tuple(unused.sub(lambda m: self._out(m.group()), m) for m in methods)
+        named = tuple(_POOL_NAME.sub(lambda m: self._out(m.group()), m) for m in methods)
         return back, named
 
     def _out(self, name: str) -> str:
-        if name.startswith(POOL_PREFIX) and name[len(POOL_PREFIX) :].isdigit():
+        if _POOL_NAME.fullmatch(name):
             if name not in self._outward:
                 raise OutsidePhase(f"the plan goes to {name}, a place this phase does not offer")
             return self._outward[name]
