@@ -80,12 +80,8 @@ def check_names(config: Config, source: str = "config") -> None:
     policy = config.motion.policy
     if policy not in ("", "scripted"):  # its contents are checked when torch loads it, after the folder is claimed
         missing = [p for p in (Path(policy), Path(policy).with_suffix(".json")) if not p.is_file()]
-        if missing:
-            raise InputError(
-                f"policy {policy!r}: {', '.join(map(str, missing))} is not a file (a saved .pt with its .json, "
-                '"scripted", or empty for the shipped DQN)',
-                where=f"{source} [motion]",
-            )
+        if missing:  # the loader's own words, before anything is opened
+            raise InputError(f"navigate policy file not found: {missing[0]}", where="[motion] policy")
 
 
 def run_mission(

@@ -287,5 +287,6 @@ def test_a_missing_policy_file_is_refused_before_the_output_folder(tmp_path, cap
     out = tmp_path / "out"
     assert main([COMMAND, "--scenario", "tiny", "--config", str(config), "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "[motion]" in err and "nowhere.pt" in err and "is not a file" in err and "Traceback" not in err
+    assert "error: [motion] policy: navigate policy file not found: " in err and "nowhere.pt" in err
+    assert "Traceback" not in err
     assert not out.exists()
