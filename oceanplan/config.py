@@ -256,6 +256,9 @@ class MissionConfig:
     """Simulated seconds before the mission gives up (its battery: two hours)."""
     video_frames: int = field(default=400, metadata=at_least(0))
     """At most this many forward-camera frames go into the mission video (0: no video)."""
+    video: str = field(default="mp4", metadata={"choices": ("mp4", "webm", "gif")})
+    """The mission video's format: mp4 (H.264, camera.mp4) or webm (VP9, camera.webm), which browsers and
+    report.html play, or gif (camera.gif, some ten times larger)."""
     torch_threads: int = field(default=1, metadata=within(0, 1024))
     """CPU threads of torch in the mission's process: the navigate policy and the detection verifier (0:
     torch's default). Their batches of one gain nothing from more; one leaves the other core to the

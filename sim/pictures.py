@@ -1,4 +1,4 @@
-"""Pictures for people: a top-down map of a world and camera frames as GIF/MP4.
+"""Pictures for people: a top-down map of a world and camera frames as GIF, MP4 or WebM.
 
 The map reads at a glance: landscapes in their colours (plain sand, hill dark rock, canyon red-brown),
 hill-shaded and darkened with depth, objects marked and labelled, the trajectory drawn from a green
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from fractions import Fraction
 from pathlib import Path
 
 import cv2
@@ -126,23 +127,38 @@ def save_png(path: str | Path, rgb: np.ndarray) -> Path:
     return path
 
 
+VIDEO_CODECS = {
+    ".mp4": ("libx264", {"crf": "28", "preset": "medium"}),
+    ".webm": ("libvpx-vp9", {"crf": "36", "b": "0"}),
+}
+"""What PyAV (FFmpeg) encodes each video file name into: H.264 and VP9, which every browser plays."""
+
+
 def save_video(path: str | Path, frames: list[np.ndarray], fps: float = 4.0, scale: int = 4) -> Path:
-    """Frames (RGB uint8) to ``.gif`` (imageio) or ``.mp4`` (OpenCV), each pixel ``scale`` x ``scale``."""
+    """Frames (RGB uint8) to ``.gif`` (imageio) or to ``.mp4`` (H.264) or ``.webm`` (VP9) through PyAV,
+    each pixel ``scale`` x ``scale``."""
     path = Path(path)
+    if path.suffix not in (".gif", *VIDEO_CODECS):
+        raise ValueError(f"{path}: use a .gif, .mp4 or .webm file name")
     path.parent.mkdir(parents=True, exist_ok=True)
     big = [np.kron(f, np.ones((scale, scale, 1), np.uint8)) for f in frames]
     if path.suffix == ".gif":
         import imageio.v3 as iio
 
         iio.imwrite(path, np.stack(big), duration=1000.0 / fps, loop=0)
-    elif path.suffix == ".mp4":
-        h, w = big[0].shape[:2]
-        out = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"mp4v"), fps, (w, h))
+        return path
+    import av
+
+    codec, options = VIDEO_CODECS[path.suffix]
+    h, w = big[0].shape[:2]
+    with av.open(str(path), "w") as container:
+        stream = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000), options=options)
+        assert isinstance(stream, av.VideoStream)  # a video codec's stream
+        stream.width, stream.height, stream.pix_fmt = w + w % 2, h + h % 2, "yuv420p"  # 4:2:0 needs even sides
         for f in big:
-            out.write(np.ascontiguousarray(f[..., ::-1]))
-        out.release()
-    else:
-        raise ValueError(f"{path}: use a .gif or .mp4 file name")
+            even = np.pad(f, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
+            container.mux(stream.encode(av.VideoFrame.from_ndarray(even, format="rgb24")))
+        container.mux(stream.encode())
     return path
 
 

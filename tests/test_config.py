@@ -123,6 +123,7 @@ def test_the_defaults_written_out_load_back(tmp_path):
         ("[mission]\nmax_phases = -1\n", "[mission]: max_phases must be an integer >= 1, got -1"),
         ("[mission]\ntorch_threads = -1\n", "[mission]: torch_threads must be an integer in [0, 1024], got -1"),
         ("[mission]\nvideo_frames = -1\n", "[mission]: video_frames must be an integer >= 0, got -1"),
+        ('[mission]\nvideo = "avi"\n', "[mission]: video = 'avi' is not one of: mp4, webm, gif"),
         ("[llm]\nthreads = -2\n", "[llm]: threads must be an integer in [0, 1024], got -2"),
         ("[llm]\nseed = -1\n", "[llm]: seed must be an integer in [0, 4294967295], got -1"),
         ("[llm]\nseed = 4294967296\n", "[llm]: seed must be an integer in [0, 4294967295], got 4294967296"),

@@ -1,11 +1,13 @@
 """`python -m oceanplan.mission "Search the aborted warship" --scenario mission1`: one whole mission.
 
-Writes to the output folder: events.jsonl (flushed per event), report.json, trajectory.png (the
-trajectory over the top-down map), camera.gif (the forward camera), photos/ and the report and
-rescue records of the actions. Exit codes: 0 mission done, 1 mission ended without success,
-2 bad input (an unknown or invalid scenario, a bad config value, a missing or corrupt policy, a command
-naming nothing groundable, an output folder in use, holding an earlier run, or not writable), 3 an
-internal error; each error ends with one line on stderr (`--debug`: its traceback as well).
+Writes to the output folder: events.jsonl (flushed per event), report.json, report.html (the mission on
+one self-contained page; `--open` opens it in a web browser), trajectory.png (the trajectory over the
+top-down map), map.png (the belief map), camera.mp4 (the forward camera; `[mission] video` picks webm or
+gif instead), photos/ and the report and rescue records of the actions. Exit codes: 0 mission done,
+1 mission ended without success, 2 bad input (an unknown or invalid scenario, a bad config value, a
+missing or corrupt policy, a command naming nothing groundable, an output folder in use, holding an
+earlier run, or not writable), 3 an internal error; each error ends with one line on stderr (`--debug`:
+its traceback as well).
 
 Output folders: one run owns its folder (a lock; a second run on it is refused), and an earlier run's
 files are never truncated. `--out DIR` holding an earlier run is refused unless `--overwrite`, which
@@ -22,6 +24,7 @@ import argparse
 import json
 import sys
 import time
+import webbrowser
 from pathlib import Path
 
 from oceanplan.config import Config, check_config, load_config
@@ -61,6 +64,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--quiet", action="store_true", help="no live console view")
     parser.add_argument("--json", action="store_true", help="print report.json on stdout")
+    parser.add_argument("--open", action="store_true", help="open report.html in a web browser after the run")
     add_debug(parser)
     return parser
 
@@ -134,6 +138,14 @@ def run_mission(
     return report
 
 
+def open_page(page: Path) -> None:
+    """Open the report page in a web browser, or say in one line on stderr why not."""
+    if not page.is_file():
+        print(f"{page} was not written: nothing to open", file=sys.stderr)
+    elif not webbrowser.open(page.resolve().as_uri()):
+        print(f"no web browser found to open {page}", file=sys.stderr)
+
+
 @cli_main
 def main(argv: list[str]) -> int:
     args = _parser().parse_args(argv)
@@ -145,6 +157,8 @@ def main(argv: list[str]) -> int:
     finally:
         if console:
             console.close()
+    if args.open:
+        open_page(Path(report["out_dir"]) / "report.html")
     if args.json:
         print(json.dumps(report, indent=2, sort_keys=True, allow_nan=False))
     else:

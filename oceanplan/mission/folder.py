@@ -29,7 +29,17 @@ from oceanplan.files import TEMPORARY
 LOCK = ".lock"
 MARKERS = ("events.jsonl", "report.json")
 """Either of these means the folder holds a run."""
-RUN_FILES = ("events.jsonl", "report.json", "trajectory.png", "map.png", "camera.gif", "rescue.json")
+RUN_FILES = (
+    "events.jsonl",
+    "report.json",
+    "report.html",
+    "trajectory.png",
+    "map.png",
+    "camera.mp4",
+    "camera.webm",
+    "camera.gif",
+    "rescue.json",
+)
 RUN_GLOBS = ("report_*.json", "photos/*.png", TEMPORARY, f"photos/{TEMPORARY}")
 """What a run writes besides RUN_FILES: the report actions' records, the photos, unfinished writes."""
 

@@ -20,6 +20,7 @@ from oceanplan.files import replacing
 from oceanplan.llm.knowledge import load_knowledge
 from oceanplan.llm.phrases import RELATION
 from oceanplan.map.picture import Truth, save_picture
+from oceanplan.mission.html_report import write_page
 from oceanplan.mission.outputs import LOG, strict, versions, write_report
 from sim.pictures import map_image, save_png, save_video
 
@@ -158,9 +159,9 @@ def search_figures(mission, truth: dict) -> dict:
 
 
 def write_media(mission, report: dict) -> dict:
-    """The pictures, then report.json with `missing_media`: what a failed write (a full disk) left out,
-    the photos among them. Each file is written whole or not at all; a failure is a warning, never the
-    mission's result. Returns the report as written."""
+    """The pictures, the report page (report.html), then report.json with `missing_media`: what a failed
+    write (a full disk) left out, the photos among them. Each file is written whole or not at all; a
+    failure is a warning, never the mission's result. Returns the report as written."""
     out = mission.out_dir
     missing = [str(p.relative_to(out)) for p in mission.context.unwritten]
     for name, draw in _media(mission).items():
@@ -171,6 +172,11 @@ def write_media(mission, report: dict) -> dict:
             LOG.warning("%s not written (%s): the report lists it under missing_media", out / name, exc)
             missing.append(name)
     report = strict({**report, "missing_media": missing})
+    try:  # the page shows what is missing so far: it cannot list itself
+        write_page(out, report)
+    except OSError as exc:
+        LOG.warning("%s not written (%s): the report lists it under missing_media", out / "report.html", exc)
+        report = {**report, "missing_media": [*missing, "report.html"]}
     try:
         write_report(out / "report.json", report)
     except OSError as exc:
@@ -197,5 +203,6 @@ def _media(mission) -> dict[str, Callable[[Path], object]]:
         mission.belief, path, places=places, chosen=places[0].name if places else None, truth=truth
     )
     if mission.frames.frames:
-        media["camera.gif"] = lambda path: save_video(path, mission.frames.frames, fps=8.0, scale=2)
+        video = f"camera.{mission.config.mission.video}"
+        media[video] = lambda path: save_video(path, mission.frames.frames, fps=8.0, scale=2)
     return media

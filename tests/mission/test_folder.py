@@ -15,7 +15,9 @@ from oceanplan.mission.folder import LOCK, claim, holds_run
 EARLIER = {
     "events.jsonl": '{"seq": 0}\n',
     "report.json": "{}\n",
+    "report.html": "<html>",
     "map.png": "png",
+    "camera.mp4": "mp4",
     "report_warship.json": "{}\n",
     "photos/warship_0.png": "png",
     ".camera.tmp99.gif": "half",

@@ -44,7 +44,7 @@ def test_tiny_mission_end_to_end(tmp_path):
     assert {"imports and config", "world", "perception", "llm planner", "motion"} <= set(stages)
     assert sum(stages.values()) == pytest.approx(report["startup_s"], abs=0.02) and min(stages.values()) >= 0
     assert report["startup_s"] < report["first_heuristic_s"] < report["wall_time_s"]
-    for name in ("events.jsonl", "report.json", "trajectory.png", "camera.gif", "report_warship.json"):
+    for name in ("events.jsonl", "report.json", "report.html", "trajectory.png", "camera.mp4", "report_warship.json"):
         assert (tmp_path / name).is_file(), name
     assert len(list((tmp_path / "photos").glob("warship_*.png"))) == 3
     events = read_events(tmp_path / "events.jsonl")
@@ -57,6 +57,8 @@ def test_tiny_mission_end_to_end(tmp_path):
     assert (tmp_path / "map.png").is_file()
     phases = [e for e in events if e["kind"] == "phase"]
     assert all(e["places"] and "covered_ha" in e["belief"] for e in phases)
+    page = (tmp_path / "report.html").read_text()  # tests/mission/test_html_report.py looks at it in a browser
+    assert COMMAND in page and all(f'id="phase-{e["phase"]}"' in page for e in phases)
     navigated = [a for p in report["phases"] for a in p["plan"] if a.startswith("navigate")]
     assert navigated and all(a.startswith("navigate(ecomapper, region_") for a in navigated)
 
@@ -90,10 +92,11 @@ def test_recording_the_video_does_not_change_the_mission(tmp_path):
             "tiny",
             seed=5,
             out=tmp_path / str(n),
-            config=dataclasses.replace(short(), mission=MissionConfig(max_phases=2, video_frames=n)),
+            config=dataclasses.replace(short(), mission=MissionConfig(max_phases=2, video_frames=n, video="gif")),
         )
         for n in (20, 0)
     )
+    assert (tmp_path / "20" / "camera.gif").is_file() and not (tmp_path / "0" / "camera.gif").exists()
     for r in (with_video, without):
         for key in ("wall_time_s", "startup_s", "startup_stages_s", "first_heuristic_s", "out_dir", "config_hash"):
             r.pop(key)
@@ -207,7 +210,8 @@ def test_out_onto_or_under_a_file_exits_2_in_one_line(tmp_path, capsys, under):
 def test_a_rerun_takes_the_next_folder_and_a_full_disk_costs_pictures_not_the_result(
     tmp_path, monkeypatch, caplog, capsys
 ):
-    """One tiny mission: its default folder holds an earlier run, and no photo nor the video can be written."""
+    """One tiny mission: its default folder holds an earlier run, no photo nor the video can be written, and
+    `--open` finds no web browser: it says so, and the exit code stays the mission's."""
     from oceanplan.mission import report as report_module
     from oceanplan.motion import records
 
@@ -216,6 +220,8 @@ def test_a_rerun_takes_the_next_folder_and_a_full_disk_costs_pictures_not_the_re
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(report_module, "save_video", disk_full)
+    opened: list[str] = []
+    monkeypatch.setattr("webbrowser.open", lambda url: opened.append(url) or False)
     monkeypatch.setattr(
         records,
         "cv2",
@@ -228,16 +234,19 @@ def test_a_rerun_takes_the_next_folder_and_a_full_disk_costs_pictures_not_the_re
         (earlier / name).write_bytes(data)
     (tmp_path / "short.toml").write_text("[mission]\nmax_phases = 2\nvideo_frames = 20\n")
     with caplog.at_level(logging.WARNING):
-        assert main([COMMAND, "--scenario", "tiny", "--seed", "3", "--config", "short.toml", "--quiet"]) == 0
-    assert "output folder runs/tiny-3-2 (runs/tiny-3 holds an earlier run" in capsys.readouterr().err
+        assert main([COMMAND, "--scenario", "tiny", "--seed", "3", "--config", "short.toml", "--quiet", "--open"]) == 0
+    err = capsys.readouterr().err
+    assert "output folder runs/tiny-3-2 (runs/tiny-3 holds an earlier run" in err
+    page = tmp_path / "runs" / "tiny-3-2" / "report.html"
+    assert opened == [page.as_uri()] and f"no web browser found to open {page.relative_to(tmp_path)}" in err
     assert {p.name: p.read_bytes() for p in earlier.iterdir() if p.name != ".lock"} == EARLIER
     out = tmp_path / "runs" / "tiny-3-2"
     report = json.loads((out / "report.json").read_text())
     photos = [f"photos/warship_{k}.png" for k in range(3)]
-    assert report["success"] and report["missing_media"] == [*photos, "camera.gif"]
-    assert "camera.gif not written" in caplog.text and f"photo {out.relative_to(tmp_path)}/{photos[0]}" in caplog.text
+    assert report["success"] and report["missing_media"] == [*photos, "camera.mp4"]
+    assert "camera.mp4 not written" in caplog.text and f"photo {out.relative_to(tmp_path)}/{photos[0]}" in caplog.text
     assert {"map.png", "trajectory.png", "report_warship.json"} <= {p.name for p in out.iterdir()}
-    assert not (out / "camera.gif").exists() and not list(out.rglob(TEMPORARY)) and not list(out.rglob("*.png.*"))
+    assert not (out / "camera.mp4").exists() and not list(out.rglob(TEMPORARY)) and not list(out.rglob("*.png.*"))
 
 
 def test_a_remote_planner_whose_plans_are_blocked_is_distrusted(tmp_path, monkeypatch):

@@ -57,7 +57,7 @@ def test_a_failed_picture_is_a_warning_listed_in_the_report(tmp_path, monkeypatc
     assert written["missing_media"] == ["photos/glider_1.png", "camera.gif"] and written["success"]
     assert "camera.gif not written" in caplog.text and "No space left on device" in caplog.text
     assert _strict_load((tmp_path / "report.json").read_text()) == written
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.png", "photos", "report.json"]  # no partial gif
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.png", "photos", "report.html", "report.json"]  # no gif
 
 
 def test_video_reuses_the_last_forward_frame_and_renders_when_stale() -> None:

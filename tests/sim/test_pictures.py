@@ -25,13 +25,22 @@ def test_map_shows_regions_objects_and_trajectory(tmp_path):
     world.close()
 
 
-def test_frames_to_gif_and_mp4(tmp_path):
+def test_frames_to_gif_mp4_and_webm(tmp_path):
+    """GIF, and the codecs browsers play: H.264 in MP4, VP9 in WebM (odd sides padded to even ones)."""
+    import av
+
     frames = [np.full((8, 8, 3), k * 20, np.uint8) for k in range(5)]
     gif = save_video(tmp_path / "a.gif", frames, fps=5, scale=2)
     assert iio.imread(gif).shape[0] == 5
-    mp4 = save_video(tmp_path / "a.mp4", frames, fps=5, scale=2)
-    assert mp4.stat().st_size > 0
-    with pytest.raises(ValueError, match=r"gif or \.mp4"):
+    for name, codec in (("a.mp4", "h264"), ("a.webm", "vp9")):
+        with av.open(str(save_video(tmp_path / name, frames, fps=5, scale=2))) as video:
+            stream = video.streams.video[0]
+            assert (stream.codec_context.name, stream.width, stream.height) == (codec, 16, 16)
+            assert len(list(video.decode(stream))) == 5
+    odd = [np.full((7, 9, 3), 100, np.uint8)] * 3
+    with av.open(str(save_video(tmp_path / "odd.mp4", odd, fps=5, scale=1))) as video:
+        assert (video.streams.video[0].width, video.streams.video[0].height) == (10, 8)
+    with pytest.raises(ValueError, match=r"\.gif, \.mp4 or \.webm"):
         save_video(tmp_path / "a.avi", frames)
 
 
