@@ -1,5 +1,7 @@
-"""``python -m sim``: list the scenarios; ``python -m sim SCENARIO... [--seed N]``: check scenario files or
-names; ``python -m sim preview SCENARIO [--seed N] [--out FILE.png]``: write its top-down map.
+"""``python -m sim``: list, check and preview the simulator's scenarios.
+
+``python -m sim`` lists the scenarios; ``python -m sim SCENARIO... [--seed N]`` checks scenario files or
+names; ``python -m sim preview SCENARIO [--seed N] [--out FILE.png]`` writes its top-down map.
 
 A file or name is checked as a mission checks it (:func:`sim.scenario.load`: every key's type, range and
 finiteness) and then for usability (:func:`sim.scenario.check`). Exit codes: 0 all valid; 2 bad input, with
@@ -14,7 +16,7 @@ from pathlib import Path
 
 from sim.exits import BadInput, add_debug, cli_main
 from sim.pictures import map_image, map_px, save_png
-from sim.scenario import check, load, names
+from sim.scenario import check, load, names, names_help
 from sim.seeds import seed_arg
 
 
@@ -22,7 +24,7 @@ from sim.seeds import seed_arg
 def preview(argv: list[str]) -> int:
     """Write the map of a scenario (a name, ``procedural:<family>`` or a file) as it starts."""
     ap = argparse.ArgumentParser(prog="python -m sim preview", description="Write a scenario's top-down map (PNG).")
-    ap.add_argument("scenario", help="a shipped name, procedural:<family> or a scenario file")
+    ap.add_argument("scenario", help=f"{names_help()} or a scenario file")
     ap.add_argument("--seed", type=seed_arg, help="world seed (picks the whole world for generated ones)")
     ap.add_argument("--out", type=Path, help="PNG file (default: <scenario name>_map.png here)")
     ap.add_argument("--px", type=map_px, default=800, help="map width and height in pixels, 16 to 8192")

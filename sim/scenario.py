@@ -301,6 +301,13 @@ def names() -> list[str]:
     return sorted([*_shipped(), "random", *(PROCEDURAL + f for f in procedural.FAMILIES)])
 
 
+def names_help() -> str:
+    """The names :func:`load` accepts, as a CLI's help lists them: the shipped scenarios by name, then the
+    generated forms (the families from :mod:`sim.procedural`)."""
+    shipped = ", ".join(n for n in names() if not is_generated(n))
+    return f"a shipped scenario ({shipped}), random, {PROCEDURAL}<family> ({', '.join(procedural.FAMILIES)})"
+
+
 def is_generated(name: object) -> bool:
     """Whether ``name`` is a world generated from the seed (then the seed picks the whole world)."""
     return isinstance(name, str) and (name == "random" or name.startswith(PROCEDURAL))

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import importlib
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -15,20 +18,62 @@ from oceanplan.config import SEED_MAX, Config, PlannerConfig
 from oceanplan.task import pddl_io
 from sim.seeds import seed_arg as shared_seed_arg
 
+ROOT = Path(__file__).resolve().parents[1]
+
 
 def test_subcommands():
-    assert set(COMMANDS) == {"solve", "llm", "mission", "experiments"}
+    assert set(COMMANDS) == {"solve", "llm", "mission", "experiments", "sim"}
+
+
+def _first_line(module: str) -> str:
+    return importlib.import_module(module).__doc__.splitlines()[0]
+
+
+@pytest.mark.parametrize("module", COMMANDS.values())
+def test_each_subcommands_docstring_starts_with_a_whole_sentence(module):
+    """The help shows the first line alone: it must not stop mid-sentence."""
+    assert _first_line(module).endswith("."), module
+
+
+def test_help_lists_every_subcommand_with_its_docstrings_first_line(capsys):
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: oceanplan {solve,llm,mission,experiments,sim} ...\n")
+    rows = {line.split(maxsplit=1)[0]: line.split(maxsplit=1)[1] for line in out.splitlines() if line.startswith("  ")}
+    assert list(rows) == list(COMMANDS)
+    for name, module in COMMANDS.items():
+        described = rows[name].rstrip(".").lower()
+        assert described and _first_line(module).rstrip(".").lower().endswith(described), (name, rows[name])
+    assert rows["mission"] == "run one whole mission" and rows["sim"].startswith("list, check and preview")
+
+
+@pytest.mark.parametrize(("argv", "problem"), [([], "a command is required"), (["fly"], "unknown command 'fly'")])
+def test_unknown_or_missing_subcommand_is_usage(capsys, argv, problem):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: oceanplan") and "  experiments  run the paper's experiments" in err
+    assert err.endswith(f"error: {problem}; expected one of: solve, llm, mission, experiments, sim\n")
+
+
+def test_help_imports_no_subcommand():
+    """`oceanplan --help` answers at once: no subcommand module, nor what they pull in, is imported."""
+    script = (
+        "import sys; from oceanplan.cli import COMMANDS, main; code = main(['--help']); "
+        "heavy = [*COMMANDS.values(), 'sim', 'torch', 'pybullet', 'unified_planning', 'numpy', 'tqdm']; "
+        "print(code, [m for m in heavy if m in sys.modules], file=sys.stderr)"
+    )
+    done = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert done.stderr == "0 []\n" and "sim" in done.stdout
+
+
+def test_sim_through_the_console_script(capsys):
+    assert main(["sim"]) == 0
+    assert "tiny " in capsys.readouterr().out
 
 
 def test_solve_through_the_console_script(capsys):
     assert main(["solve", "--json"]) == 0
     assert "report(warship)" in capsys.readouterr().out
-
-
-@pytest.mark.parametrize("argv", [[], ["fly"]])
-def test_unknown_or_missing_subcommand_is_usage(capsys, argv):
-    assert main(argv) == 2
-    assert "usage: oceanplan" in capsys.readouterr().err
 
 
 def test_solve_names_the_config_file_of_an_unknown_engine(tmp_path, capsys):

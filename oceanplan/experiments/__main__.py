@@ -1,4 +1,4 @@
-"""`python -m oceanplan.experiments {mission1,mission2,mission3,ablation,search}`: the paper's experiments.
+"""`python -m oceanplan.experiments EXPERIMENT`: run the paper's experiments and the search benchmark.
 
     python -m oceanplan.experiments mission1 --seeds 100-119
     python -m oceanplan.experiments mission2 --seeds 100-119
@@ -7,7 +7,8 @@
     python -m oceanplan.experiments search --family wreck[,glider-reef,against-knowledge] --seeds A-B
         [--planner full|no-llm|uniform|lawnmower|expanding-square|oracle ...] [--json]
 
-Runs are independent processes (`--jobs`, default the CPU count; `--runner ray` for a cluster).
+Runs are independent processes (`--jobs` at once, default the CPU count), or Ray tasks with `--runner ray`:
+on the cluster at `--address HOST:PORT` or $RAY_ADDRESS, else on a new local instance.
 Each run writes its own folder under `--out` (default runs/experiments/<name>, search-<family> for
 the search benchmark); the summary table is printed and saved as summary.json (and ablation.png for
 the ablation). `search` runs each planner (all six unless `--planner`, repeatable or a comma list)
@@ -23,6 +24,7 @@ import argparse
 import json
 import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 from oceanplan.config import load_config
@@ -61,15 +63,40 @@ def seed_range(text: str) -> list[int]:
     return seeds
 
 
-def _common() -> argparse.ArgumentParser:
+def default_out(experiment: str, mission: int = 1, families: Sequence[str] = search.DEFAULT_FAMILIES) -> Path:
+    """The folder an experiment writes without `--out` (the help shows these)."""
+    if experiment == "search":
+        return search.default_out(families)
+    return search.OUT / (f"ablation-mission{mission}" if experiment == "ablation" else experiment)
+
+
+OUT_HELP = {
+    "ablation": f"{search.OUT}/ablation-mission<N> for --mission N, e.g. {default_out('ablation')}",
+    "search": f"{search.OUT}/search-<the families joined by +>, e.g. {default_out('search')}",
+}
+
+
+def _common(experiment: str) -> argparse.ArgumentParser:
     """The options every experiment takes (after its name)."""
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--seeds", default="100-119", help="world seeds, A-B or a,b,c (ranges: CONTRIBUTING.md)")
     common.add_argument("--config", help="TOML configuration applied to every run")
-    common.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    common.add_argument("--runner", choices=list(RUNNERS), default="process")
-    common.add_argument("--out", type=Path)
-    common.add_argument("--json", action="store_true")
+    common.add_argument(
+        "--jobs", type=int, default=os.cpu_count() or 1, help="runs at once (default: the CPU count, %(default)s)"
+    )
+    common.add_argument(
+        "--runner",
+        choices=RUNNERS,
+        default="process",
+        help="process: one process per run here; ray: Ray tasks on a cluster (default: %(default)s)",
+    )
+    common.add_argument(
+        "--address",
+        help="--runner ray: the cluster to join, HOST:PORT (default: $RAY_ADDRESS, else a new local instance)",
+    )
+    out = OUT_HELP.get(experiment, str(default_out(experiment)))
+    common.add_argument("--out", type=Path, help=f"output folder, one sub-folder per run (default: {out})")
+    common.add_argument("--json", action="store_true", help="print the summary as JSON, not the table")
     add_debug(common)
     return common
 
@@ -77,16 +104,16 @@ def _common() -> argparse.ArgumentParser:
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m oceanplan.experiments", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="experiment", required=True, metavar="experiment")
-    common = _common()
     for name in ("mission1", "mission2", "mission3", "ablation"):
-        p = sub.add_parser(name, parents=[common], help=f"the paper's {name}")
+        p = sub.add_parser(name, parents=[_common(name)], help=f"the paper's {name}")
         p.add_argument("--mission", type=int, choices=[1, 2], default=1, help="ablation: which mission")
         p.add_argument("--runs", type=int, default=10, help="ablation: runs per variant (seeds from --seeds)")
-    p = sub.add_parser("search", parents=[common], help="search strategies on procedural worlds, by PAR-1")
+    p = sub.add_parser("search", parents=[_common("search")], help="search strategies on procedural worlds, by PAR-1")
     p.add_argument(
         "--family",
         action="append",
-        help=f"procedural world family, repeatable or a comma list ({', '.join(search.FAMILIES)}; default wreck)",
+        help=f"procedural world family, repeatable or a comma list ({', '.join(search.FAMILIES)}; "
+        f"default {','.join(search.DEFAULT_FAMILIES)})",
     )
     p.add_argument(
         "--planner", action="append", help=f"repeatable or a comma list ({', '.join(search.PLANNERS)}; default all)"
@@ -157,11 +184,17 @@ def write_summary(out: Path, summary: dict, reports: list[dict]) -> None:
         tmp.write_text(json.dumps({"summary": summary, "runs": reports}, indent=2) + "\n")
 
 
+def check_runner(args) -> None:
+    if args.address and args.runner != "ray":
+        raise InputError("the Ray cluster's address needs --runner ray", where="--address")
+
+
 def search_main(args) -> int:
     """The search benchmark."""
     selection = search.selection(args.family, args.planner, seed_range(args.seeds))
-    out = out_folder(args.out or search.default_out(selection.families))
-    reports = run_all(search.specs_for(selection, out, args.config), args.jobs, args.runner, _progress)
+    out = out_folder(args.out or default_out("search", families=selection.families))
+    specs = search.specs_for(selection, out, args.config)
+    reports = run_all(specs, args.jobs, args.runner, _progress, address=args.address)
     summary = search.summarize_search(reports)
     write_summary(out, summary, reports)
     print(json.dumps(summary, indent=2) if args.json else summary["table"])
@@ -171,13 +204,13 @@ def search_main(args) -> int:
 @cli_main
 def main(argv: list[str]) -> int:
     args = _parser().parse_args(argv)
+    check_runner(args)
     if args.experiment == "search":
         return search_main(args)
-    name = args.experiment if args.experiment != "ablation" else f"ablation-mission{args.mission}"
-    args.out = args.out or Path("runs") / "experiments" / name
+    args.out = args.out or default_out(args.experiment, args.mission)
     specs = specs_for(args)
     out_folder(args.out)
-    reports = run_all(specs, args.jobs, args.runner, _progress)
+    reports = run_all(specs, args.jobs, args.runner, _progress, address=args.address)
     summary = summarize(reports)
     if args.experiment == "mission3":
         summary["checks"] = mission3_checks(reports)

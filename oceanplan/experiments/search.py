@@ -31,6 +31,11 @@ FAMILIES: dict[str, str] = {
 }
 """Procedural world family -> the command its runs are given (the sim loads `procedural:<family>`)."""
 
+DEFAULT_FAMILIES = ("wreck",)
+
+OUT = Path("runs") / "experiments"
+"""Where every experiment writes without `--out`, each in its own folder (this one: search-<families>)."""
+
 DEFAULT_BUDGET_S = 7200.0
 """PAR-1 charge for a failed run whose report names no budget (an errored run): the default mission budget."""
 
@@ -62,14 +67,14 @@ def selection(families: Iterable[str] | None, planners: Iterable[str] | None, se
     if not seeds:
         raise InputError("the seed selection is empty (A-B needs A <= B)", where="--seeds")
     return SearchSelection(
-        _names(families, FAMILIES, ["wreck"], "--family"),
+        _names(families, FAMILIES, DEFAULT_FAMILIES, "--family"),
         _names(planners, PLANNERS, list(PLANNERS), "--planner"),
         tuple(dict.fromkeys(seeds)),
     )
 
 
 def default_out(families: Sequence[str]) -> Path:
-    return Path("runs") / "experiments" / ("search-" + "+".join(families))
+    return OUT / ("search-" + "+".join(families))
 
 
 def label(family: str, planner: str) -> str:

@@ -1,4 +1,4 @@
-"""`python -m oceanplan.mission "Search the aborted warship" --scenario mission1`: one whole mission.
+"""`python -m oceanplan.mission "Search the aborted warship" --scenario mission1`: run one whole mission.
 
 Writes to the output folder: events.jsonl (flushed per event), report.json, trajectory.png (the
 trajectory over the top-down map), camera.gif (the forward camera), photos/ and the report and
@@ -30,9 +30,18 @@ from oceanplan.llm import encoder
 from oceanplan.llm.grounding import ground_command
 from oceanplan.llm.planner import find_backend
 from oceanplan.mission.console import Console
-from oceanplan.mission.folder import claim
-from sim.scenario import ScenarioError, resolve
+from oceanplan.mission.folder import claim, run_files
+from sim.scenario import ScenarioError, names_help, resolve
 from sim.seeds import seed_arg
+
+DEFAULT_SCENARIO = "mission1"
+RUNS = Path("runs")
+"""Where the runs without `--out` go, each in its own folder."""
+
+
+def default_out(scenario: str, seed: int | None) -> Path:
+    """The output folder of a run without `--out` (`folder.claim` takes the next free one beside it)."""
+    return RUNS / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -44,14 +53,17 @@ def _parser() -> argparse.ArgumentParser:
         "success, 2 bad input, 3 an internal error.",
     )
     parser.add_argument("command", help='the pilot\'s command, e.g. "Search the aborted warship"')
-    parser.add_argument("--scenario", default="mission1", help="a shipped scenario name or a TOML/JSON file")
+    parser.add_argument(
+        "--scenario", default=DEFAULT_SCENARIO, help=f"{names_help()} or a TOML/JSON file (default: %(default)s)"
+    )
     parser.add_argument("--config", type=Path, help="TOML configuration file")
     parser.add_argument("--seed", type=seed_arg, help="world seed, 0 to 2**32-1 (default: the scenario's)")
     parser.add_argument(
         "--out",
         type=Path,
-        help="output folder (default: runs/<scenario>-<seed>, or the next free runs/<scenario>-<seed>-N); "
-        "one holding an earlier run is refused unless --overwrite",
+        help=f"output folder (default: {RUNS}/<scenario>-<seed>, e.g. {default_out(DEFAULT_SCENARIO, None)} "
+        "without --seed (a scenario file: its stem), or, when that holds an earlier run or is in use, the next "
+        "free one with -2, -3, ... appended); a given folder holding an earlier run is refused unless --overwrite",
     )
     parser.add_argument(
         "--overwrite",
@@ -109,7 +121,7 @@ def run_mission(
         raise InputError(f"scenario {exc}") from None
     if find_backend(config.llm.backend).embeds:  # a command naming no known target, or two, starts nothing
         ground_command(command, config.llm)
-    default = Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
+    default = default_out(scenario, seed)
     with claim(out, default, overwrite) as folder:  # a folder in use is refused before the heavy imports
         if folder.path != (out or default):
             print(f"output folder {folder.path} ({default} holds an earlier run or is in use)", file=sys.stderr)
@@ -128,7 +140,11 @@ def run_mission(
                 startup_s=startup_s,
                 first_heuristic_s=first,
             )
+            if console:
+                console.writing(folder.path)
             report = write_media(mission, report)
+            if console:
+                console.wrote(folder.path, run_files(folder.path), report["missing_media"])
         finally:
             mission.close()
     return report

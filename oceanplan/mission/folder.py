@@ -65,6 +65,14 @@ def claim(out: Path | None, default: Path, overwrite: bool = False) -> Claim:
     return next(found for found in free if found is not None)
 
 
+def run_files(path: Path) -> list[str]:
+    """The run's files in `path` (RUN_FILES, then the records and photos), relative to it; unfinished
+    writes left out."""
+    done = [name for name in RUN_FILES if (path / name).is_file()]
+    globs = [g for g in RUN_GLOBS if not g.endswith(TEMPORARY)]
+    return done + sorted(str(f.relative_to(path)) for g in globs for f in path.glob(g) if f.is_file())
+
+
 def clear_run(path: Path) -> None:
     """Delete a run's files from `path` (the caller holds its lock); other files stay."""
     for name in RUN_FILES:

@@ -32,7 +32,7 @@ def test_seed_ranges():
 
 
 def _fake_run_all(make):
-    def run_all(specs, jobs, runner="process", progress=lambda r: None):
+    def run_all(specs, jobs, runner="process", progress=lambda r: None, address=None):
         reports = [make(s) for s in specs]
         for r in reports:
             progress(r)
@@ -79,6 +79,33 @@ def test_an_out_that_cannot_be_a_folder_exits_2_before_any_run(tmp_path, capsys,
     assert cli.main([experiment, "--seeds", "3", "--out", str(file / "sub")]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: {file / 'sub'}: cannot make the output folder: ") and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    ("argv", "folder"),
+    [
+        (["mission1"], "runs/experiments/mission1"),
+        (["mission3"], "runs/experiments/mission3"),
+        (["ablation", "--runs", "1"], "runs/experiments/ablation-mission1"),
+        (["search", "--planner", "oracle"], "runs/experiments/search-wreck"),
+    ],
+)
+def test_the_out_default_in_the_help_is_the_folder_written(tmp_path, capsys, monkeypatch, argv, folder):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(cli, "run_all", _fake_run_all(lambda s: {"label": s.label, "seed": s.seed, **DONE}))
+    assert cli.main([*argv, "--seeds", "3", "--jobs", "1"]) == 0
+    assert (tmp_path / folder / "summary.json").is_file()
+    capsys.readouterr()
+    with pytest.raises(SystemExit):
+        cli._parser().parse_args([argv[0], "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"(default: {folder})" in text or f", e.g. {folder})" in text
+
+
+def test_an_address_without_the_ray_runner_is_bad_input(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(cli, "run_all", lambda *a, **k: pytest.fail("no runs"))
+    assert cli.main(["mission1", "--seeds", "3", "--address", "127.0.0.1:1", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == "error: --address: the Ray cluster's address needs --runner ray\n"
 
 
 def test_an_internal_error_is_exit_3_in_one_line(tmp_path, capsys, monkeypatch):

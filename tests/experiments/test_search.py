@@ -115,7 +115,7 @@ def test_summary_par1_ratios_success_and_recovered_fraction():
 
 
 def _fake_run_all(make):
-    def run_all(specs, jobs, runner="process", progress=lambda r: None):
+    def run_all(specs, jobs, runner="process", progress=lambda r: None, address=None):
         reports = [make(s) for s in specs]
         for r in reports:
             progress(r)

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from oceanplan.errors import InputError
-from oceanplan.mission.folder import LOCK, claim, holds_run
+from oceanplan.mission.folder import LOCK, claim, holds_run, run_files
 
 EARLIER = {
     "events.jsonl": '{"seq": 0}\n',
@@ -28,6 +28,12 @@ def earlier_run(folder: Path) -> Path:
         (folder / name).write_text(text)
     (folder / "notes.txt").write_text("mine")
     return folder
+
+
+def test_the_runs_files_are_listed_without_unfinished_writes_or_others(tmp_path):
+    """What the console says the run wrote."""
+    files = run_files(earlier_run(tmp_path))
+    assert files == ["events.jsonl", "report.json", "map.png", "photos/warship_0.png", "report_warship.json"]
 
 
 def test_a_locked_folder_is_refused_naming_it(tmp_path):

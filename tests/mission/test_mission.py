@@ -19,6 +19,7 @@ import sim
 from oceanplan.config import Config, LLMConfig, MissionConfig, MotionConfig, RemoteConfig, SearchConfig
 from oceanplan.errors import InputError
 from oceanplan.files import TEMPORARY
+from oceanplan.mission import __main__ as mission_main
 from oceanplan.mission.__main__ import main, run_mission
 from oceanplan.mission.events import read_events
 from oceanplan.mission.folder import claim
@@ -165,6 +166,31 @@ def test_bad_input_exits_2_with_a_message(capsys, tmp_path, argv, fragment):
     assert fragment in capsys.readouterr().err
 
 
+def test_the_scenario_help_lists_the_shipped_names_and_the_generated_forms():
+    shipped = sorted(p.stem for p in (Path(sim.__file__).parent / "scenarios").glob("*.toml"))
+    text = " ".join(mission_main._parser().format_help().split())
+    assert f"a shipped scenario ({', '.join(shipped)}), random, procedural:<family> (wreck, " in text
+    assert "or a TOML/JSON file (default: mission1)" in text
+
+
+@pytest.mark.parametrize(("argv", "folder"), [([], "runs/mission1-default"), (["--seed", "7"], "runs/mission1-7")])
+def test_the_out_default_in_the_help_is_the_folder_a_run_takes(tmp_path, capsys, monkeypatch, argv, folder):
+    """The help's example is where a run without --out goes (claimed, then stopped before the mission)."""
+    claimed = []
+
+    def stop(out, default, overwrite=False):
+        claimed.append((out, default))
+        raise InputError("stopped at the claim")
+
+    monkeypatch.setattr(mission_main, "claim", stop)
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "c.toml").write_text('[llm]\nbackend = "no-llm"\n')
+    assert main([COMMAND, "--config", "c.toml", "--quiet", *argv]) == 2
+    assert claimed == [(None, Path(folder))] and not list(tmp_path.glob("runs"))
+    text = " ".join(mission_main._parser().format_help().split())
+    assert "output folder (default: runs/<scenario>-<seed>, e.g. runs/mission1-default without --seed" in text
+
+
 EARLIER = {"events.jsonl": b'{"seq": 0, "kind": "mission"}\n', "report.json": b'{"success": true}\n'}
 
 
@@ -228,8 +254,11 @@ def test_a_rerun_takes_the_next_folder_and_a_full_disk_costs_pictures_not_the_re
         (earlier / name).write_bytes(data)
     (tmp_path / "short.toml").write_text("[mission]\nmax_phases = 2\nvideo_frames = 20\n")
     with caplog.at_level(logging.WARNING):
-        assert main([COMMAND, "--scenario", "tiny", "--seed", "3", "--config", "short.toml", "--quiet"]) == 0
-    assert "output folder runs/tiny-3-2 (runs/tiny-3 holds an earlier run" in capsys.readouterr().err
+        assert main([COMMAND, "--scenario", "tiny", "--seed", "3", "--config", "short.toml"]) == 0
+    err = capsys.readouterr().err  # the console, on a stream that is no terminal: plain lines
+    assert "output folder runs/tiny-3-2 (runs/tiny-3 holds an earlier run" in err and "\r" not in err
+    assert "\nwriting outputs to runs/tiny-3-2/ ...\nwrote events.jsonl, report.json, " in err
+    assert "not written: photos/warship_0.png, photos/warship_1.png, photos/warship_2.png, camera.gif" in err
     assert {p.name: p.read_bytes() for p in earlier.iterdir() if p.name != ".lock"} == EARLIER
     out = tmp_path / "runs" / "tiny-3-2"
     report = json.loads((out / "report.json").read_text())

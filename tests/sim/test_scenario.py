@@ -1,10 +1,12 @@
 import json
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sim.scenario import ScenarioError, load, names, parse, validate
+import sim
+from sim.scenario import ScenarioError, load, names, names_help, parse, validate
 from sim.terrain import REGION_KINDS, WorldTerrain
 
 GOOD = """
@@ -294,3 +296,11 @@ def test_any_file_text_gives_a_scenario_or_a_scenario_error(tmp_path_factory, te
             load(path)
         except ScenarioError as exc:
             assert str(exc).startswith(f"{path}: ")
+
+
+def test_the_help_names_every_scenario_a_name_loads():
+    """The shipped files by name, then the generated forms: `procedural:<family>` stands for its families."""
+    text = names_help()
+    shipped = sorted(p.stem for p in (Path(sim.__file__).parent / "scenarios").glob("*.toml"))
+    assert text.startswith(f"a shipped scenario ({', '.join(shipped)}), random, procedural:<family> (")
+    assert all(name.removeprefix("procedural:") in text for name in names())
