@@ -44,6 +44,12 @@ class NoPlanError(OceanPlanError):
         super().__init__(message)
 
 
+class EngineFailed(OceanPlanError):
+    """A planning engine that ended in an internal error of its own: not an answer, so never exit 1."""
+
+    exit_code = 3
+
+
 class InvalidPlanError(OceanPlanError):
     """A planner returned a plan that the validator rejects: a bug, never a result."""
 

@@ -64,13 +64,18 @@ class Timings:
 
 @dataclass(frozen=True)
 class Plan:
-    """A validated task plan. `methods` records the HTN decomposition when one was used."""
+    """A validated task plan. `methods` records the HTN decomposition when one was used; `cost` is the
+    plan's action cost by the problem's metric (None without one); `compiled` names what was compiled
+    away for the engine, `notes` what its plan does not mean (e.g. costs it ignored)."""
 
     steps: tuple[PlanStep, ...]
     engine: str
     valid: bool
     timings: Timings = field(default_factory=Timings)
     methods: tuple[str, ...] = ()
+    cost: int | float | None = None
+    compiled: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
 
     def __str__(self) -> str:
         return "[" + ", ".join(map(str, self.steps)) + "]"

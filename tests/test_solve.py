@@ -243,7 +243,7 @@ def test_timeout_bounds_the_whole_command_reading_included(capsys, monkeypatch):
     def slow_read(*args, **kwargs):  # a huge problem: unified-planning's reader can take minutes
         time.sleep(30)
 
-    monkeypatch.setattr(pddl_io, "read_problem", slow_read)
+    monkeypatch.setattr(pddl_io, "read", slow_read)
     t0 = time.perf_counter()
     code, out, err = run(capsys, DOMAIN, "--timeout", "0.5", "--json")
     assert code == 1 and time.perf_counter() - t0 < 10
@@ -265,3 +265,25 @@ def test_an_internal_error_exits_3_with_a_json_error_never_1(capsys, monkeypatch
     assert err.startswith("internal error: RuntimeError: boom (at test_solve.py:") and "Traceback" not in err
     code, _, err = run(capsys, DOMAIN, "--debug")  # the same exit code, with the traceback
     assert code == 3 and "Traceback" in err and "RuntimeError: boom" in err and "internal error: " in err
+
+
+# ---- start-up: what the CLI imports ----------------------------------------------------------------
+
+HEAVY = ("torch", "pybullet", "cv2", "oceanplan.llm", "oceanplan.perception", "oceanplan.motion", "oceanplan.mission")
+
+
+def _imported_after(argv: list[str]) -> set[str]:
+    """The modules a fresh interpreter holds after `main(argv)` (run in the checkout)."""
+    code = (
+        "import sys\nfrom oceanplan.solve import main\ntry:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+        "print('\\n'.join(sys.modules))"
+    )
+    root = Path(__file__).resolve().parents[1]
+    done = subprocess.run([sys.executable, "-c", code, *argv], cwd=root, capture_output=True, text=True, check=True)
+    return set(done.stdout.split("\n"))
+
+
+def test_help_imports_nothing_of_unified_planning_and_a_solve_nothing_heavy():
+    assert not {m for m in _imported_after(["--help"]) if m.startswith("unified_planning")}
+    modules = _imported_after([str(IPC / "gripper_domain.pddl"), str(IPC / "gripper_problem.pddl")])
+    assert "unified_planning" in modules and not {m for m in modules if m.split(".")[0] in HEAVY or m in HEAVY}

@@ -5,14 +5,14 @@ from __future__ import annotations
 import importlib.util
 import signal
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
-from unified_planning.engines import Engine, PlanGenerationResult, PlanGenerationResultStatus
+from unified_planning.engines import Engine, OptimalityGuarantee, PlanGenerationResult, PlanGenerationResultStatus
 from unified_planning.model import AbstractProblem
 from unified_planning.shortcuts import OneshotPlanner
 
-from oceanplan.errors import EngineUnavailable, InputError
+from oceanplan.errors import EngineFailed, EngineUnavailable, InputError, OceanPlanError
 from oceanplan.task.up_env import quiet_environment
 
 
@@ -34,9 +34,20 @@ class EngineSpec:
     summary: str = ""
     factory: Callable[[], Engine] | None = None
     """Builds the engine directly instead of asking unified-planning's factory for `up_name`."""
+    overstated: frozenset[str] = frozenset()
+    """Features the integration's supported kind claims but the engine fails on: they are compiled away
+    where a compiler can (`compilation.for_engine`), refused otherwise."""
 
     def available(self) -> bool:
         return importlib.util.find_spec(self.module) is not None
+
+    def supported_features(self) -> frozenset[str]:
+        """What the engine takes: its integration's supported kind, less what that overstates."""
+        return frozenset(self.engine_class().supported_kind().features) - self.overstated
+
+    def engine_class(self) -> type[Engine]:
+        """The engine's class, whose `supported_kind` and `satisfies` answer without opening it."""
+        return quiet_environment().factory.engine(self.up_name)
 
 
 def _incremental_pyperplan(**options: str) -> Callable[[], Engine]:
@@ -66,8 +77,22 @@ ENGINES: dict[str, EngineSpec] = {
         factory=_incremental_pyperplan(search="astar", heuristic="lmcut"),
     ),
     "fast-downward": EngineSpec("fast-downward", "up_fast_downward", "fast-downward", summary="LAMA-style, subprocess"),
-    "fast-downward-opt": EngineSpec("fast-downward-opt", "up_fast_downward", "fast-downward", summary="optimal FD"),
-    "aries": EngineSpec("aries", "up_aries", "aries", hierarchical=True, summary="CP-based, solves HTNs natively"),
+    "fast-downward-opt": EngineSpec(
+        "fast-downward-opt",
+        "up_fast_downward",
+        "fast-downward",
+        summary="optimal FD",
+        # its translator makes axioms of a negated quantifier, which the optimal search does not take
+        overstated=frozenset({"EXISTENTIAL_CONDITIONS", "UNIVERSAL_CONDITIONS"}),
+    ),
+    "aries": EngineSpec(
+        "aries",
+        "up_aries",
+        "aries",
+        hierarchical=True,
+        summary="CP-based, solves HTNs natively",
+        overstated=frozenset({"STATIC_FLUENTS_IN_ACTIONS_COST"}),  # it takes constant costs only
+    ),
 }
 
 
@@ -83,6 +108,28 @@ def spec(name: str, where: str = "planner") -> EngineSpec:
     return found
 
 
+AUTO = "auto"
+"""The --planner word for the first engine of ENGINES that takes the problem (`choose`)."""
+
+
+def installed() -> list[str]:
+    return [name for name, found in ENGINES.items() if found.available()]
+
+
+def taking(features: Iterable[str], compilable: Iterable[str] = ()) -> list[str]:
+    """The installed engines that support every one of `features`, natively or once `compilable` ones
+    are compiled away."""
+    wanted = set(features) - set(compilable)
+    return [n for n in installed() if wanted <= ENGINES[n].supported_features()]
+
+
+def optimal_for_costs() -> list[str]:
+    """The installed engines that take action costs and guarantee a cost-optimal plan."""
+    return [
+        n for n in taking(["ACTIONS_COST"]) if ENGINES[n].engine_class().satisfies(OptimalityGuarantee.SOLVED_OPTIMALLY)
+    ]
+
+
 def open_engine(name: str) -> Engine:
     """A ready OneshotPlanner for `name` (kept open by the caller and reused for every re-solve)."""
     quiet_environment()
@@ -92,6 +139,20 @@ def open_engine(name: str) -> Engine:
 
 def supports(engine: Engine, problem: AbstractProblem) -> bool:
     return type(engine).supports(problem.kind)
+
+
+def refusal(result: PlanGenerationResult, planner: str) -> OceanPlanError | None:
+    """The error for a result that is no search outcome: a problem the engine refuses is bad input
+    (exit 2), an engine that fails an internal error (exit 3), each with the engine's first error line;
+    None for a plan or a search without one (no plan, exit 1, is the caller's)."""
+    status = result.status
+    if status not in (PlanGenerationResultStatus.UNSUPPORTED_PROBLEM, PlanGenerationResultStatus.INTERNAL_ERROR):
+        return None
+    errors = [m.message for m in result.log_messages or () if m.message.strip()]
+    said = f": {errors[0].splitlines()[0]}" if errors else ""
+    if status == PlanGenerationResultStatus.UNSUPPORTED_PROBLEM:
+        return InputError(f"planner {planner} refused the problem as unsupported{said}", where="planner")
+    return EngineFailed(f"planner {planner} failed (status {status.name}){said}")
 
 
 class _Expired(Exception):

@@ -35,12 +35,8 @@ from unified_planning.shortcuts import BoolType, UserType
 from oceanplan.errors import InputError
 from oceanplan.task.compilation import add_effect
 from oceanplan.task.hierarchy import check_total_order, fresh, names_in, ordered, recursive_tasks
+from oceanplan.task.limits import FIRST_DEPTH, LAST_DEPTH
 from oceanplan.types import PlanStep
-
-FIRST_DEPTH = 8
-"""The first stack depth tried for a recursive hierarchy (no bound exists), doubled after each failure."""
-LAST_DEPTH = 128
-"""The deepest stack tried by default for a recursive hierarchy: beyond it, grounding dominates."""
 
 
 @dataclass(frozen=True)

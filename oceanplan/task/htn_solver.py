@@ -68,7 +68,7 @@ def solve_htn(
             result = engines.solve(engine, found, htn, timeout)
             search_s = time.perf_counter() - t0
             if result.status not in POSITIVE_OUTCOMES:
-                raise _no_plan(planner, result.status, "")
+                raise engines.refusal(result, planner) or _no_plan(planner, result.status, "")
             plan = _validated(htn, flat, planner, result.plan.action_plan.actions, Timings(parse_s, 0.0, search_s))
             return HTNSolution(plan)
         return _encoded(htn, flat, engine, found, planner, stack_depth, deadline, parse_s)
@@ -94,7 +94,8 @@ def _encoded(
             break
         t0 = time.perf_counter()
         encoding = HTNEncoding(htn, depth)
-        problem, back = for_engine(encoding.problem, engine, planner)
+        compiled = for_engine(encoding.problem, engine, planner)
+        problem, back = compiled.problem, compiled.back
         engine.skip_checks = True  # for_engine checked the kind; UP would recompute it per solve
         t1 = time.perf_counter()
         result = engines.solve(engine, found, problem, left)
@@ -107,6 +108,9 @@ def _encoded(
             actions = [ActionInstance(flat.action(s.action), [flat.object(a) for a in s.args]) for s in steps]
             plan = _validated(htn, flat, planner, actions, Timings(parse_s, compile_s, search_s))
             return HTNSolution(plan, depth, encoding.problem)
+        error = engines.refusal(result, planner)
+        if error is not None:
+            raise error
         if status not in UNSOLVED:
             break
     bound = not recursive_tasks(htn) and stack_depth is None

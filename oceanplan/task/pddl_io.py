@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
@@ -11,13 +12,13 @@ from unified_planning.io import PDDLReader, PDDLWriter
 from unified_planning.model import Problem
 
 from oceanplan.errors import InputError
+from oceanplan.task import pddl_rewrite
+from oceanplan.task.limits import MAX_INPUT_MB
 from oceanplan.task.up_env import quiet_environment
 
+_CLASH = re.compile(r"Name \S+ already defined")
 _LINE = re.compile(r"line:? ?(\d+)(?:, col:? ?(\d+))?")
 _CONSTANTS = re.compile(r"(\(:constants\n)(.*?)(\n \)\n)", re.DOTALL)
-MAX_INPUT_MB = 10.0
-"""The largest PDDL/HDDL file read by default, in MB (10^6 bytes): the reader holds a file's whole parse
-tree in memory, so a larger one is refused before parsing rather than exhausting memory."""
 
 
 def data_dir() -> Path:
@@ -57,18 +58,45 @@ def _check_readable(path: Path, max_mb: float) -> None:
         raise InputError(f"the file is {size_mb:.1f} MB, over the {max_mb:g} MB input limit", where=str(path))
 
 
+@dataclass(frozen=True)
+class Read:
+    """A problem as read, with what was rewritten for unified-planning's reader (`pddl_rewrite`) and the
+    name in the file of each action that an `either` parameter split."""
+
+    problem: Problem
+    rewritten: tuple[str, ...] = ()
+    actions: dict[str, str] = field(default_factory=dict)
+
+    def action_name(self, name: str) -> str:
+        return self.actions.get(name, name)
+
+
 def read_problem(domain: Path, problem: Path | None = None, max_mb: float = MAX_INPUT_MB) -> Problem:
     """Parse a domain (and optionally a problem) file, PDDL or HDDL (then a HierarchicalProblem); a file
     over `max_mb` and any syntax or semantic error become an InputError."""
+    return read(domain, problem, max_mb).problem
+
+
+def read(domain: Path, problem: Path | None = None, max_mb: float = MAX_INPUT_MB) -> Read:
+    """`read_problem`, rewriting what unified-planning's reader cannot parse (`either` types, derived
+    predicates, a type named like an object) into PDDL it can."""
     _check_readable(domain, max_mb)
     if problem is not None:
         _check_readable(problem, max_mb)
+    domain_text = domain.read_text(encoding="utf-8", errors="replace")
+    if pddl_rewrite.NEEDS_REWRITE.search(domain_text):  # (or a comment that looks like it: then as it is)
+        rewritten = _read_rewritten(domain, problem, domain_text)
+        if rewritten is not None:
+            return rewritten
     reader = PDDLReader(environment=quiet_environment())
     try:
         if problem is None:
-            return reader.parse_problem(str(domain))
-        return reader.parse_problem(str(domain), str(problem))
+            return Read(reader.parse_problem(str(domain)))
+        return Read(reader.parse_problem(str(domain), str(problem)))
     except Exception as exc:  # UP's reader raises pyparsing errors, SyntaxError and plain exceptions
+        rewritten = _read_rewritten(domain, problem, domain_text) if _CLASH.search(str(exc)) else None
+        if rewritten is not None:
+            return rewritten
         if problem is None:
             raise _located(str(domain), exc) from exc
         try:
@@ -76,6 +104,22 @@ def read_problem(domain: Path, problem: Path | None = None, max_mb: float = MAX_
         except Exception as domain_exc:
             raise _located(str(domain), domain_exc) from exc
         raise _located(str(problem), exc) from exc
+
+
+def _read_rewritten(domain: Path, problem: Path | None, domain_text: str) -> Read | None:
+    """The pair read through `pddl_rewrite` (None when it rewrites nothing); an error in the rewritten text
+    names the domain file and the rewriting."""
+    problem_text = None if problem is None else problem.read_text(encoding="utf-8", errors="replace")
+    done = pddl_rewrite.rewrite(domain_text, problem_text, str(domain), str(problem))
+    if done is None:
+        return None
+    reader = PDDLReader(environment=quiet_environment())
+    try:
+        parsed = reader.parse_problem_string(done.domain, done.problem)
+    except Exception as exc:
+        located = _located(f"{domain} (as rewritten: {'; '.join(done.features)})", exc)
+        raise located from exc
+    return Read(parsed, done.features, done.actions)
 
 
 def write_pddl(problem: Problem, domain_path: Path, problem_path: Path) -> None:

@@ -14,15 +14,17 @@ from __future__ import annotations
 
 import time
 
-from unified_planning.engines import CompilationKind, Engine, PlanGenerationResultStatus, ValidationResultStatus
+from unified_planning.engines import Engine, PlanGenerationResultStatus, ValidationResultStatus
 from unified_planning.engines.results import POSITIVE_OUTCOMES
 from unified_planning.model import AbstractProblem, FNode, Problem
 from unified_planning.model.htn import HierarchicalProblem
 from unified_planning.plans import ActionInstance, SequentialPlan
-from unified_planning.shortcuts import Compiler, PlanValidator
+from unified_planning.shortcuts import PlanValidator
 
 from oceanplan.errors import InputError, InvalidPlanError, NoPlanError
 from oceanplan.task import engines
+from oceanplan.task.compilation import Compiled, for_engine
+from oceanplan.task.costs import plan_cost
 from oceanplan.task.htn import auv_htn, goal_network
 from oceanplan.task.htn_encoding import HTNEncoding, stack_depth
 from oceanplan.task.places import with_places
@@ -30,8 +32,6 @@ from oceanplan.task.problem import atom, goal_of, with_task
 from oceanplan.task.refinement import require_decomposition
 from oceanplan.task.slots import OutsidePhase, PlacePool
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep, Timings
-
-NEGATIVE = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
 
 
 def _steps(actions) -> tuple[PlanStep, ...]:
@@ -52,15 +52,14 @@ class _Prepared:
                 self.encoding = HTNEncoding(source, depth)
                 source = self.encoding.problem
         self.source = source
-        self.problem, self.map_back = source, None
-        if not engines.supports(engine, source):
-            if source.kind.has_hierarchical():
+        if isinstance(source, HierarchicalProblem):  # aries, natively
+            if not engines.supports(engine, source):
                 raise InputError(f"planner {spec.up_name} cannot solve this hierarchical problem", where="planner")
-            with Compiler(problem_kind=source.kind, compilation_kind=NEGATIVE) as compiler:
-                result = compiler.compile(source, NEGATIVE)
-            self.problem, self.map_back = result.problem, result.map_back_action_instance
-            if not engines.supports(engine, self.problem):
-                raise InputError(f"planner {spec.up_name} cannot solve problems of kind {source.kind}", where="planner")
+            self.compiled = Compiled(source)
+        else:
+            assert isinstance(source, Problem)
+            self.compiled = for_engine(source, engine, spec.up_name)
+        self.problem, self.map_back = self.compiled.problem, self.compiled.back
         names = {f.name for f in self.problem.fluents}
         self._twin = {f.name: f"not_{f.name}" for f in source.fluents if f"not_{f.name}" in names}
         self._flat = source is original
@@ -200,20 +199,24 @@ class PlanningSession:
         t1 = time.perf_counter()
         result = engines.solve(self._engine, self._spec, self._prepared.problem, self.timeout)
         search_s = time.perf_counter() - t1
-        self._check_status(result.status)
+        self._check_status(result)
         plan, steps, methods = self._prepared.decode(result, original)
         t2 = time.perf_counter()
+        cost = None
         if self.validate:
-            self.check(original, plan)
+            cost = self.check(original, plan)
             self._prepared.require_decomposition(original, steps, self.planner)
         validate_s = time.perf_counter() - t2
         parse_s, self._parse_s = self._parse_s, 0.0  # parsing is charged to the first solve only
         if pooled:
             steps, methods = self._pool.leave(steps, methods)
-        return Plan(steps, self.planner, self.validate, Timings(parse_s, compile_s, search_s, validate_s), methods)
+        timings = Timings(parse_s, compile_s, search_s, validate_s)
+        compiled = self._prepared.compiled
+        return Plan(steps, self.planner, self.validate, timings, methods, cost, compiled.applied, compiled.notes)
 
-    def check(self, problem: Problem, plan: SequentialPlan) -> None:
-        """Validate `plan` on `problem` with UP's SequentialPlanValidator; an invalid plan raises."""
+    def check(self, problem: Problem, plan: SequentialPlan) -> int | float | None:
+        """Validate `plan` on `problem` with UP's SequentialPlanValidator; an invalid plan raises. Returns
+        the plan's action cost by `problem`'s metric (None without one)."""
         verdict = self._validator.validate(problem, plan)
         if verdict.status != ValidationResultStatus.VALID and self.htn and _only_goal_missed(problem, plan):
             raise NoPlanError(  # the hierarchy's refinement runs, but its task network does not mean this goal
@@ -224,6 +227,7 @@ class PlanningSession:
             )
         if verdict.status != ValidationResultStatus.VALID:
             raise InvalidPlanError(f"planner {self.planner} returned an invalid plan {plan}: {verdict.reason}")
+        return plan_cost(verdict.metric_evaluations)
 
     def _set_task(self, task: PlanningTask | None) -> Problem:
         """Bring the original problem (and the prepared one) to the task's state and goal."""
@@ -252,9 +256,15 @@ class PlanningSession:
         self._facts = wanted
         return self._original
 
-    def _check_status(self, status: PlanGenerationResultStatus) -> None:
+    def _check_status(self, result) -> None:
+        """No plan is exit 1 only when the engine searched: a problem it refuses is bad input (2), an
+        engine that fails is an internal error (3), each with the engine's first error line."""
+        status = result.status
         if status in POSITIVE_OUTCOMES:
             return
+        error = engines.refusal(result, self.planner)
+        if error is not None:
+            raise error
         proven = status == PlanGenerationResultStatus.UNSOLVABLE_PROVEN
         why = "the goal is proven unreachable" if proven else "search ended without a plan and without a proof"
         raise NoPlanError(f"{why} (planner {self.planner}, status {status.name})", proven=proven)

@@ -17,7 +17,7 @@ from unified_planning.shortcuts import (
 )
 
 from oceanplan.errors import InputError
-from oceanplan.task.compilation import for_engine, without_equalities
+from oceanplan.task.compilation import Compiled, for_engine, without_equalities
 
 
 def swap_problem() -> Problem:
@@ -50,9 +50,11 @@ def test_equality_becomes_a_static_fluent():
 def test_pyperplan_solves_after_equality_and_negation_are_compiled_away():
     problem = swap_problem()
     with OneshotPlanner(name="pyperplan") as engine:
-        compiled, back = for_engine(problem, engine, "pyperplan")
-        assert back is not None and engine.supports(compiled.kind)
-        plan = engine.solve(compiled).plan
+        compiled = for_engine(problem, engine, "pyperplan")
+        back = compiled.back
+        assert back is not None and engine.supports(compiled.problem.kind)
+        assert compiled.applied == ("equality", "negative conditions")
+        plan = engine.solve(compiled.problem).plan
     (step,) = [back(a) for a in plan.actions]
     assert step.action is problem.action("move") and [str(p) for p in step.actual_parameters] == ["x", "y"]
 
@@ -60,7 +62,7 @@ def test_pyperplan_solves_after_equality_and_negation_are_compiled_away():
 def test_a_supported_problem_is_left_as_it_is():
     problem = swap_problem()
     with OneshotPlanner(name="fast-downward") as engine:
-        assert for_engine(problem, engine, "fast-downward") == (problem, None)
+        assert for_engine(problem, engine, "fast-downward") == Compiled(problem)
 
 
 def test_what_no_compiler_removes_is_refused_with_the_features_named():

@@ -7,7 +7,8 @@ from unified_planning.model.htn import HierarchicalProblem
 from unified_planning.shortcuts import UserType
 
 from oceanplan.errors import InputError
-from oceanplan.task.htn_encoding import FIRST_DEPTH, LAST_DEPTH, HTNEncoding, depths, stack_depth
+from oceanplan.task.htn_encoding import HTNEncoding, depths, stack_depth
+from oceanplan.task.limits import FIRST_DEPTH, LAST_DEPTH
 from tests.task.hddl_problems import read_ipc, walk
 
 

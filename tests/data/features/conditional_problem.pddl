@@ -1,0 +1,5 @@
+(define (problem conditional-probe-1)
+  (:domain conditional-probe)
+  (:objects l1 l2 - lamp)
+  (:init (on l1))
+  (:goal (and (on l2) (not (on l1)))))

@@ -1,0 +1,7 @@
+(define (problem costs-probe-1)
+  (:domain costs-probe)
+  (:objects a b c - place)
+  (:init (at a) (road a c) (road a b) (road b c)
+         (= (length a c) 10) (= (length a b) 2) (= (length b c) 3) (= (total-cost) 0))
+  (:goal (at c))
+  (:metric minimize (total-cost)))

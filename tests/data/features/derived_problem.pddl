@@ -1,0 +1,5 @@
+(define (problem derived-probe-1)
+  (:domain derived-probe)
+  (:objects bedroom hall - room d1 d2 d3 - door)
+  (:init (door-of d1 bedroom) (door-of d2 bedroom) (door-of d3 hall))
+  (:goal (slept bedroom)))

@@ -1,0 +1,5 @@
+(define (problem derived-recursive-probe-1)
+  (:domain derived-recursive-probe)
+  (:objects a b - node)
+  (:init (at a) (edge a b) (edge b a))
+  (:goal (done)))

@@ -1,0 +1,5 @@
+(define (problem either-probe-1)
+  (:domain either-probe)
+  (:objects t1 - truck p1 - plane a b c - place)
+  (:init (at t1 a) (at p1 b))
+  (:goal (and (visited c) (at t1 b))))

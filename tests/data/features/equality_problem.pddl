@@ -1,0 +1,5 @@
+(define (problem equality-probe-1)
+  (:domain equality-probe)
+  (:objects x y - cell)
+  (:init (token x))
+  (:goal (and (token y))))

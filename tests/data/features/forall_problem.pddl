@@ -1,0 +1,5 @@
+(define (problem forall-probe-1)
+  (:domain forall-probe)
+  (:objects p1 p2 p3 - package)
+  (:init (in p1) (in p2))
+  (:goal (and (delivered p1) (delivered p2))))

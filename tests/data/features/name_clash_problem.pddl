@@ -1,0 +1,5 @@
+(define (problem name-clash-probe-1)
+  (:domain name-clash-probe)
+  (:objects cart - cart shop home - place)
+  (:init (at cart shop))
+  (:goal (at cart home)))

@@ -1,0 +1,5 @@
+(define (problem not-exists-probe-1)
+  (:domain not-exists-probe)
+  (:objects ann bob - guest)
+  (:init (inside ann) (inside bob))
+  (:goal (locked)))
