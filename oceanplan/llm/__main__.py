@@ -1,5 +1,8 @@
 """Ground a pilot command into a plan heuristic and s_init/s_goal, without a simulator.
 
+A compound command ("survey the warship, then find the glider near the reef") is shown part by part: its
+order (`ordered`: the pilot's, else the mission's to choose) and each part's heuristic for the same scene.
+
     python -m oceanplan.llm ground "COMMAND" [--seen "warship center-far"] [--landscape "bright plain left"]
                                    [--explored AREA] [--backend NAME] [--config FILE] [--log FILE] [--json]
 
@@ -54,6 +57,8 @@ def _parser() -> argparse.ArgumentParser:
 def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     """Ground the command as the arguments say; returns the JSON-ready result."""
     from oceanplan.config import load_config
+    from oceanplan.llm.goals import ground_goals, split_goals
+    from oceanplan.llm.grounding import make_grounder
     from oceanplan.llm.observations import parse_landscape, parse_seen
     from oceanplan.llm.planner import default_problem, find_backend, make_planner
     from oceanplan.llm.semantic_map import SemanticMap
@@ -85,10 +90,18 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     unknown = sorted(set(args.explored) - set(AREAS))
     if unknown:
         raise InputError(f"unknown area {unknown[0]!r}; expected one of: {', '.join(AREAS)}", where="--explored")
+    backend = args.backend or config.llm.backend
+    grounded = find_backend(backend).embeds
+    goals = ground_goals(args.text, make_grounder(config.llm)) if grounded else split_goals(args.text)
     planner = make_planner(config.llm, problem, log=log, backend=args.backend)
-    places = _places_around(planner, args.text, scene)
-    semantic_map = SemanticMap().update(scene, places, explored=args.explored)
-    return planner.plan(args.text, scene, semantic_map).as_dict()
+    results = []
+    for goal in goals.parts:
+        places = _places_around(planner, goal.text, scene)
+        semantic_map = SemanticMap().update(scene, places, explored=args.explored)
+        results.append({"part": goal.text, **planner.plan(goal.text, scene, semantic_map).as_dict()})
+    if not goals.compound:
+        return {k: v for k, v in results[0].items() if k != "part"}
+    return {"command": args.text, "ordered": goals.ordered, "parts": results}
 
 
 def _places_around(planner, command: str, scene) -> tuple:
@@ -120,6 +133,18 @@ def main(argv: list[str]) -> int:
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
+    if "parts" in result:
+        order = "in this order" if result["ordered"] else "in an order the mission chooses"
+        print(f"{len(result['parts'])} goals, {order}:")
+        for k, part in enumerate(result["parts"], start=1):
+            print(f"\n{k}. {part['part']}")
+            _show(part)
+        return 0
+    _show(result)
+    return 0
+
+
+def _show(result: dict) -> None:
     print(f"heuristic: {result['heuristic']}")
     print(f"target: {result['target']}")
     print(f"s_init = {result['s_init'] or '()'}")
@@ -131,7 +156,6 @@ def main(argv: list[str]) -> int:
         p = result["proposal"]
         verdict = "valid" if p["valid"] else p["reason"]
         print(f"proposed plan (no task planner, by the {p['proposer']}): {p['plan']} -> {verdict}")
-    return 0
 
 
 if __name__ == "__main__":

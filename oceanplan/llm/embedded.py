@@ -10,13 +10,16 @@ Steps (the paper's "Generalized LLM Planner"):
    is the prior: `prior_weights` scores each class a map cell may have - a landscape kind, a depth
    trend - by its best cosine similarity to the knowledge hints' `where` phrases (the reference's, when
    the command names one: "near coral reef" says where to look); the heuristic quotes the hint the
-   chosen place's description matches best;
+   chosen place's description matches best. A place where the map saw the target (with a reference:
+   the reference) before comes first, until the vehicle is there: a compound command's later target,
+   seen while the mission searched for an earlier one, is looked for there again;
 4. the heuristic is structured into s_init/s_goal text and parsed through the domain's parser.
 """
 
 from __future__ import annotations
 
 import math
+from collections import Counter
 
 from unified_planning.model import Problem
 
@@ -35,6 +38,12 @@ CLOSE_SECTOR_DEG = 45.0
 """A place whose bearing lies within this of a view that sees an object close is behind that object."""
 
 
+RETURNED_M = 15.0
+"""A remembered sighting this close, out of view, is no longer searched for there."""
+MAX_RETURNS = 4
+"""Phases that may head for one remembered sighting (a place the vehicle cannot reach is given up)."""
+
+
 def _behind_close_object(place: Place, scene: SceneDescription) -> bool:
     """Whether the way to `place` leads through an object in view close by (views carry ENU headings)."""
     for o in scene.objects:
@@ -43,6 +52,13 @@ def _behind_close_object(place: Place, scene: SceneDescription) -> bool:
             if abs((place.bearing_deg - compass + 180.0) % 360.0 - 180.0) <= CLOSE_SECTOR_DEG:
                 return True
     return False
+
+
+def _remembered(g: Grounding, semantic_map: SemanticMap) -> Place | None:
+    """Where the map saw what the command asks for, out of view now: the target itself, or with a reference
+    the reference (a target seen elsewhere may be another one, the decoy by the wreck)."""
+    wanted = g.reference or g.target
+    return next((p for p in semantic_map.places if p.kind == "sighting" and p.label == wanted), None)
 
 
 def target_names(problem: Problem) -> tuple[str, ...]:
@@ -62,6 +78,8 @@ class EmbeddedPlanner:
         self.encoder = Encoder(self.config.threads)
         self.grounder = Grounder(self.encoder, knowledge, self.config.ground_threshold, self.config.ground_margin)
         self.labels = {t.name: t.label for t in knowledge.targets}
+        self._returns: Counter[tuple[str, str]] = Counter()
+        """Phases sent to each (target, place) of a remembered sighting."""
         self.encoder.prefetch(
             [h.where for t in knowledge.targets for h in t.hints]
             + [kind for kind, _ in knowledge.landscapes]
@@ -106,6 +124,10 @@ class EmbeddedPlanner:
         if not places:
             raise InputError("the semantic map offers no place to search", where="llm planner")
         best = next((p for p in places if not _behind_close_object(p, scene)), places[0])
+        back = _remembered(g, semantic_map)
+        if back is not None and back.distance_m > RETURNED_M and self._returns[g.target, back.name] < MAX_RETURNS:
+            self._returns[g.target, back.name] += 1  # a few phases at most: it may have moved on
+            best = back
         total = sum(max(p.score, 0.0) for p in places) or 1.0
         ranked = tuple((f"{p.name}: {p.text}", max(p.score, 0.0) / total) for p in places)
         score, hint = self._match([best.text], self._hints(g))[0]

@@ -243,8 +243,9 @@ class Grounder:
         )
 
 
-def ground_command(command: str, config: LLMConfig) -> Grounding:
-    """Ground `command` with the config's knowledge file and thresholds, as the embedded planner will: a
-    mission checks this before it touches its output folder, so a misread command never starts one."""
+def make_grounder(config: LLMConfig) -> Grounder:
+    """The grounder of the config's knowledge file and thresholds, as the embedded planner builds it: a
+    mission grounds its command with it before it touches its output folder, so a misread command never
+    starts one."""
     knowledge = load_knowledge(config.knowledge or None)
-    return Grounder(Encoder(config.threads), knowledge, config.ground_threshold, config.ground_margin).ground(command)
+    return Grounder(Encoder(config.threads), knowledge, config.ground_threshold, config.ground_margin)

@@ -45,10 +45,11 @@ _PREPOSITIONS = _words(
     "in inside within into on onto from off along across through throughout with without via past beyond "
     "toward towards during since until like against between upon outside opposite of"
 )
-_RELATIVE = _words(
+RELATIVE = _words(
     "that which who whom whose where when while if because is are was were be been has have had "
     "lying resting sitting floating drifting located found seen spotted sighted reported deployed sunk last"
 )
+"""After a noun, words that start a description of it (a comma piece starting with one describes the last)."""
 _VERBS = _words(
     "search find locate look survey inspect photograph report check explore scan map image examine investigate "
     "identify detect spot track seek hunt approach visit navigate go head move reach observe monitor study view "
@@ -118,12 +119,12 @@ def _kind(token: str, in_phrase: bool, after_verb: bool) -> str:
         return "filler"
     if token == "of":
         return "of"
-    if token in _PREPOSITIONS or (in_phrase and token in _RELATIVE):
+    if token in _PREPOSITIONS or (in_phrase and token in RELATIVE):
         return "description"
     if token in _VERBS:
         return "verb"
     adverb = len(token) >= 6 and token.endswith("ly")
-    if token in _FILLER or token in _RELATIVE or token.isdigit() or token.endswith("'s") or adverb:
+    if token in _FILLER or token in RELATIVE or token.isdigit() or token.endswith("'s") or adverb:
         return "filler"
     return "indefinite" if token in _INDEFINITE else "word"
 

@@ -30,8 +30,10 @@ EXPLORED_AT = 0.6
 """A block is explored once this share of its cells was covered."""
 SURE = 0.55
 """A believed landscape or depth trend is put in words when it is at least this probable."""
-MAX_SIGHTINGS = 2
-"""Sightings take at most this many of the k places (the newest, one per label)."""
+MAX_SIGHTINGS = 3
+"""Sightings take at most this many of the k places (the newest, one per label): one for each target class
+of the shipped knowledge, so that a compound command's later target, seen while searching for an earlier
+one, is still offered when its turn comes."""
 COMPASS = ("north", "north-east", "east", "south-east", "south", "south-west", "west", "north-west")
 TREND_WORDS = {"deeper seabed": "deepening seabed", "shallower seabed": "rising seabed", "level seabed": "level seabed"}
 _NAME = re.compile(r"region_(\d+)_(\d+)")
@@ -55,6 +57,8 @@ class Place:
     text: str
     score: float = 0.0
     """pd * (mass of the block a visit searches) / (travel + look seconds): probability found per second."""
+    label: str = ""
+    """For a sighting: the class seen there."""
 
 
 def name_of(bi: int, bj: int) -> str:
@@ -245,7 +249,7 @@ def _sightings(blocks: Blocks, x: float, y: float, speed_mps: float, look_s: flo
             blocks=blocks,
         )
         if p.name not in {q.name for q in out}:
-            out.append(p)
+            out.append(replace(p, label=s.label))
     return out
 
 

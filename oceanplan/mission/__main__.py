@@ -27,7 +27,8 @@ from pathlib import Path
 from oceanplan.config import Config, check_config, load_config
 from oceanplan.errors import InputError, add_debug, cli_main
 from oceanplan.llm import encoder
-from oceanplan.llm.grounding import ground_command
+from oceanplan.llm.goals import Command, ground_goals, split_goals
+from oceanplan.llm.grounding import make_grounder
 from oceanplan.llm.planner import find_backend
 from oceanplan.mission.console import Console
 from oceanplan.mission.folder import claim
@@ -84,6 +85,14 @@ def check_names(config: Config, source: str = "config") -> None:
             raise InputError(f"navigate policy file not found: {missing[0]}", where="[motion] policy")
 
 
+def command_goals(command: str, config: Config) -> Command:
+    """The command's goals, grounded part by part where the backend has the embedding model, else split by
+    their words (each part's target is then the planner's to name)."""
+    if find_backend(config.llm.backend).embeds:
+        return ground_goals(command, make_grounder(config.llm))
+    return split_goals(command)
+
+
 def run_mission(
     command: str,
     scenario: str,
@@ -107,8 +116,7 @@ def run_mission(
         scen = resolve(scenario, seed)
     except ScenarioError as exc:
         raise InputError(f"scenario {exc}") from None
-    if find_backend(config.llm.backend).embeds:  # a command naming no known target, or two, starts nothing
-        ground_command(command, config.llm)
+    goals = command_goals(command, config)  # a command naming no known target, or two alike, starts nothing
     default = Path("runs") / f"{Path(scenario).stem}-{'default' if seed is None else seed}"
     with claim(out, default, overwrite) as folder:  # a folder in use is refused before the heavy imports
         if folder.path != (out or default):
@@ -116,7 +124,8 @@ def run_mission(
         from oceanplan.mission.loop import Mission  # the heavy imports (torch, pybullet, unified-planning)
         from oceanplan.mission.report import build_report, write_media
 
-        mission = Mission(command, scen, config, seed, folder.path, on_event=console.event if console else None)
+        on_event = console.event if console else None
+        mission = Mission(command, scen, config, seed, folder.path, on_event=on_event, goals=goals)
         startup_s = time.perf_counter() - started
         try:
             outcome = mission.run()
@@ -132,6 +141,10 @@ def run_mission(
         finally:
             mission.close()
     return report
+
+
+def _state(goal: dict) -> str:
+    return "verified" if goal["verified"] and goal["reported"] else "reported" if goal["reported"] else "NOT reported"
 
 
 @cli_main
@@ -155,6 +168,8 @@ def main(argv: list[str]) -> int:
             if report["reported"]
             else f"ENDED ({report['end']})"
         )
+        if len(report["goals"]) > 1:  # which goal failed, for a compound command
+            verdict += "; goals " + ", ".join(f"{g['target'] or g['goal']!r} {_state(g)}" for g in report["goals"])
         print(
             f"{verdict}: sim {report['sim_time_s']:.0f} s, wall {report['wall_time_s']:.1f} s, "
             f"{report['distance_m']:.0f} m, {report['collisions']} collisions, replans {report['replans']}; "

@@ -30,6 +30,12 @@ class Console:
             if self.bar is not None:
                 self.bar.update(1)
                 self.bar.set_postfix_str(f"sim {t:.0f} s")
+        elif kind == "goal":
+            self._print(f"\n[{t:7.1f} s] goal: {event['goal']!r} ({event['why']})")
+        elif kind == "goal_reported":
+            self._print(f"[{t:7.1f} s] goal reported: {event['goal']!r}, {event['open']} open")
+        elif kind == "outline" and "plan" in event:
+            self._print(f"            outline: {event['goal']} → [{', '.join(event['methods'])}]")
         elif kind == "plan":
             cause = f" (re-solved: {event['cause']})" if event.get("cause") else ""
             self._print(f"            plan   = [{', '.join(event['plan'])}]{cause}")

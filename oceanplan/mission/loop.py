@@ -10,9 +10,13 @@ laser and DVL after every dead-reckoning step (which also feed the map's track a
 - flag 2 → the executor is stopped, the state is rewritten with `replanned` and re-solved (rescue),
   or, for a violated precondition, re-solved from the perceived state (the first in a phase is
   reported to the LLM planner: a remote model whose plans keep being blocked ends up distrusted);
-- flag 1 → the phase ends and the LLM planner re-assesses (a missing effect, a failed action, or
-  the heuristic's plan ran out without reaching the goal);
-- flag 0 → the goal holds: the mission is done.
+- flag 1 → the phase ends and the LLM planner re-assesses (a missing effect, a failed action, the
+  heuristic's plan ran out without reaching the goal, or its target is reported and the command has
+  another goal open);
+- flag 0 → the last open goal's target is reported: the mission is done.
+
+A compound command's goals are pursued one at a time (`agenda`), over one belief map and one semantic
+map kept across them.
 """
 
 from __future__ import annotations
@@ -20,8 +24,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,29 +34,31 @@ from unified_planning.model import Problem
 
 from oceanplan.config import Config
 from oceanplan.errors import NoPlanError
+from oceanplan.llm.goals import Command, split_goals
 from oceanplan.llm.knowledge import load_knowledge
 from oceanplan.llm.planner import Accountable, make_planner
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.map.belief import BeliefMap
-from oceanplan.map.observe import MIN_REACH_M, observe_views
-from oceanplan.map.swath import SonarSettings, observe_ping, swath_m
+from oceanplan.map.observe import observe_views
+from oceanplan.map.swath import SonarSettings, observe_ping
+from oceanplan.mission.agenda import Agenda, outline
 from oceanplan.mission.events import EventLog
 from oceanplan.mission.outputs import FrameRecorder, video_frame
 from oceanplan.mission.scene import fold
+from oceanplan.mission.startup import Stages, search_setup
 from oceanplan.motion import EXECUTORS, Executor, Status, make_context
 from oceanplan.perception.backends import make_perception
 from oceanplan.replan.conditions import apply_effects
 from oceanplan.replan.feedback import feedback
 from oceanplan.replan.flags import Flag, Trigger
 from oceanplan.replan.replanner import Replanner
-from oceanplan.search import SearchSetup, SearchState, make_strategy
+from oceanplan.search import SearchState, make_strategy
 from oceanplan.task import pddl_io
 from oceanplan.task.places import with_places
 from oceanplan.task.problem import rescue_task
 from oceanplan.task.session import PlanningSession
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep
 from sim import Control, OceanWorld
-from sim.envs import SPEED
 from sim.scenario import Scenario
 
 LASTING = frozenset({"captured", "reported", "replanned", "rescued"})
@@ -72,19 +77,6 @@ class Outcome:
     success: bool = False
 
 
-class _Stages:
-    """Seconds each named part of the set-up took (the report's startup breakdown)."""
-
-    def __init__(self) -> None:
-        self.seconds: dict[str, float] = {}
-
-    @contextmanager
-    def __call__(self, name: str) -> Iterator[None]:
-        t0 = time.perf_counter()
-        yield
-        self.seconds[name] = round(self.seconds.get(name, 0.0) + time.perf_counter() - t0, 3)
-
-
 class Mission:
     """A whole mission on one simulated world; `run()` returns the report's raw material."""
 
@@ -96,13 +88,17 @@ class Mission:
         seed: int | None,
         out_dir: Path,
         on_event: Callable[[dict], None] | None = None,
+        goals: Command | None = None,
     ) -> None:
+        """`goals`: the command grounded part by part (`goals.ground_goals`); by default split by its words."""
         self.command, self.config, self.out_dir = command, config, Path(out_dir)
+        self.goals = goals or split_goals(command)
+        self.agenda = Agenda(self.goals)
         if config.mission.torch_threads > 0:
             torch.set_num_threads(config.mission.torch_threads)
         self.events = EventLog(self.out_dir / "events.jsonl")
         self.on_event = on_event or (lambda event: None)
-        clock = _Stages()
+        clock = Stages()
         with clock("world"):
             self.world = OceanWorld(scenario, seed)
         with clock("task planner"):
@@ -133,7 +129,7 @@ class Mission:
                 if search.multibeam
                 else None
             )
-            self.strategy = make_strategy(self._search_setup())
+            self.strategy = make_strategy(search_setup(config, self.world, self.sonar, self.command_target))
             self._pinged_at = -math.inf
         self.startup_stages = clock.seconds
         self.context = dataclasses.replace(self.context, monitor=self._monitor, describer=self.perception.describe)
@@ -141,7 +137,8 @@ class Mission:
         self.map = SemanticMap()
         self.track: list[tuple[float, float, float]] = []
         """Dead-reckoned (t, x, y) after every step: the map's frame, compared with the truth in the report."""
-        self._prior_weights: dict[str, float] | None = None
+        self._prior_weights: dict[str, dict[str, float]] = {}
+        """The knowledge prior per goal (its words): the hints do not change during a mission."""
         self.state: set[Literal] = set()
         self.flags: dict[str, int] = {str(f): 0 for f in Flag}
         self.phases: list[dict] = []
@@ -201,28 +198,6 @@ class Mission:
         self.frames.offer(lambda: video_frame(w, 96, self._video_rng))
 
     # ---- the belief map and the search -------------------------------------------------------------
-    def _search_setup(self) -> SearchSetup:
-        cfg, start = self.config, self.world.scenario.start
-        target = None
-        if cfg.search.strategy == "oracle":  # the lower bound only: the one strategy that reads the truth
-            wanted = [o for o in self.world.ground_truth().objects if o.name == self.command_target]
-            wanted = wanted or [o for o in self.world.ground_truth().objects if o.kind == self.command_target]
-            target = (wanted[0].x, wanted[0].y) if wanted else None
-        swath = 2 * min(self.world.scenario.visibility_m, MIN_REACH_M)
-        if self.sonar is not None:  # the pattern's lanes as wide as the sonar sweeps at the start's altitude
-            swath = max(swath, swath_m(self.world.multibeam_spec.half_angle_deg, self.world.dvl().altitude_m))
-        return SearchSetup(
-            cfg.search,
-            (start.x, start.y),
-            start.heading,
-            cfg.mission.max_sim_time_s,
-            swath,
-            cfg.motion.navigate_distance_m,
-            SPEED,
-            cfg.llm.seed,
-            target,
-        )
-
     def _observe(self, views) -> None:
         """A sense sweep into the belief map (footprints, landscapes, sightings)."""
         x, y, _ = self.context.estimator.position
@@ -239,10 +214,11 @@ class Mission:
 
     def _places(self, x: float, y: float, heading: float):
         """This phase's places (best first) and the problem holding them as its area objects."""
-        if self._prior_weights is None:  # the hints do not change during a mission: asked once
+        goal = self.agenda.current.goal.text
+        if goal not in self._prior_weights:  # asked once per goal
             knows = self.config.search.prior == "knowledge"
-            self._prior_weights = self.llm.prior_weights(self.command, self.belief.classes) if knows else {}
-        self.belief.set_prior(self._prior_weights)
+            self._prior_weights[goal] = self.llm.prior_weights(goal, self.belief.classes) if knows else {}
+        self.belief.set_prior(self._prior_weights[goal])
         places = self.strategy.places(SearchState(self.belief, x, y, heading, self.world.time))
         return places, with_places(self.problem, [p.name for p in places])
 
@@ -300,8 +276,13 @@ class Mission:
             | {Literal("explored", (a,)) for a in explored}
         )
         self.map = self.map.update(scene, places, explored)
-        heuristic = self.llm.plan(self.command, scene, self.map)
+        if phase == 1 and self.goals.compound:  # the whole command as one HTN task network, logged
+            self.log("outline", **outline(self.agenda, self.session, tuple(p.name for p in places)))
+        choice = self.agenda.choose(lambda goal: self.llm.plan(goal.text, scene, self.map))
+        heuristic = choice.heuristic
         self.first_heuristic_at = self.first_heuristic_at or time.perf_counter()
+        if self.agenda.start(self.world.time) and self.goals.compound:
+            self.log("goal", goal=choice.goal.text, target=heuristic.target, why=choice.why)
         if heuristic.area:  # the chosen place may lie beyond ground the map calls explored: it decides
             self.state.discard(Literal("explored", (heuristic.area,)))
         self.target = heuristic.target
@@ -311,6 +292,7 @@ class Mission:
         self.log(
             "phase",
             phase=phase,
+            goal=choice.goal.text,
             heuristic=heuristic.text,
             target=heuristic.target,
             s_init=heuristic.s_init,
@@ -342,6 +324,7 @@ class Mission:
         self.phases.append(
             {
                 "phase": phase,
+                "goal": choice.goal.text,
                 "heuristic": heuristic.text,
                 "s_init": heuristic.s_init,
                 "s_goal": heuristic.s_goal,
@@ -382,7 +365,10 @@ class Mission:
             ended = self._dispatch(step, checks)
             if ended is not None:
                 return ended
-        return self._end(self.replanner.plan_ended(task.s_goal, self.state, self.target))
+        for done in self.agenda.update(self.state, self.world.time):
+            self.log("goal_reported", goal=done.goal.text, target=done.target, open=len(self.agenda.open))
+        others = self.agenda.others(self.target)  # the command's other open goals: flag 0 waits for them
+        return self._end(self.replanner.plan_ended(task.s_goal, self.state, self.target, others))
 
     def _dispatch(self, step: PlanStep, checks: Problem | None) -> Outcome | None:
         """Run one action; an Outcome when it ends the phase (or the mission), None to go on."""

@@ -77,14 +77,8 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_h
             "error_m": error,
             "nearest_object": None if nearest is None else nearest.name,
         }
-    found = targets.get(mission.target, {}).get("error_m")
-    verified = found is not None and found <= VERIFY_RADIUS_M
-    reference = command_reference(mission.command)
-    if verified and reference is not None:
-        obj = truth[targets[mission.target]["nearest_object"]]
-        verified = any(
-            o.kind == reference and math.hypot(o.x - obj.x, o.y - obj.y) <= VERIFY_RADIUS_M for o in truth.values()
-        )
+    goals = goal_sections(mission, targets, truth)
+    verified = all(g["verified"] for g in goals)
     return {
         "command": mission.command,
         "scenario": world.scenario.name,
@@ -95,6 +89,10 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_h
         "end": outcome.trigger.cause,
         "end_detail": outcome.trigger.detail,
         "target": mission.target,
+        # one section per goal of the command, in the order they were pursued; a goal not reported is a failure
+        "ordered": mission.goals.ordered,
+        "goals": goals,
+        "unreported": [g["goal"] for g in goals if not g["reported"]],
         "sim_time_s": round(world.time, 2),
         "budget_s": mission.config.mission.max_sim_time_s,
         "wall_time_s": round(wall_time_s, 2),
@@ -131,6 +129,41 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_h
         "config_hash": mission.config.digest(),
         "out_dir": str(mission.out_dir),
     }
+
+
+def goal_sections(mission, targets: dict[str, dict[str, Any]], truth: dict) -> list[dict]:
+    """Per goal: its target, when it was pursued and reported, the estimate judged against the truth as
+    VERIFY_RADIUS_M says (with the goal's own reference), and its photos and report record."""
+    out, sections = mission.out_dir, []
+    progress = sorted(mission.agenda.progress, key=lambda p: (p.started_s is None, p.started_s or 0.0))
+    for p in progress:
+        found = targets.get(p.target, {})
+        error = found.get("error_m")
+        verified = error is not None and error <= VERIFY_RADIUS_M
+        reference = command_reference(p.goal.text)
+        if verified and reference is not None:
+            obj = truth[found["nearest_object"]]
+            verified = any(
+                o.kind == reference and math.hypot(o.x - obj.x, o.y - obj.y) <= VERIFY_RADIUS_M for o in truth.values()
+            )
+        record = out / f"report_{p.target}.json"
+        photos = sorted(str(f.relative_to(out)) for f in out.glob(f"photos/{p.target}_*.png")) if p.target else []
+        sections.append(
+            {
+                "goal": p.goal.text,
+                "target": p.target,
+                "reference": reference,
+                "reported": p.reported_s is not None,
+                "verified": verified,
+                "started_s": None if p.started_s is None else round(p.started_s, 1),
+                "reported_s": None if p.reported_s is None else round(p.reported_s, 1),
+                "phases": p.phases,
+                "error_m": error,
+                "photos": photos,
+                "record": record.name if p.target and record.is_file() else None,
+            }
+        )
+    return sections
 
 
 def search_figures(mission, truth: dict) -> dict:

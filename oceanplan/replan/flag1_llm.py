@@ -1,13 +1,14 @@
-"""Flag 1, the LLM planner's: the heuristic did not bring the mission on; the phase ends and it re-assesses.
+"""Flag 1, the LLM planner's: the phase ends and it re-assesses, the heuristic having done what it could.
 
-The heuristic's plan is done with when an action's effect did not come true (e.g. sense did not
+The heuristic's plan is done with when its goal's target is reported while other goals of the command
+are open (the LLM planner turns to the next), when an action's effect did not come true (e.g. sense did not
 detect the target), an action failed, the task planner found no plan, it re-solved too often in one
 phase, or the plan ran out without the target reported.
 """
 
 from __future__ import annotations
 
-from collections.abc import Set
+from collections.abc import Sequence, Set
 
 from unified_planning.model import Problem
 
@@ -47,3 +48,9 @@ def heuristic_exhausted(goal: tuple[Literal, ...], state: Set[Literal], time_s: 
     """The plan ran out and the target is not reported; the detail says whether its goal was reached."""
     why = "the plan ended and" if unmet(goal, state) else "the heuristic's goal holds but"
     return Trigger(Flag.LLM, "heuristic_exhausted", f"{why} the target is not reported yet", time_s)
+
+
+def goal_reported(target: str, others: Sequence[str], time_s: float) -> Trigger:
+    """The target of this goal is reported, but the command has more: the next phase turns to them."""
+    named = ", ".join(t or "a target not named yet" for t in others)
+    return Trigger(Flag.LLM, "goal_reported", f"(reported {target}) holds; still open: {named}", time_s)

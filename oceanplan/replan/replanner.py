@@ -11,7 +11,7 @@ push, an impact or an obstacle (flag 3, corrective control).
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Set
+from collections.abc import Callable, Sequence, Set
 
 from unified_planning.model import Problem
 
@@ -85,7 +85,13 @@ class Replanner:
         """Flag 1: the task planner could not reach the goal it was given."""
         return flag1_llm.no_plan(error, self.clock())
 
-    def plan_ended(self, goal: tuple[Literal, ...], state: Set[Literal], target: str) -> Trigger:
-        """Flag 0 when the target is reported, else flag 1: the heuristic's plan is exhausted."""
+    def plan_ended(
+        self, goal: tuple[Literal, ...], state: Set[Literal], target: str, others: Sequence[str] = ()
+    ) -> Trigger:
+        """Flag 0 when the target is reported and `others` (the command's other open goals' targets) is
+        empty; else flag 1: the next goal is due, or the heuristic's plan is exhausted."""
         now = self.clock()
-        return flag0_done.mission_done(state, target, now) or flag1_llm.heuristic_exhausted(goal, state, now)
+        done = flag0_done.mission_done(state, target, now, others)
+        if done is None and Literal("reported", (target,)) in state:
+            return flag1_llm.goal_reported(target, others, now)
+        return done or flag1_llm.heuristic_exhausted(goal, state, now)

@@ -21,8 +21,10 @@ Tasks and their methods (totally ordered):
                 -- search(t), approach(t)           when not detected
     recover     -- rescue(auv)                      when (replanned)
 
-The initial task network comes from the goal: (reported t) → mission(t), (detected t) → search(t),
-(approached t) → reach(t), (explored a) → explore(a), (rescued auv) → recover; but a goal pairing
+The initial task network comes from the goal, a task per literal in the goal's order: (reported t) →
+mission(t), (detected t) → search(t), (approached t) → reach(t), (explored a) → explore(a), (rescued
+auv) → recover. A compound command's outline, (reported t1) (reported t2), is thus the ordered
+network mission(t1), mission(t2) (`oceanplan.mission.agenda`). But a goal pairing
 one place with a target, (explored a) (detected t) — the LLM planner's "search place a for t" — is
 look(t, a): the target is sensed for at that place, not at whichever unexplored area `search` would
 pick after it.

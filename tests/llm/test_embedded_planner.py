@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from oceanplan.errors import InputError
@@ -162,3 +164,22 @@ def test_beside_a_close_reference_any_target_in_view_is_near_it(embedded):
     scene = Scene((Obs("coral_reef", "close"), Obs("glider", "left-far")))
     h = embedded.plan("Search the glider near coral reef", scene, EMPTY)
     assert h.text == "Directly survey the glider"
+
+
+def test_a_target_seen_before_is_searched_for_where_it_was_seen_a_few_times(embedded):
+    """A compound command's later target, seen while the mission searched for an earlier one, is looked for
+    where the map saw it; with a reference, where the reference was seen (another glider may be the decoy)."""
+    from oceanplan.llm.embedded import MAX_RETURNS
+
+    best = _place("region_31_1", "an unexplored narrow canyon", 1.0)
+    seen = Place("region_31_9", 0.0, 0.0, "sighting", 2500.0, 0.01, 80.0, 45.0, "the warship seen", 0.01, "warship")
+    m = EMPTY.update(Scene(), (best, seen))
+    areas = [embedded.plan("survey the warship", Scene(), m).area for _ in range(MAX_RETURNS + 1)]
+    assert areas == ["region_31_9"] * MAX_RETURNS + ["region_31_1"]  # then it is given up
+    here = dataclasses.replace(seen, name="region_31_8", distance_m=5.0)
+    assert embedded.plan("survey the warship", Scene(), EMPTY.update(Scene(), (best, here))).area == "region_31_1"
+    glider = dataclasses.replace(seen, name="region_31_7", label="glider")
+    reef = dataclasses.replace(seen, name="region_31_6", label="coral_reef")
+    command = "find the glider near the coral reef"
+    assert embedded.plan(command, Scene(), EMPTY.update(Scene(), (best, glider))).area == "region_31_1"
+    assert embedded.plan(command, Scene(), EMPTY.update(Scene(), (best, glider, reef))).area == "region_31_6"

@@ -91,6 +91,17 @@ def test_the_plan_ending_is_flag_zero_once_the_target_is_reported_else_flag_one(
     assert replanner.plan_ended(goal, set(), "warship").detail.startswith("the plan ended and")
 
 
+def test_flag_zero_waits_for_the_last_goal_of_a_compound_command():
+    replanner = Replanner(CFG, clock=lambda: 42.0)
+    goal, state = (Literal("reported", ("warship",)),), {Literal("reported", ("warship",))}
+    turn = replanner.plan_ended(goal, state, "warship", others=("glider",))
+    assert (turn.flag, turn.cause) == (Flag.LLM, "goal_reported")  # the LLM planner turns to the glider
+    assert turn.detail == "(reported warship) holds; still open: glider"
+    assert replanner.plan_ended(goal, state, "warship", others=()).flag is Flag.DONE
+    unreported = replanner.plan_ended(goal, set(), "warship", others=("glider",))
+    assert unreported.cause == "heuristic_exhausted"
+
+
 def test_no_plan_and_too_many_re_solves_go_to_the_llm_planner():
     replanner = Replanner(CFG, clock=lambda: 0.0)
     none = replanner.no_plan(NoPlanError("no plan reaches (reported warship)", proven=True))

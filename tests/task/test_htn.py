@@ -87,3 +87,25 @@ def test_searching_a_named_place_senses_there_not_at_another_area(auv_problem):
         plan = session.solve(task)
     assert [str(s) for s in plan.steps] == ["navigate(ecomapper, left)", "sense(ecomapper, warship)"]
     assert plan.methods[0] == "look_explore(warship, left, ecomapper)"
+
+
+@pytest.mark.parametrize(
+    ("init", "targets"),
+    [
+        ("", ("warship", "glider")),
+        ("", ("glider", "warship")),
+        ("(detected glider)", ("warship", "glider")),  # the order holds though the second is in view
+        ("(explored left)", ("coral_reef", "warship", "glider")),
+    ],
+)
+def test_a_compound_goal_is_one_mission_per_target_in_its_order(auv_problem, init, targets):
+    goal = " ".join(f"(reported {t})" for t in targets)
+    task = parse_task(init, goal, auv_problem)
+    flat = with_task(auv_problem, task)
+    with PlanningSession(auv_problem, "pyperplan", htn=True) as session:
+        plan = session.solve(task)  # validated against the flat problem
+    assert decomposition(auv_htn(flat), flat, plan.steps) is not None
+    assert [s.args[0] for s in plan.steps if s.action == "report"] == list(targets)
+    assert [m for m in plan.methods if m.startswith("mission_")] == [
+        f"mission_{'survey' if f'(detected {t})' in init else 'search'}({t})" for t in targets
+    ]
