@@ -10,9 +10,11 @@
   target/@sonar_pd is how often a downward multibeam passing over one marks it as standing off the
   seabed (measured on development worlds by benchmarks/bench_sonar.py): a wreck stands metres high,
   a reef's corals a metre or two, a glider is a slender body in the water column.
+  target/@size_m is its largest extent (a hull's length, a reef's span): a camera that has part of it in
+  view sees it, so a look rules it out a quarter of that beyond the ground the view covered.
 -->
 <marine_knowledge>
-  <target name="warship" label="warship" sonar_pd="0.85">
+  <target name="warship" label="warship" sonar_pd="0.85" size_m="36">
     <description>A naval ship that sank or was aborted; it lies still on the seabed as a wreck</description>
     <synonym>shipwreck</synonym>
     <synonym>wreck</synonym>
@@ -24,7 +26,7 @@
     <hint where="dark deep seabed or canyon">warships and wrecks lie on the dark deep seabed and at the bottom of canyons</hint>
     <hint where="deeper seabed">on a continental slope the seabed deepens toward a canyon's axis over hundreds of metres, and wrecks settle at the bottom</hint>
   </target>
-  <target name="glider" label="glider" sonar_pd="0.1">
+  <target name="glider" label="glider" sonar_pd="0.1" size_m="2.4">
     <description>An underwater glider, a slender winged robot that drifts through the water column collecting data</description>
     <synonym>underwater glider</synonym>
     <synonym>AUV glider</synonym>
@@ -33,7 +35,7 @@
     <hint where="near a shipwreck or warship">gliders are often deployed near wrecks and ships to monitor them</hint>
     <hint where="above a coral reef">gliders survey coral reefs from the water above them</hint>
   </target>
-  <target name="coral_reef" label="coral reef" sonar_pd="0.3">
+  <target name="coral_reef" label="coral reef" sonar_pd="0.3" size_m="11">
     <description>A living reef built by corals, colourful and rough, rising from the seabed</description>
     <synonym>reef</synonym>
     <synonym>coral</synonym>
