@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.perception.colour import LABELS
+from oceanplan.perception.classes import close_m
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.geometry import category, seen_below
 from oceanplan.perception.landscape import KIND_WORDS, LandscapeModel, SeabedModel
@@ -143,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     seabed_model = SeabedModel.from_references(refs, detector.model.basis, detector.background)
     land_table: Counter = Counter()
     level_right = level_total = 0
-    classes = LABELS[:-1]
+    classes = refs.names
     cls_table: Counter = Counter()
     pos_table: Counter = Counter()
     tp = fp = fn = 0
@@ -188,7 +188,9 @@ def main(argv: list[str] | None = None) -> int:
             if truth is not None and det is not None:
                 tp += 1
                 cls_table[kind, kind] += 1
-                pos_table[category(kind, truth.bbox, (w, h), truth.distance_m), det.position] += 1
+                pos_table[
+                    category(close_m(refs.classes, kind), truth.bbox, (w, h), truth.distance_m), det.position
+                ] += 1
             elif truth is not None:
                 fn += 1
                 cls_table[kind, "none"] += 1
@@ -276,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
             f"recall {c['tp'] / max(1, c['tp'] + c['fn']):.3f} ({c['tp']}/{c['tp'] + c['fn']})"
         )
     print("\nclass confusion (rows: truth, columns: detected)")
-    _table(cls_table, LABELS)
+    _table(cls_table, refs.labels)
     print("\nposition confusion of detected objects (rows: truth, columns: detected)")
     _table(pos_table, POSITIONS)
     print("\nlandscape confusion per seabed-frame third (rows: truth, columns: described)")

@@ -1,4 +1,5 @@
-"""The paper's three objects, built from pybullet primitives with looks a camera can tell apart.
+"""The paper's three objects, built from pybullet primitives with looks a camera can tell apart, and any
+other kind whose shape a scenario gives as data (:mod:`sim.shapes`).
 
 * **warship** — an aborted wreck: a 36 m dark grey hull with a pointed bow, a lighter superstructure,
   a funnel, a gun turret and rust, heeled over and sunk into the sand, its stern broken off.
@@ -7,21 +8,25 @@
 * **coral reef** — a cluster of pink, orange and purple blobs and branches on the seabed.
 
 Each object is one static multibody (a base and fixed links), so a single id moves it, colours it
-and answers ray tests.
+and answers ray tests. :data:`BUILDERS` maps each built-in kind to the function that makes its parts; a
+spec's ``shape`` (data) wins over it.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from sim._bullet import p
-from sim.ranges import MAX_DEPTH_M, at_least, finite, inside, one_of, within
+from sim.ranges import MAX_DEPTH_M, at_least, finite, inside, within
+from sim.shapes import ShapeSpec
 
 OBJECT_KINDS = ("warship", "glider", "coral_reef")
+"""The kinds built here in code; a scenario may add others as data (a shape)."""
 
 RADIUS_M = {"warship": 19.0, "glider": 1.2, "coral_reef": 5.5}
 """Bounding-sphere radius (m) of each kind of object as built here."""
@@ -31,10 +36,11 @@ LIFT_M = {"warship": 1.6, "glider": 4.0, "coral_reef": 0.0}
 
 @dataclass(frozen=True)
 class ObjectSpec:
-    """An object in a scenario. ``z`` None puts it on the seabed (the glider 4 m above it);
-    ``path`` is a loop of (x, y) waypoints the object visits at ``speed_mps`` after its start."""
+    """An object in a scenario. ``z`` None puts it on the seabed (the glider 4 m above it, a shape its
+    ``lift_m``); ``path`` is a loop of (x, y) waypoints the object visits at ``speed_mps`` after its start.
+    ``kind`` is one of OBJECT_KINDS, or any name when ``shape`` gives its parts (:func:`sim.spec.validate`)."""
 
-    kind: str = field(metadata=one_of(OBJECT_KINDS))
+    kind: str
     name: str
     x: float = field(metadata=inside())
     y: float = field(metadata=inside())
@@ -42,6 +48,18 @@ class ObjectSpec:
     yaw: float = field(default=0.0, metadata=finite(key="yaw_deg"))
     path: tuple[tuple[float, float], ...] = field(default=(), metadata=finite())
     speed_mps: float = field(default=0.3, metadata=at_least(0.0))
+    shape: ShapeSpec | None = field(default=None, metadata={"apart": True})
+    """The parts of a kind given as data; checked once per kind, under the scenario's ``shapes.KIND``."""
+
+
+def radius_m(spec: ObjectSpec) -> float:
+    """The bounding-sphere radius (m) of the object `spec` builds."""
+    return spec.shape.radius_m if spec.shape else RADIUS_M[spec.kind]
+
+
+def lift_m(spec: ObjectSpec) -> float:
+    """Height (m) of its origin above the seabed when ``z`` is None."""
+    return spec.shape.lift_m if spec.shape else LIFT_M[spec.kind]
 
 
 @dataclass(frozen=True)
@@ -63,10 +81,10 @@ _CORAL = ((1.0, 0.42, 0.62, 1), (1.0, 0.55, 0.18, 1), (0.62, 0.30, 0.85, 1))
 
 # a part: (geometry, size, local position, local roll-pitch-yaw, rgba); geometry box: half extents,
 # sphere: (radius,), cylinder (along local z): (radius, length)
-Part = tuple[str, tuple[float, ...], tuple[float, float, float], tuple[float, float, float], tuple]
+Part = tuple[str, tuple[float, ...], tuple[float, ...], tuple[float, ...], tuple]
 
 
-def _warship_parts() -> tuple[list[Part], float]:
+def _warship_parts() -> list[Part]:
     along = (0.0, math.pi / 2, 0.0)  # cylinder axis along x
     parts: list[Part] = [
         ("box", (13.0, 2.8, 2.2), (2.0, 0, 0), (0, 0, 0), _GREY),
@@ -80,10 +98,10 @@ def _warship_parts() -> tuple[list[Part], float]:
         # the broken-off stern section, lying askew behind a gap
         ("box", (4.5, 2.6, 2.0), (-16.5, 0.8, -0.4), (0.25, 0.05, 0.35), _GREY),
     ]
-    return parts, RADIUS_M["warship"]
+    return parts
 
 
-def _glider_parts() -> tuple[list[Part], float]:
+def _glider_parts() -> list[Part]:
     along = (0.0, math.pi / 2, 0.0)
     parts: list[Part] = [
         ("cylinder", (0.2, 1.7), (0, 0, 0), along, _YELLOW),
@@ -94,10 +112,10 @@ def _glider_parts() -> tuple[list[Part], float]:
         ("box", (0.15, 0.02, 0.25), (-0.9, 0, 0.25), (0, 0, 0), _BLACK),
         ("cylinder", (0.015, 0.7), (-0.95, 0, 0.5), (0.0, -0.6, 0.0), _BLACK),
     ]
-    return parts, RADIUS_M["glider"]
+    return parts
 
 
-def _reef_parts(name_seed: int, height_at) -> tuple[list[Part], float]:
+def _reef_parts(name_seed: int, height_at) -> list[Part]:
     rng = np.random.default_rng(name_seed)
     parts: list[Part] = []
     for k in range(16):
@@ -119,7 +137,27 @@ def _reef_parts(name_seed: int, height_at) -> tuple[list[Part], float]:
         else:
             rad = rng.uniform(0.45, 1.2)
             parts.append(("sphere", (rad,), (dx, dy, ground + 0.5 * rad), (0, 0, 0), colour))
-    return parts, RADIUS_M["coral_reef"]
+    return parts
+
+
+HeightAt = Callable[[float, float], float]
+"""The seabed's height at an offset (dx, dy) from an object's origin, relative to the origin's ground."""
+Built = tuple[list[Part], tuple[float, float]]
+"""An object's parts and its (roll, pitch) as it lies."""
+
+BUILDERS: dict[str, Callable[[int, HeightAt], Built]] = {
+    "warship": lambda index, height_at: (_warship_parts(), (0.35, -0.07)),  # heeled over, bow down
+    "glider": lambda index, height_at: (_glider_parts(), (0.0, 0.0)),
+    "coral_reef": lambda index, height_at: (_reef_parts(1000 + index, height_at), (0.0, 0.0)),
+}
+"""Built-in kind -> its parts for the `index`-th object of a world (a reef's blobs are seeded by it)."""
+
+
+def parts_of(spec: ObjectSpec, index: int, height_at: HeightAt) -> Built:
+    """The parts and lie of the `index`-th object: its shape's, else its built-in kind's."""
+    if spec.shape is not None:
+        return [(q.geometry, q.size, q.at, q.rpy, (*q.rgba, 1.0)[:4]) for q in spec.shape.parts], (0.0, 0.0)
+    return BUILDERS[spec.kind](index, height_at)
 
 
 def _shape(client: int, part: Part) -> tuple[int, int]:
@@ -175,20 +213,11 @@ class SceneObject:
     def __init__(self, client: int, spec: ObjectSpec, height_at, index: int):
         self.client, self.spec = client, spec
         ground = height_at(spec.x, spec.y)
-        self.roll = self.pitch = 0.0
-        if spec.kind == "warship":
-            parts, self.radius_m = _warship_parts()
-            self.roll, self.pitch = 0.35, -0.07
-            lift = LIFT_M["warship"]
-        elif spec.kind == "glider":
-            parts, self.radius_m = _glider_parts()
-            lift = LIFT_M["glider"]
-        else:
-            parts, self.radius_m = _reef_parts(
-                1000 + index, lambda dx, dy: height_at(spec.x + dx, spec.y + dy) - ground
-            )
-            lift = LIFT_M["coral_reef"]
-        z = ground + lift if spec.z is None else spec.z
+        parts, (self.roll, self.pitch) = parts_of(
+            spec, index, lambda dx, dy: height_at(spec.x + dx, spec.y + dy) - ground
+        )
+        self.radius_m = radius_m(spec)
+        z = ground + lift_m(spec) if spec.z is None else spec.z
         self.start = (spec.x, spec.y, z)
         self.x, self.y, self.z, self.yaw = spec.x, spec.y, z, spec.yaw
         self._parts = parts

@@ -24,6 +24,8 @@ from sim.terrain import REGION_KINDS
 
 REGION_RGB = {"plain": (232, 214, 160), "hill": (110, 100, 92), "canyon": (176, 104, 76)}
 OBJECT_RGB = {"warship": (60, 60, 70), "glider": (250, 205, 20), "coral_reef": (235, 70, 170)}
+OTHER_RGB = (40, 200, 230)
+"""The map's colour of a kind a scenario gives as a shape (drawn as a disc, as a reef is)."""
 
 
 def _bgr(rgb) -> tuple[int, int, int]:
@@ -72,7 +74,7 @@ def map_image(
     labels: list[tuple[int, int]] = []
     for obj in world.ground_truth().objects:
         c = to_px(obj.x, obj.y)
-        colour = _bgr(OBJECT_RGB[obj.kind])
+        colour = _bgr(OBJECT_RGB.get(obj.kind, OTHER_RGB))
         r = max(int(obj.radius_m / px), int(scale * 1.6))
         if obj.kind == "warship":
             d = (int(r * math.cos(obj.yaw)), int(-r * math.sin(obj.yaw)))

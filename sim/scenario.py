@@ -35,6 +35,7 @@ from sim.faults import FAULT_TYPES, Fault, LateralGust, MovingObstacle, Thruster
 from sim.objects import OBJECT_KINDS, ObjectSpec
 from sim.seeds import SEED_MAX
 from sim.sensors import NoiseSpec
+from sim.shapes import GEOMETRIES, PartSpec, ShapeSpec
 from sim.spec import Scenario, ScenarioError, Start, check, shown, start_heading, validate
 from sim.terrain import REGION_KINDS, RegionDisc
 from sim.vehicle import VehicleParams
@@ -199,8 +200,31 @@ def _region(sec: _Section) -> RegionDisc:
     return region
 
 
-def _object(sec: _Section, k: int) -> ObjectSpec:
-    kind = sec.get("kind", str, ..., expected=f"one of {list(OBJECT_KINDS)}")
+def _shape(sec: _Section) -> ShapeSpec:
+    """A ``[shapes.KIND]`` table (:mod:`sim.shapes`); the counts of each part's numbers are checked by validate."""
+
+    def numbers(part: _Section, key: str, default: Any = ...) -> tuple[float, ...]:
+        value = part.get(key, list, default, expected="a list of numbers")
+        if not all(_number(v) for v in value):
+            raise part.fail(key, "a list of numbers", value)
+        return tuple(part.number(key, v) for v in value)
+
+    parts = []
+    for part in _tables(sec, "parts", "part"):
+        geometry = part.get("geometry", str, ..., expected=f"one of {list(GEOMETRIES)}")
+        size, at = numbers(part, "size"), numbers(part, "at", [0.0, 0.0, 0.0])
+        rpy, rgba = numbers(part, "rpy_deg", [0.0, 0.0, 0.0]), numbers(part, "rgba", [0.8, 0.8, 0.8, 1.0])
+        if len(at) != 3 or len(rpy) != 3:
+            raise part.fail("at" if len(at) != 3 else "rpy_deg", "a list of three numbers")
+        parts.append(PartSpec(geometry, size, at, tuple(math.radians(a) for a in rpy), rgba))
+        part.done()
+    shape = ShapeSpec(tuple(parts), sec.get("lift_m", _NUM, 0.0))
+    sec.done()
+    return shape
+
+
+def _object(sec: _Section, k: int, shapes: dict[str, ShapeSpec]) -> ObjectSpec:
+    kind = sec.get("kind", str, ..., expected=f"one of {[*OBJECT_KINDS, *shapes]}")
     spec = ObjectSpec(
         kind,
         sec.get("name", str, f"{kind}{k}"),
@@ -210,6 +234,7 @@ def _object(sec: _Section, k: int) -> ObjectSpec:
         math.radians(sec.get("yaw_deg", _NUM, 0.0)),
         sec.points("path"),
         sec.get("speed_mps", _NUM, 0.3),
+        shapes.get(kind),
     )
     sec.done()
     return spec
@@ -218,7 +243,7 @@ def _object(sec: _Section, k: int) -> ObjectSpec:
 def _tables(top: _Section, key: str, what: str) -> list[_Section]:
     """The tables of a list key (``[[objects]]``), each named by its index."""
     items = top.get(key, list, [], expected=f"a list of {what} tables")
-    return [_Section(top.source, f"{key}[{k}]", item) for k, item in enumerate(items)]
+    return [_Section(top.source, f"{top._key(key)}[{k}]", item) for k, item in enumerate(items)]
 
 
 def parse(data: Any, source: str = "<scenario>") -> Scenario:
@@ -237,7 +262,9 @@ def parse(data: Any, source: str = "<scenario>") -> Scenario:
     seed = top.get("seed", int, 0, lambda v: 0 <= v <= SEED_MAX, f"an integer from 0 to {SEED_MAX}")
     start = _start(top.section("start"), size, seed)
     regions = tuple(_region(sec) for sec in _tables(top, "regions", "region"))
-    objects = tuple(_object(sec, k) for k, sec in enumerate(_tables(top, "objects", "object")))
+    shapes_sec = top.section("shapes")
+    shapes = {kind: _shape(shapes_sec.section(kind)) for kind in list(shapes_sec.data)}
+    objects = tuple(_object(sec, k, shapes) for k, sec in enumerate(_tables(top, "objects", "object")))
     names_seen = [o.name for o in objects]
     if len(set(names_seen)) != len(names_seen):
         raise ScenarioError(f"{source}: key 'objects': names must be unique, got {names_seen}")

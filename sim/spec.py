@@ -19,10 +19,11 @@ import numpy as np
 from sim.currents import CurrentSpec
 from sim.exits import BadInput
 from sim.faults import Fault
-from sim.objects import LIFT_M, RADIUS_M, ObjectSpec
+from sim.objects import OBJECT_KINDS, ObjectSpec, lift_m, radius_m
 from sim.ranges import MAX_DEPTH_M, Rule, at_least, finite, inside, integer, within
 from sim.seeds import SEED_MAX
 from sim.sensors import NoiseSpec
+from sim.shapes import GEOMETRIES
 from sim.terrain import RegionDisc, Terrain, WorldTerrain
 from sim.vehicle import VehicleParams
 
@@ -88,10 +89,34 @@ def validate(scen: Scenario, source: str | None = None) -> Scenario:
     """Check every value of ``scen`` against the rule its field declares and return it, else raise
     :class:`ScenarioError` for the first that breaks one, naming ``source`` (default: the scenario's name),
     the key as a scenario file writes it (``objects[2].z``, ``world.size_m``), the value and what was
-    expected: NaN, infinity, a number out of range, a wrong type or an unknown kind. Files, generated worlds
-    and worlds built in code all pass here before a world is built from them."""
+    expected: NaN, infinity, a number out of range, a wrong type or an unknown kind (an object's kind is one
+    built in, or any name its ``shape`` gives parts to). Files, generated worlds and worlds built in code all
+    pass here before a world is built from them."""
     _check_fields(scen, source or scen.name, "", scen.size_m)
+    for k, o in enumerate(scen.objects):
+        _check_kind(o, source or scen.name, f"objects[{k}]", scen.size_m)
     return scen
+
+
+def _check_kind(o: ObjectSpec, source: str, key: str, size_m: float) -> None:
+    """A built-in kind, or a shape of at least one part, each with as many sizes as its geometry takes and
+    every value within its rule."""
+    if o.shape is None:
+        if o.kind not in OBJECT_KINDS:
+            raise ScenarioError(
+                f"{source}: key '{key}.kind': expected one of {list(OBJECT_KINDS)} "
+                f"or a kind of the scenario's [shapes], got {shown(o.kind)}"
+            )
+        return
+    if not o.shape.parts:
+        raise ScenarioError(f"{source}: key 'shapes.{o.kind}.parts': expected at least one part")
+    _check_fields(o.shape, source, f"shapes.{o.kind}", size_m)
+    for j, q in enumerate(o.shape.parts):
+        where = f"{source}: key 'shapes.{o.kind}.parts[{j}]"
+        if len(q.size) != GEOMETRIES[q.geometry]:
+            raise ScenarioError(f"{where}.size': expected {GEOMETRIES[q.geometry]} numbers for a {q.geometry}")
+        if len(q.rgba) not in (3, 4):
+            raise ScenarioError(f"{where}.rgba': expected 3 or 4 numbers from 0 to 1")
 
 
 def _check_fields(obj: Any, source: str, path: str, size_m: float) -> None:
@@ -100,6 +125,8 @@ def _check_fields(obj: Any, source: str, path: str, size_m: float) -> None:
     for f in dataclasses.fields(obj):
         value, name = getattr(obj, f.name), f.metadata.get("key", f.name)
         key = name if not path or isinstance(name, tuple) else f"{path}.{name}"
+        if f.metadata.get("apart"):
+            continue  # checked under a key of its own (an object's shape: shapes.KIND)
         if dataclasses.is_dataclass(value):
             _check_fields(value, source, key, size_m)
         elif isinstance(value, tuple) and value and all(dataclasses.is_dataclass(v) for v in value):
@@ -146,8 +173,8 @@ def check(scen: Scenario, clearance_m: float = 1.0, step_m: float = 2.0) -> Scen
     for o in scen.objects:
         if outside(o.x, o.y) or any(outside(*q) for q in o.path):
             problems.append(f"object {o.name!r} (or its path) leaves the {size:g} m world")
-        z = o.z if o.z is not None else float(terrain.height(o.x, o.y)) + LIFT_M[o.kind]
-        if math.dist((st.x, st.y, cruise_z), (o.x, o.y, z)) < RADIUS_M[o.kind]:
+        z = o.z if o.z is not None else float(terrain.height(o.x, o.y)) + lift_m(o)
+        if math.dist((st.x, st.y, cruise_z), (o.x, o.y, z)) < radius_m(o):
             problems.append(f"the start is inside object {o.name!r}")
         n = max(2, math.ceil(math.hypot(o.x - st.x, o.y - st.y) / step_m) + 1)
         t = np.linspace(0.0, 1.0, n)

@@ -10,6 +10,13 @@
   target/@sonar_pd is how often a downward multibeam passing over one marks it as standing off the
   seabed (measured on development worlds by benchmarks/bench_sonar.py): a wreck stands metres high,
   a reef's corals a metre or two, a glider is a slender body in the water column.
+  target/perception holds what the embedded detector and the reference renderer need of the class
+  (oceanplan/perception/classes.py lists every attribute and its default): close_m, the distance within
+  which it is 'close'; prior, how often a pixel shows it; smooth_px, neighbours its colour scores are
+  averaged over; min_area and min_fill, a detection's least frame share and box fill without the
+  verifier; part_of, the bigger classes it may be a part of in an image (CLASS:SHARE of the ring around
+  it); view_range_m and aim_m, where make_references renders its views from; references, a folder of
+  its own reference images (relative to this file; default: the configured references folder).
 -->
 <marine_knowledge>
   <target name="warship" label="warship" sonar_pd="0.85">
@@ -23,6 +30,9 @@
     <synonym>battleship</synonym>
     <hint where="dark deep seabed or canyon">warships and wrecks lie on the dark deep seabed and at the bottom of canyons</hint>
     <hint where="deeper seabed">on a continental slope the seabed deepens toward a canyon's axis over hundreds of metres, and wrecks settle at the bottom</hint>
+    <!-- grey like far seabed: the rarest prior, its scores averaged over 3x3 neighbours; a 36 m wreck within
+         the visibility range is never a speck and fills its box, while grey specks strewn over far seabed do not -->
+    <perception close_m="10" prior="0.005" smooth_px="3" min_area="0.006" min_fill="0.12" view_range_m="12 34" aim_m="2.5"/>
   </target>
   <target name="glider" label="glider" sonar_pd="0.1">
     <description>An underwater glider, a slender winged robot that drifts through the water column collecting data</description>
@@ -32,6 +42,9 @@
     <synonym>sea glider</synonym>
     <hint where="near a shipwreck or warship">gliders are often deployed near wrecks and ships to monitor them</hint>
     <hint where="above a coral reef">gliders survey coral reefs from the water above them</hint>
+    <!-- a wreck's rust and a reef's orange blobs are glider-coloured: a glider is a part of a reef it touches,
+         and of a wreck only when mostly enclosed by it (Mission 2 shows one beside the warship); its origin is its axis -->
+    <perception close_m="4" prior="0.15" part_of="coral_reef:0 warship:0.12" view_range_m="2.5 25" aim_m="0"/>
   </target>
   <target name="coral_reef" label="coral reef" sonar_pd="0.3">
     <description>A living reef built by corals, colourful and rough, rising from the seabed</description>
@@ -40,6 +53,8 @@
     <synonym>corals</synonym>
     <hint where="bright shallow plain with ample sunlight">coral reefs grow on bright shallow plains with ample sunlight</hint>
     <hint where="shallower seabed">reefs grow where the seabed rises into sunlit shallows</hint>
+    <!-- a glider's shaded tail and a wreck's rust are reef-coloured: of a reef and a glider that touch only the bigger is reported -->
+    <perception close_m="6" prior="0.03" part_of="glider:0 warship:0" view_range_m="4 29" aim_m="1"/>
   </target>
 
   <landscape kind="bright plain">a flat sandy seabed in shallow, sunlit water</landscape>

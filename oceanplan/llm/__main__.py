@@ -54,6 +54,7 @@ def _parser() -> argparse.ArgumentParser:
 def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     """Ground the command as the arguments say; returns the JSON-ready result."""
     from oceanplan.config import load_config
+    from oceanplan.llm.knowledge import load_knowledge
     from oceanplan.llm.observations import parse_landscape, parse_seen
     from oceanplan.llm.planner import default_problem, find_backend, make_planner
     from oceanplan.llm.semantic_map import SemanticMap
@@ -75,7 +76,7 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
             raise InputError(f"cannot open the log file: {exc.strerror}", where=str(args.log)) from None
         closing.callback(stream.close)
         log = functools.partial(print, file=stream, flush=True)
-    problem = default_problem()
+    problem = default_problem(load_knowledge(config.llm.knowledge or None))
     known = {o.name for o in problem.all_objects if o.type.name == "target"}
     for obs in scene.objects:
         if obs.label not in known:

@@ -36,6 +36,9 @@ class TargetKnowledge:
     hints: tuple[Hint, ...]
     sonar_pd: float | None = None
     """How often a downward multibeam passing over one marks it as a contact (None: not known)."""
+    perception: tuple[tuple[str, str], ...] = ()
+    """The attributes of its <perception> element, as written: the perception package reads them
+    (oceanplan/perception/classes.py)."""
 
 
 @dataclass(frozen=True)
@@ -91,6 +94,7 @@ def _attr(element: Element, name: str, where: str) -> str:
 def _target(element: Element, where: str) -> TargetKnowledge:
     name = _attr(element, "name", where)
     description, synonyms, hints = "", [], []
+    perception: tuple[tuple[str, str], ...] = ()
     for child in element:
         if child.tag == "description":
             description = _text(child, where)
@@ -98,9 +102,12 @@ def _target(element: Element, where: str) -> TargetKnowledge:
             synonyms.append(_text(child, where))
         elif child.tag == "hint":
             hints.append(Hint(_attr(child, "where", where), _text(child, where)))
+        elif child.tag == "perception":
+            perception = tuple(sorted(child.attrib.items()))
         else:
             raise InputError(
-                f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, hint", where=where
+                f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, hint, perception",
+                where=where,
             )
     label = element.get("label") or name.replace("_", " ")
     sonar = element.get("sonar_pd")
@@ -110,7 +117,7 @@ def _target(element: Element, where: str) -> TargetKnowledge:
         sonar_pd = -1.0
     if sonar_pd is not None and not 0.0 < sonar_pd < 1.0:
         raise InputError(f"<target name={name!r}> sonar_pd={sonar!r}: expected a probability in (0, 1)", where=where)
-    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd)
+    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd, perception)
 
 
 def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
@@ -147,6 +154,9 @@ def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
     names = [t.name for t in targets]
     if len(set(names)) != len(names):
         raise InputError(f"a target is listed twice: {', '.join(names)}", where=where)
+    # a file that makes a thing a target (a buoy) while still listing it among the others means the target
+    words = {w.lower() for t in targets for w in (t.name.replace("_", " "), t.label, *t.synonyms)}
+    others = [o for o in others if o.lower() not in words]
     return Knowledge(tuple(targets), tuple(landscapes), tuple(others), where)
 
 

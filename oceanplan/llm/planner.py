@@ -121,11 +121,14 @@ def find_backend(name: str, where: str = "llm") -> Backend:
         raise InputError(f"unknown LLM backend {name!r}; expected one of: {', '.join(BACKENDS)}", where=where) from None
 
 
-def default_problem() -> Problem:
-    """The shipped domain with Mission 1's objects (ecomapper; left right front back; three targets)."""
+def default_problem(knowledge: Knowledge | None = None) -> Problem:
+    """The shipped domain with Mission 1's objects (ecomapper; left right front back), its targets those of
+    `knowledge` (default: the shipped file's three)."""
     from oceanplan.task import pddl_io
+    from oceanplan.task.problem import with_targets
 
-    return pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
+    problem = pddl_io.read_problem(pddl_io.default_domain(), pddl_io.default_problem())
+    return problem if knowledge is None else with_targets(problem, knowledge.names())
 
 
 def make_planner(
@@ -140,7 +143,6 @@ def make_planner(
     if backend:
         config = config.with_backend(backend)
     entry = find_backend(config.backend)
-    ctx = PlannerContext(
-        problem or default_problem(), load_knowledge(config.knowledge or None), config, log or LOG.info
-    )
+    knowledge = load_knowledge(config.knowledge or None)
+    ctx = PlannerContext(problem or default_problem(knowledge), knowledge, config, log or LOG.info)
     return entry.build(ctx)

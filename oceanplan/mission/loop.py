@@ -49,7 +49,7 @@ from oceanplan.replan.replanner import Replanner
 from oceanplan.search import SearchSetup, SearchState, make_strategy
 from oceanplan.task import pddl_io
 from oceanplan.task.places import with_places
-from oceanplan.task.problem import rescue_task
+from oceanplan.task.problem import rescue_task, with_targets
 from oceanplan.task.session import PlanningSession
 from oceanplan.types import Literal, Plan, PlanningTask, PlanStep
 from sim import Control, OceanWorld
@@ -108,9 +108,12 @@ class Mission:
         with clock("task planner"):
             domain = Path(config.planner.domain) if config.planner.domain else pddl_io.default_domain()
             self.problem = pddl_io.read_problem(domain, pddl_io.default_problem())  # errors name the file and line
+            self.problem = with_targets(self.problem, load_knowledge(config.llm.knowledge or None).names())
             self.session = PlanningSession(self.problem, config.planner.engine, config.planner.htn)
         with clock("perception"):
-            self.perception = make_perception(config.vlm, self.world, log=lambda text: self.log("vlm", text=text))
+            self.perception = make_perception(
+                config.vlm, self.world, log=lambda text: self.log("vlm", text=text), knowledge=config.llm.knowledge
+            )
         with clock("llm planner"):
             self.llm = make_planner(config.llm, self.problem, log=lambda text: self.log("llm", text=text))
         with clock("motion"):

@@ -51,13 +51,14 @@ def distance_m(trajectory: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(trajectory[:, 1:4], axis=0), axis=1)))
 
 
-def command_reference(command: str) -> str | None:
-    """Evaluation only: the class a command's target must be near, by exact name after a spatial word
-    ("near", "close to", ...), so that the judge does not depend on the planner being judged."""
+def command_reference(command: str, knowledge: str = "") -> str | None:
+    """Evaluation only: the class (a target of the knowledge file at `knowledge`, empty: the shipped one) a
+    command's target must be near, by exact name after a spatial word ("near", "close to", ...), so that the
+    judge does not depend on the planner being judged."""
     parts = RELATION.split(command.lower(), maxsplit=1)
     if len(parts) < 2:
         return None
-    words = {name.lower(): t.name for t in load_knowledge().targets for name in (t.label, *t.synonyms)}
+    words = {name.lower(): t.name for t in load_knowledge(knowledge or None).targets for name in (t.label, *t.synonyms)}
     hits = [(parts[1].find(w), -len(w), kind) for w, kind in words.items() if w in parts[1]]
     return min(hits)[2] if hits else None
 
@@ -80,7 +81,7 @@ def build_report(mission, outcome, wall_time_s: float, startup_s: float, first_h
         }
     found = targets.get(mission.target, {}).get("error_m")
     verified = found is not None and found <= VERIFY_RADIUS_M
-    reference = command_reference(mission.command)
+    reference = command_reference(mission.command, mission.config.llm.knowledge)
     if verified and reference is not None:
         obj = truth[targets[mission.target]["nearest_object"]]
         verified = any(

@@ -53,17 +53,19 @@ class Perception(Protocol):
 
 @dataclass(frozen=True)
 class PerceptionContext:
-    """What every backend is built from; `world` is read by the oracle only, `log` gets remote prompts."""
+    """What every backend is built from; `world` is read by the oracle only, `log` gets remote prompts,
+    `knowledge` is the knowledge file whose targets are the object classes (empty: the shipped one)."""
 
     config: VLMConfig
     world: object | None = None
     log: Callable[[str], object] = LOG.info
+    knowledge: str = ""
 
 
 def _embedded(ctx: PerceptionContext) -> EmbeddedPerception:
     from oceanplan.perception.embedded import EmbeddedPerception
 
-    return EmbeddedPerception(ctx.config)
+    return EmbeddedPerception(ctx.config, ctx.knowledge)
 
 
 def _oracle(ctx: PerceptionContext) -> Perception:
@@ -73,13 +75,13 @@ def _oracle(ctx: PerceptionContext) -> Perception:
         )
     from oceanplan.perception.oracle import GroundTruthPerception
 
-    return GroundTruthPerception(ctx.world, ctx.config)
+    return GroundTruthPerception(ctx.world, ctx.config, ctx.knowledge)
 
 
 def _openai(ctx: PerceptionContext) -> Perception:
     from oceanplan.perception.openai_vision import OpenAIVision
 
-    return OpenAIVision(ctx.config, log=ctx.log, fallback=lambda: _embedded(ctx))
+    return OpenAIVision(ctx.config, log=ctx.log, fallback=lambda: _embedded(ctx), knowledge=ctx.knowledge)
 
 
 BACKENDS: dict[str, Callable[[PerceptionContext], Perception]] = {
@@ -100,7 +102,7 @@ def find_backend(name: str, where: str = "vlm.backend") -> Callable[[PerceptionC
 
 
 def make_perception(
-    config: VLMConfig, world: object | None = None, log: Callable[[str], object] = LOG.info
+    config: VLMConfig, world: object | None = None, log: Callable[[str], object] = LOG.info, knowledge: str = ""
 ) -> Perception:
-    """The configured backend (its name checked by `find_backend`)."""
-    return find_backend(config.backend)(PerceptionContext(config, world, log))
+    """The configured backend (its name checked by `find_backend`), for the targets of `knowledge`."""
+    return find_backend(config.backend)(PerceptionContext(config, world, log, knowledge))

@@ -22,12 +22,11 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from oceanplan.perception.references import CLASSES, References
+from oceanplan.perception.references import References
 
 BINS = (24, 12, 8)
 CAMERA_NOISE = 2.0
 """Standard deviation (0-255 units) of the pixel noise of the camera the models are for."""
-LABELS = (*CLASSES, "none")
 
 
 @dataclass(frozen=True)
@@ -104,7 +103,8 @@ def _index(angle: np.ndarray, second: np.ndarray, third: np.ndarray, second_max:
 
 @dataclass(frozen=True)
 class ColourModel:
-    """Log-likelihood of each histogram bin under each label in LABELS (rows), for both features."""
+    """Log-likelihood of each histogram bin under each label of the references (rows: `References.labels`),
+    for the three features."""
 
     basis: WaterBasis
     tables: np.ndarray
@@ -120,7 +120,8 @@ class ColourModel:
         tops = np.concatenate([v.rgb[:3] for v in refs.views] + [img[:3] for _, img in refs.landscapes])
         basis = WaterBasis.from_pixels(tops)
         size = int(np.prod(BINS))
-        counts = np.zeros((3, len(LABELS), size))
+        labels = refs.labels
+        counts = np.zeros((3, len(labels), size))
         rng = np.random.default_rng(0)
 
         def noisy(rgb: np.ndarray):
@@ -130,7 +131,7 @@ class ColourModel:
         for view in refs.views:
             for rgb in noisy(view.rgb):
                 for f, b in enumerate(basis.features(rgb).bins):
-                    counts[f, LABELS.index(view.kind)] += np.bincount(b[view.mask], minlength=size)
+                    counts[f, labels.index(view.kind)] += np.bincount(b[view.mask], minlength=size)
                     counts[f, -1] += np.bincount(b[~view.mask], minlength=size)
         for _, img in refs.landscapes:
             for rgb in noisy(img):
@@ -139,6 +140,6 @@ class ColourModel:
         return cls(basis, np.log(counts / counts.sum(axis=2, keepdims=True) + floor).astype(np.float32))
 
     def scores(self, features: PixelFeatures) -> np.ndarray:
-        """Per-pixel log-likelihood of each label, shape (len(LABELS), H, W)."""
+        """Per-pixel log-likelihood of each label, shape (labels, H, W)."""
         own, diff, texture = features.bins
         return self.tables[0][:, own] + self.tables[1][:, diff] + self.tables[2][:, texture]

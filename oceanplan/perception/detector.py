@@ -1,16 +1,18 @@
 """The embedded object detector: one RGB frame -> objects with a position category, from pixels only.
 
-Each pixel gets the label with the highest posterior under the reference colour models (colour.py; the
-warship's scores are averaged over 3x3 neighbours, as grey specks of far seabed look like it). Pixels
-of one class are dilated so a reef's separate blobs join and split into connected components; the
-biggest component of each class, with the others of comparable size, becomes that class's detection
-(the missions never show two objects of a class at once, and one observation per class is what the
-planners use). A detection that is a part of a bigger one in another class's colours (PART_OF) is
-dropped. Colour evidence: 1 - exp(-mean log-likelihood ratio over 'none'), scaled down for specks near
-the least area. With a verifier (verifier.py, "learnt", the default) every blob with some evidence is a
-candidate and the verifier's probability decides and becomes the confidence; without one ("rules") the
-evidence must reach `min_confidence` and a warship its least size and fill. The box gives the sector and the
-close model (geometry.py) decides 'close'."""
+Each pixel gets the label with the highest posterior under the reference colour models (colour.py) and
+each class's pixel prior; a class with `smooth_px` has its scores averaged over that many neighbours
+(the wreck: grey specks of far seabed look like it). Pixels of one class are dilated so a reef's separate
+blobs join and split into connected components; the biggest component of each class, with the others of
+comparable size, becomes that class's detection (the missions never show two objects of a class at once,
+and one observation per class is what the planners use). A detection that is a part of a bigger one in
+another class's colours (the class's `part_of`) is dropped. Colour evidence: 1 - exp(-mean
+log-likelihood ratio over 'none'), scaled down for specks near the least area. With a verifier
+(verifier.py, "learnt", the default) every blob of a class it was trained on with some evidence is a
+candidate and the verifier's probability decides and becomes the confidence; without one ("rules"), and
+for a class it was not trained on, the evidence must reach `min_confidence` and the detection its class's
+least size and fill. The box gives the sector and the close model (geometry.py) decides 'close'. Every
+per-class fact comes from the knowledge file (classes.py)."""
 
 from __future__ import annotations
 
@@ -22,39 +24,21 @@ import cv2
 import numpy as np
 
 from oceanplan.config import VLMConfig
-from oceanplan.perception.colour import CAMERA_NOISE, LABELS, ColourModel, PixelFeatures
-from oceanplan.perception.geometry import CLOSE_M, CloseModel, sector
+from oceanplan.errors import InputError
+from oceanplan.perception.colour import CAMERA_NOISE, ColourModel, PixelFeatures
+from oceanplan.perception.geometry import CloseModel, sector
 from oceanplan.perception.references import References
-from oceanplan.perception.verifier import Candidate
+from oceanplan.perception.verifier import Candidate, Verifier
 from oceanplan.types import Observation
 
 _KERNEL = np.ones((3, 3), np.uint8)
-WARSHIP_AREA = 0.006
-"""Least share of the frame a warship covers: a 36 m wreck within the visibility range is never a speck,
-while grey specks of far seabed are."""
-WARSHIP_FILL = 0.12
-"""Least share of its box a warship's pixels fill: grey specks strewn over far seabed fill less."""
-
-
-PART_OF = {
-    ("coral_reef", "warship"): 0.0,
-    ("glider", "coral_reef"): 0.0,
-    ("coral_reef", "glider"): 0.0,
-    ("glider", "warship"): 0.12,
-}
-"""(smaller, bigger) classes where a smaller detection is taken for a part of a bigger one when more than
-this share of the ring around it shows the bigger one: a wreck's rust is reef- or glider-coloured, a
-reef's orange blobs glider-coloured, a glider's shaded tail reef-coloured. A glider must be mostly
-enclosed by a wreck to be dropped (Mission 2 shows one beside the warship); of a glider and a reef that
-touch in the image only the bigger is reported."""
 MERGE = 0.25
 """Components of a class at least this share of its biggest one belong to the same object."""
 CANDIDATE_CONFIDENCE = 0.02
 """With a verifier, blobs from this colour evidence on are candidates; the verifier decides."""
 Check = Callable[[Candidate], float | None]
-"""A verifier's decision on a candidate: its confidence when accepted, None when rejected."""
-PRIORS = (0.03, 0.15, 0.005)
-"""Prior probability that a pixel shows a coral reef, a glider, a warship (grey like far seabed: rarest)."""
+"""A verifier's decision on a candidate: its confidence when accepted, None when rejected. A trained
+Verifier decides the classes it was trained on; any other check decides every class."""
 
 
 @dataclass(frozen=True)
@@ -94,7 +78,13 @@ class Detector:
         keeps them fitted with this config and verifier)."""
         self.config = config
         self.verifier = verifier
-        self._log_prior = np.log(np.array([*PRIORS, 1.0 - sum(PRIORS)], np.float32))[:, None, None]
+        self.classes, self.labels = refs.classes, refs.labels
+        decides = verifier.classes if isinstance(verifier, Verifier) else refs.names if verifier else ()
+        self.verified = frozenset(decides)
+        """The classes the verifier decides; the others are held to the rules."""
+        priors = [c.prior for c in refs.classes]
+        self._log_prior = np.log(np.array([*priors, 1.0 - sum(priors)], np.float32))[:, None, None]
+        self._part_of = {(c.name, big): share for c in refs.classes for big, share in c.part_of}
         self.close_model: CloseModel | None = None  # calibration runs the detector before it has one
         if fitted is not None:
             self.model, self.close_model = fitted
@@ -104,20 +94,30 @@ class Detector:
 
     def _calibration(self, refs: References) -> dict[str, list]:
         """What the detector finds of each reference view's object (with the camera's noise added), and
-        whether the view is truly nearer than CLOSE_M: the samples the close model is fitted on."""
+        whether the view is truly nearer than its class's close_m: the samples the close model is fitted on."""
         rng = np.random.default_rng(1)
-        samples: dict[str, list] = {kind: [] for kind in LABELS[:-1]}
+        samples: dict[str, list] = {c.name: [] for c in refs.classes}
+        close = {c.name: c.close_m for c in refs.classes}
         for view in refs.views:
             noisy = np.clip(view.rgb + rng.normal(0.0, CAMERA_NOISE, view.rgb.shape), 0, 255).astype(np.uint8)
             for d, cues in self._found(noisy):
                 if d.label == view.kind:
-                    samples[d.label].append((view.distance_m <= CLOSE_M[d.label], cues))
+                    samples[d.label].append((view.distance_m <= close[d.label], cues))
+        unseen = [kind for kind, rows in samples.items() if not rows]
+        if unseen:
+            raise InputError(
+                f"the detector finds no {unseen[0]!r} in its reference views: its colours are the seabed's or "
+                "another class's, or its views are too far",
+                where="vlm.references",
+            )
         return samples
 
     def _labels(self, features: PixelFeatures) -> tuple[np.ndarray, np.ndarray]:
-        """Per-pixel label index into LABELS and the log-likelihood ratio of that label over 'none'."""
+        """Per-pixel label index into `labels` and the log-likelihood ratio of that label over 'none'."""
         scores = self.model.scores(features)
-        scores[2] = cv2.blur(scores[2], (3, 3))  # neighbours vote: far grey seabed makes warship specks
+        for k, c in enumerate(self.classes):
+            if c.smooth_px > 1:  # neighbours vote: lone specks of the class's colour are the seabed's
+                scores[k] = cv2.blur(scores[k], (c.smooth_px, c.smooth_px))
         scores += self._log_prior
         label = np.argmax(scores, axis=0)
         ratio = np.take_along_axis(scores, label[None], axis=0)[0] - scores[-1]
@@ -126,7 +126,7 @@ class Detector:
     def background(self, rgb: np.ndarray) -> np.ndarray:
         """Pixels whose colours no object class claims: the landscape model reads only these."""
         label, _ = self._labels(self.model.basis.features(rgb))
-        return label == len(LABELS) - 1
+        return label == len(self.labels) - 1
 
     def detect(self, rgb: np.ndarray) -> tuple[Detection, ...]:
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
@@ -140,7 +140,7 @@ class Detector:
         label, ratio = self._labels(features)
         min_px = max(3, round(self.config.min_area * h * w))
         candidates = sorted(
-            (c for k in range(len(LABELS) - 1) if (c := self._components(label == k, min_px, k))),
+            (c for k in range(len(self.classes)) if (c := self._components(label == k, min_px, k))),
             key=lambda c: -c[1].sum(),
         )
         kept: list[tuple[int, np.ndarray]] = []
@@ -149,15 +149,17 @@ class Detector:
             # a part of a bigger object in another class's colours: a wreck's rust, a reef's orange blob
             ring = (cv2.dilate(core.astype(np.uint8), _KERNEL, iterations=2) > 0) & ~core
             if any(
-                np.count_nonzero(ring & other) > PART_OF.get((LABELS[k], LABELS[j]), 1.0) * np.count_nonzero(ring)
+                np.count_nonzero(ring & other)
+                > self._part_of.get((self.labels[k], self.labels[j]), 1.0) * np.count_nonzero(ring)
                 for j, other in kept
             ):
                 continue
             core_px = int(core.sum())
             evidence = 1.0 - math.exp(-float(ratio[core].mean()))
             confidence = min(1.0, max(0.0, evidence * min(1.0, core_px / (3.0 * min_px))))
-            kind = LABELS[k]
-            if confidence < (CANDIDATE_CONFIDENCE if self.verifier else self.config.min_confidence):
+            kind, spec = self.labels[k], self.classes[k]
+            verified = self.verifier is not None and kind in self.verified
+            if confidence < (CANDIDATE_CONFIDENCE if verified else self.config.min_confidence):
                 continue
             bbox, pixels = _box(whole), int(whole.sum())
             cues = CloseModel.features(
@@ -169,13 +171,12 @@ class Detector:
                 (w, h),
                 self.config.fov_deg,
             )
-            if self.verifier is not None:
+            if verified:
+                assert self.verifier is not None
                 confidence = self.verifier(Candidate(kind, confidence, pixels, bbox, (w, h), cues))
                 if confidence is None:
                     continue
-            elif kind == "warship" and (
-                core_px < WARSHIP_FILL * _box_area(_box(core)) or core_px < WARSHIP_AREA * h * w
-            ):
+            elif core_px < spec.min_fill * _box_area(_box(core)) or core_px < spec.min_area * h * w:
                 continue
             kept.append((k, whole))
             close = self.close_model is not None and self.close_model.close(kind, cues)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from oceanplan.config import VLMConfig
+from oceanplan.perception.classes import object_classes
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.fitted import load_or_fit
 from oceanplan.perception.geometry import seen_below
@@ -17,14 +18,15 @@ from oceanplan.types import Observation, SceneDescription
 
 
 class EmbeddedPerception:
-    """Offline default: colour models learnt from the shipped reference images (fitted once per machine:
-    fitted.py), with fixed thresholds or (vlm.verifier = "learnt") the detection verifier trained beside them."""
+    """Offline default: colour models learnt from the reference images of the classes of the knowledge file
+    at `knowledge` (empty: the shipped one), fitted once per machine (fitted.py), with fixed thresholds or
+    (vlm.verifier = "learnt") the detection verifier trained beside them."""
 
     name = "embedded"
 
-    def __init__(self, config: VLMConfig) -> None:
+    def __init__(self, config: VLMConfig, knowledge: str = "") -> None:
         folder = Path(config.references) if config.references else REFERENCE_DIR
-        refs = load_references(folder)  # a folder without its images fails here, with the remedy
+        refs = load_references(folder, object_classes(knowledge))  # a folder without its images fails here
         verifier = Verifier.load(folder) if config.verifier == "learnt" else None
         fitted = load_or_fit(folder, refs, config, verifier)
         self.detector = Detector(refs, config, verifier, fitted=(fitted.colour, fitted.close))

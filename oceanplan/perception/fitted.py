@@ -2,9 +2,11 @@
 
 A mission used to fit the colour model, the close model and the two landscape models at every start,
 the biggest part of its set-up. The fit is deterministic, so its result is kept on disk under a digest
-of everything it reads: the reference folder's files (the verifier's weights among them: the close
-model is calibrated on what the verifier accepts), the perception package's source, the VLM config and
-the versions of Python, numpy, OpenCV and torch. A hit holds the very numbers the same computation on
+of everything it reads: the reference folders' files (the verifier's weights among them: the close
+model is calibrated on what the verifier accepts), the object classes (each a knowledge-file entry, with
+its own references folder if it names one), the perception package's source, the VLM config and the
+versions of Python, numpy, OpenCV and torch. A class added to the knowledge file is fitted at the next
+start and cached like the shipped ones. A hit holds the very numbers the same computation on
 the same machine gives, so a mission runs the same with or without the cache (tested); anything that
 could change the fit changes the digest and is refitted. A process keeps what it loaded or fitted.
 
@@ -36,11 +38,11 @@ import numpy as np
 import torch
 
 from oceanplan.config import VLMConfig
-from oceanplan.perception.colour import BINS, LABELS, ColourModel, WaterBasis
+from oceanplan.perception.colour import BINS, ColourModel, WaterBasis
 from oceanplan.perception.detector import Check, Detector
 from oceanplan.perception.geometry import CloseModel
 from oceanplan.perception.landscape import LandscapeModel, SeabedModel
-from oceanplan.perception.references import References
+from oceanplan.perception.references import References, folders
 
 LOG = logging.getLogger("oceanplan.perception")
 _MEMO: dict[str, Fitted] = {}
@@ -86,15 +88,18 @@ def cache_dir() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "oceanplan"
 
 
-def digest(folder: Path, config: VLMConfig) -> str:
-    """sha256 of everything the fit reads (see the module docstring)."""
+def digest(folder: Path, config: VLMConfig, refs: References) -> str:
+    """sha256 of everything the fit of `refs` (read from `folder`) reads (see the module docstring)."""
     h = hashlib.sha256()
+    extra = folders(refs, Path(folder))[1:]
     for path in [
         *sorted(p for p in Path(folder).iterdir() if p.is_file()),
+        *(p for f in extra for p in sorted(Path(f).iterdir()) if p.is_file()),
         *sorted(Path(__file__).parent.glob("*.py")),
     ]:
         h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     h.update(repr(dataclasses.asdict(config)).encode())
+    h.update(repr(refs.classes).encode())
     h.update(f"{platform.python_version()} {np.__version__} {cv2.__version__} {torch.__version__}".encode())
     return h.hexdigest()
 
@@ -114,7 +119,7 @@ def fit(refs: References, config: VLMConfig, verifier: Check | None) -> Fitted:
 def load_or_fit(folder: Path, refs: References, config: VLMConfig, verifier: Check | None) -> Fitted:
     """The models fitted on `refs`, read from `folder`, with `config` and `verifier`: from this process's
     memory, the cache folder, or a fit."""
-    key = digest(folder, config)
+    key = digest(folder, config, refs)
     if key in _MEMO:
         return _MEMO[key]
     path = cache_dir() / "perception" / f"{key}.npz"
@@ -184,7 +189,7 @@ def decode(stored: Mapping[str, np.ndarray], key: str, refs: References) -> Fitt
     if header["digest"] != key:
         raise ValueError(f"fitted on other inputs (digest {header['digest']!r})")
     expected_kinds = {
-        "close_kinds": list(LABELS[:-1]),  # the detector calibrates one close model per class
+        "close_kinds": list(refs.names),  # the detector calibrates one close model per class
         "landscape_kinds": list(dict.fromkeys(kind for kind, _ in refs.landscapes)),
         "seabed_kinds": list(dict.fromkeys(kind for kind, _ in refs.seabed)),
     }
@@ -201,7 +206,7 @@ def decode(stored: Mapping[str, np.ndarray], key: str, refs: References) -> Fitt
         "basis_water": (3,),
         "basis_e1": (3,),
         "basis_e2": (3,),
-        "colour_tables": (3, len(LABELS), int(np.prod(BINS))),
+        "colour_tables": (3, len(refs.labels), int(np.prod(BINS))),
         "close_mean": (c, n),
         "close_scale": (c, n),
         "close_coef": (c, n + 1),

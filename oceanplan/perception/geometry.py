@@ -1,6 +1,6 @@
 """Where an object is: the paper's relative-position categories, from a box in the image.
 
-'close' means nearer than CLOSE_M for the object's class; the detector judges it with a small logistic
+'close' means nearer than the object's class's `close_m` (classes.py); the detector judges it with a small logistic
 model per class (CloseModel) fitted on its own detections in the reference views. Otherwise the box
 centre's offset (u, v) from the image centre, each in [-1, 1], picks the sector: within the central
 third on both axes is 'center-far'; outside it the larger offset decides left/right or top/bottom.
@@ -15,9 +15,6 @@ import numpy as np
 
 from oceanplan.types import Observation
 
-CLOSE_M = {"coral_reef": 6.0, "glider": 4.0, "warship": 10.0}
-"""Distance (to the nearest visible surface) within which an object counts as 'close': a few vehicle
-lengths, where the approach action stops and capture begins."""
 CENTER = 1.0 / 3.0
 
 
@@ -77,7 +74,7 @@ def box_deg(bbox: tuple[int, int, int, int], frame: tuple[int, int], fov_deg: fl
 
 @dataclass(frozen=True)
 class CloseModel:
-    """Per class, a logistic model of P(nearer than CLOSE_M) from what a detection shows: apparent size,
+    """Per class, a logistic model of P(nearer than its close_m) from what a detection shows: apparent size,
     box height (both log degrees), its colour's strength, brightness and contrast with its surroundings.
     Water fades colours and contrast with distance and the vehicle's lamp lights only the near few metres,
     so these tell distance where size cannot (a wreck
@@ -129,6 +126,7 @@ class CloseModel:
         return float(np.r_[(features - mean) / scale, 1.0] @ w) > 0.0
 
 
-def category(kind: str, bbox: tuple[int, int, int, int], frame: tuple[int, int], distance_m: float) -> str:
-    """Ground-truth category of an object at a known distance (benchmarks, oracle)."""
-    return "close" if distance_m <= CLOSE_M[kind] else sector(bbox, frame)
+def category(close_m: float, bbox: tuple[int, int, int, int], frame: tuple[int, int], distance_m: float) -> str:
+    """Ground-truth category of an object at a known distance, 'close' within its class's `close_m`
+    (benchmarks, oracle)."""
+    return "close" if distance_m <= close_m else sector(bbox, frame)

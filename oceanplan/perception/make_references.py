@@ -7,7 +7,11 @@ by rendering a twin world without the object; a sheet of bare landscapes; and a 
 views looking down as the sense action's seabed frames do, from near the seabed and from a cruise
 depth, which the landscape model learns from.
 `references.json` records each view's true distance and box, the shape model the detector calibrates
-'close' from.
+'close' from. Where each class's views are taken from (`view_range_m`, `aim_m`) is in its knowledge entry.
+
+A class added as data (a knowledge entry and a scenario shape, see the README's "Adding a target class")
+gets its own folder: `--kind NAME --scenario FILE --knowledge FILE --out DIR` renders only its sheet and
+records, from an object of that kind in the scenario file.
 
 Only this script and the oracle touch the simulator; the embedded detector reads the PNGs.
 """
@@ -24,29 +28,30 @@ import cv2
 import numpy as np
 
 from oceanplan.config import MotionConfig
-from oceanplan.errors import add_debug, cli_main
+from oceanplan.errors import InputError, add_debug, cli_main
+from oceanplan.perception.classes import ObjectClass, object_classes
 from oceanplan.perception.landscape import SEABED_EDGE
-from oceanplan.perception.references import CLASSES, REFERENCE_DIR
+from oceanplan.perception.references import REFERENCE_DIR
 from sim import OceanWorld
 from sim.objects import ObjectSpec
-from sim.scenario import Scenario, Start
+from sim.scenario import Scenario, Start, load
 from sim.sensors import NO_NOISE
+from sim.shapes import ShapeSpec
 from sim.terrain import RegionDisc
 
 LANDSCAPES = ("plain", "canyon", "hill")
 FRAME = (64, 64)
 FOV_DEG = 80.0
-RANGES_M = {"glider": (2.5, 25.0), "coral_reef": (4.0, 29.0), "warship": (12.0, 34.0)}
-"""Ranges (m, from the object's centre) the views are spread over: from close to the visibility limit."""
 VIEWS_PER_LANDSCAPE = 16
 SEABED_PITCH_DEG = MotionConfig().seabed_pitch_deg
 """The sense action's seabed frames look down this far: the seabed references are rendered the same way."""
 
 
-def views(kind: str) -> list[tuple[float, float, float, float, float]]:
-    """Fixed, evenly spread views of a class: (range m, side deg, image offset right deg, up deg, height m)."""
-    rng = np.random.default_rng(sum(map(ord, kind)))
-    near, far = RANGES_M[kind]
+def views(cls: ObjectClass) -> list[tuple[float, float, float, float, float]]:
+    """Fixed, evenly spread views of a class over its `view_range_m`: (range m, side deg, image offset right
+    deg, up deg, height m)."""
+    rng = np.random.default_rng(sum(map(ord, cls.name)))
+    near, far = cls.view_range_m
     return [
         (
             near + (far - near) * (k + rng.uniform()) / VIEWS_PER_LANDSCAPE,
@@ -60,8 +65,6 @@ def views(kind: str) -> list[tuple[float, float, float, float, float]]:
 
 
 _PNG = [cv2.IMWRITE_PNG_COMPRESSION, 9]
-TARGET_HEIGHT_M = {"glider": 0.0, "coral_reef": 1.0, "warship": 2.5}
-"""Height above an object's origin that the camera aims at (the glider's origin is its axis)."""
 
 
 def aim(
@@ -84,17 +87,20 @@ def aim(
     world.set_pose(x, y, z, yaw, pitch)
 
 
-def target_point(world: OceanWorld, name: str) -> tuple[float, float, float]:
-    """Where to look at an object: its origin raised by the class's aim height (ground truth)."""
+def target_point(
+    world: OceanWorld, name: str, classes: tuple[ObjectClass, ...] | None = None
+) -> tuple[float, float, float]:
+    """Where to look at an object: its origin raised by its class's `aim_m` (ground truth; the classes of
+    the shipped knowledge file by default)."""
     o = next(o for o in world.ground_truth().objects if o.name == name)
-    return o.x, o.y, o.z + TARGET_HEIGHT_M[o.kind]
+    return o.x, o.y, o.z + next(c.aim_m for c in (object_classes() if classes is None else classes) if c.name == o.kind)
 
 
-def reference_world(kind: str | None, landscape: str, seed: int = 5) -> OceanWorld:
-    """A noise-free world of one landscape with one object (or none) at (200, 200): its twin without the
-    object renders the same pixels exactly where the object is not, and noise-free PNGs stay small (the
-    colour models add the camera's noise when they learn)."""
-    objects = () if kind is None else (ObjectSpec(kind, kind, 200.0, 200.0, yaw=0.3),)
+def reference_world(kind: str | None, landscape: str, seed: int = 5, shape: ShapeSpec | None = None) -> OceanWorld:
+    """A noise-free world of one landscape with one object (or none) at (200, 200), of `shape` when given:
+    its twin without the object renders the same pixels exactly where the object is not, and noise-free PNGs
+    stay small (the colour models add the camera's noise when they learn)."""
+    objects = () if kind is None else (ObjectSpec(kind, kind, 200.0, 200.0, yaw=0.3, shape=shape),)
     return OceanWorld(
         Scenario(
             name=f"reference-{kind}-{landscape}",
@@ -110,16 +116,17 @@ def reference_world(kind: str | None, landscape: str, seed: int = 5) -> OceanWor
     )
 
 
-def object_sheet(kind: str) -> tuple[np.ndarray, list[dict]]:
-    """RGBA sheet (rows: landscapes, columns: views) and the record of each view."""
-    w, h = FRAME
-    spread = views(kind)
+def object_sheet(cls: ObjectClass, shape: ShapeSpec | None = None) -> tuple[np.ndarray, list[dict]]:
+    """RGBA sheet (rows: landscapes, columns: views) and the record of each view, of the simulator's object
+    of the class (built in, or of `shape`)."""
+    kind, w, h = cls.name, *FRAME
+    spread = views(cls)
     sheet = np.zeros((h * len(LANDSCAPES), w * len(spread), 4), np.uint8)
     records = []
     for row, landscape in enumerate(LANDSCAPES):
-        world, bare = reference_world(kind, landscape), reference_world(None, landscape)
+        world, bare = reference_world(kind, landscape, shape=shape), reference_world(None, landscape)
         try:
-            target = target_point(world, kind)
+            target = target_point(world, kind, (cls,))
             for col, view in enumerate(spread):
                 for wd in (world, bare):
                     aim(wd, target, *view)
@@ -205,20 +212,29 @@ def _spot(world: OceanWorld, rng: np.random.Generator, cruise: bool) -> tuple[fl
             return x, y, z
 
 
-def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASSES) -> dict:
-    """Write `<class>.png`, `landscapes.png`, `seabed.png` and `references.json` into `out`; returns the record."""
+def _write_sheets(out: Path, classes: tuple[ObjectClass, ...], shape: ShapeSpec | None = None) -> dict[str, Any]:
+    """Write each class's `<name>.png` into `out`; the record of a references.json listing their views."""
     out.mkdir(parents=True, exist_ok=True)
-    record: dict[str, Any] = {
-        "frame": list(FRAME),
-        "fov_deg": FOV_DEG,
-        "landscapes": list(LANDSCAPES),
-        "seabed_pitch_deg": SEABED_PITCH_DEG,
-        "objects": [],
-    }
-    for kind in classes:
-        sheet, seen = object_sheet(kind)
-        cv2.imwrite(str(out / f"{kind}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA), _PNG)
+    record: dict[str, Any] = {"frame": list(FRAME), "fov_deg": FOV_DEG, "objects": []}
+    for cls in classes:
+        sheet, seen = object_sheet(cls, shape)
+        cv2.imwrite(str(out / f"{cls.name}.png"), cv2.cvtColor(sheet, cv2.COLOR_RGBA2BGRA), _PNG)
         record["objects"] += seen
+    return record
+
+
+def write_class(out: Path, cls: ObjectClass, shape: ShapeSpec) -> dict:
+    """A class's own references folder: `<name>.png` and `references.json`, rendered from `shape`."""
+    record = _write_sheets(out, (cls,), shape)
+    (out / "references.json").write_text(json.dumps(record, indent=1) + "\n")
+    return record
+
+
+def write_references(out: Path = REFERENCE_DIR, classes: tuple[ObjectClass, ...] | None = None) -> dict:
+    """Write `<class>.png` of `classes` (default: the shipped knowledge file's), `landscapes.png`, `seabed.png`
+    and `references.json` into `out`; returns the record."""
+    record = _write_sheets(out, object_classes() if classes is None else classes)
+    record |= {"landscapes": list(LANDSCAPES), "seabed_pitch_deg": SEABED_PITCH_DEG}
     cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR), _PNG)
     seabed = landscape_sheet(SEABED_PITCH_DEG, SEABED_VIEWS)
     seabed = cv2.resize(
@@ -235,11 +251,32 @@ def write_references(out: Path = REFERENCE_DIR, classes: tuple[str, ...] = CLASS
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=REFERENCE_DIR, help="folder for the PNGs and references.json")
+    parser.add_argument("--kind", help="render only this class, from its shape in --scenario, into its own --out")
+    parser.add_argument("--scenario", help="a scenario file whose [shapes] gives --kind's shape")
+    parser.add_argument("--knowledge", default="", help="the knowledge file with --kind's entry (default: shipped)")
     add_debug(parser)
     args = parser.parse_args(argv)
+    if args.kind:
+        cls, shape = _added_class(args.kind, args.knowledge, args.scenario)
+        record = write_class(args.out, cls, shape)
+        print(f"wrote {len(record['objects'])} views of {args.kind} to {args.out}")
+        return 0
     record = write_references(args.out)
     print(f"wrote {len(record['objects'])} object views and {len(LANDSCAPES)} landscapes to {args.out}")
     return 0
+
+
+def _added_class(kind: str, knowledge: str, scenario: str | None) -> tuple[ObjectClass, ShapeSpec]:
+    """The class `kind` of `knowledge` and its shape in the `scenario` file."""
+    cls = next((c for c in object_classes(knowledge) if c.name == kind), None)
+    if cls is None:
+        raise InputError(f"no <target name={kind!r}> in the knowledge file", where=knowledge or "--knowledge")
+    if not scenario:
+        raise InputError("--kind needs --scenario, a scenario file whose [shapes] gives its shape", where="--scenario")
+    shape = next((o.shape for o in load(scenario).objects if o.kind == kind and o.shape), None)
+    if shape is None:
+        raise InputError(f"no object of kind {kind!r} with a [shapes.{kind}] table", where=scenario)
+    return cls, shape
 
 
 if __name__ == "__main__":

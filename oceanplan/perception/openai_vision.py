@@ -20,6 +20,7 @@ import numpy as np
 from oceanplan.chat import Breaker, ChatClient, RemoteFailure
 from oceanplan.config import VLMConfig
 from oceanplan.perception import vision_prompt
+from oceanplan.perception.classes import object_classes
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.types import Observation, SceneDescription
 
@@ -39,9 +40,12 @@ class OpenAIVision:
         log: Callable[[str], object],
         fallback: Callable[[], EmbeddedPerception],
         sleep: Callable[[float], None] = time.sleep,
+        knowledge: str = "",
     ) -> None:
         self.config = config
-        self.refs = load_references(Path(config.references) if config.references else REFERENCE_DIR)
+        self.refs = load_references(
+            Path(config.references) if config.references else REFERENCE_DIR, object_classes(knowledge)
+        )
         self._fallback_factory = fallback
         self._fallback: EmbeddedPerception | None = None
         self.chat = ChatClient(config.remote, log, sleep, role="vlm", show=vision_prompt.redact)
@@ -64,7 +68,9 @@ class OpenAIVision:
         messages = vision_prompt.messages(self.refs, rgb, self.config.image_size, seabed)
         try:
             scene, attempt = self.chat.ask(
-                messages, lambda text: vision_prompt.parse_answer(text, heading_deg), vision_prompt.correction
+                messages,
+                lambda text: vision_prompt.parse_answer(text, heading_deg, self.refs.names),
+                vision_prompt.correction,
             )
         except RemoteFailure as exc:
             reason = str(exc)

@@ -14,6 +14,7 @@ from dataclasses import replace
 import numpy as np
 
 from oceanplan.config import VLMConfig
+from oceanplan.perception.classes import object_classes
 from oceanplan.perception.geometry import category, seen_below
 from oceanplan.perception.landscape import KIND_WORDS, THIRDS
 from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
@@ -61,9 +62,11 @@ class GroundTruthPerception:
     name = "oracle"
     source = "simulator ground truth"
 
-    def __init__(self, world, config: VLMConfig) -> None:
+    def __init__(self, world, config: VLMConfig, knowledge: str = "") -> None:
+        """`knowledge`: the knowledge file whose targets' close distances apply (empty: the shipped one)."""
         self.world = world
         self.config = config
+        self.close_m = {c.name: c.close_m for c in object_classes(knowledge)}
 
     def detect(
         self, rgb: np.ndarray, heading_offset: float = 0.0, pitch_offset: float = 0.0
@@ -74,8 +77,8 @@ class GroundTruthPerception:
         least = max(3, round(self.config.min_area * w * h))
         seen: dict[str, Observation] = {}
         for v in self.world.objects_in_view(w, h, heading_offset, pitch_offset):  # nearest first: one per class
-            if v.pixels >= least and v.kind not in seen:
-                seen[v.kind] = Observation(v.kind, category(v.kind, v.bbox, (w, h), v.distance_m), 1.0)
+            if v.pixels >= least and v.kind not in seen and v.kind in self.close_m:
+                seen[v.kind] = Observation(v.kind, category(self.close_m[v.kind], v.bbox, (w, h), v.distance_m), 1.0)
         return tuple(seen.values())
 
     def _offset(self, heading_deg: float | None) -> float:

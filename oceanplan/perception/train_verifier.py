@@ -38,7 +38,7 @@ from oceanplan.errors import add_debug, cli_main
 from oceanplan.perception.detector import Detector
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.perception.samples import anywhere, frames, sense_views
-from oceanplan.perception.verifier import CLASSES, Candidate, Verifier, network
+from oceanplan.perception.verifier import Candidate, Verifier, network
 
 
 @dataclass(frozen=True)
@@ -166,11 +166,11 @@ def _families(cfg: TrainConfig) -> list[str]:
     return [f for f in cfg.families.split(",") if f] if cfg.procedural_worlds > 0 else []
 
 
-def rows(data: list[Frame]) -> tuple[np.ndarray, np.ndarray]:
-    """Features and labels of the candidates whose class is not left out."""
+def rows(data: list[Frame], classes: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Features (over `classes`) and labels of the candidates whose class is not left out."""
     kept = [(c, c.kind in f.visible) for f in data for c in f.candidates if c.kind not in f.ignored]
     return (
-        np.stack([c.features() for c, _ in kept]).astype(np.float32),
+        np.stack([c.features(classes) for c, _ in kept]).astype(np.float32),
         np.array([float(label) for _, label in kept], np.float32),
     )
 
@@ -181,9 +181,9 @@ def scores(verifier: Verifier, data: list[Frame], threshold: float) -> dict:
     for f in data:
         accepted = set()
         if f.candidates:
-            p = verifier.probabilities(np.stack([c.features() for c in f.candidates]))
+            p = verifier.probabilities(np.stack([c.features(verifier.classes) for c in f.candidates]))
             accepted = {c.kind for c, q in zip(f.candidates, p) if q >= threshold}
-        for kind in CLASSES:
+        for kind in verifier.classes:
             if kind in f.visible:
                 tp += kind in accepted
                 fn += kind not in accepted
@@ -206,10 +206,11 @@ def train(cfg: TrainConfig) -> tuple[Verifier, dict]:
     held = {f"random:{w}" for w in range(last - cfg.val_worlds, last)}
     held |= {f"procedural:{f}:{cfg.first_procedural + cfg.procedural_worlds - 1}" for f in _families(cfg)}
     fit, val = [f for f in data if f.world not in held], [f for f in data if f.world in held]
-    x, y = rows(fit)
+    classes = load_references(REFERENCE_DIR).names
+    x, y = rows(fit, classes)
     torch.manual_seed(cfg.seed)
     mean, scale = x.mean(axis=0), x.std(axis=0) + 1e-6
-    net = network(cfg.hidden)
+    net = network(cfg.hidden, len(classes))
     opt = torch.optim.Adam(net.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     z, t = torch.from_numpy((x - mean) / scale), torch.from_numpy(y)[:, None]
     loss_fn = torch.nn.BCEWithLogitsLoss()
@@ -221,10 +222,10 @@ def train(cfg: TrainConfig) -> tuple[Verifier, dict]:
         opt.step()
         if epoch % 20 == 0 or epoch == cfg.epochs - 1:
             curve.append({"epoch": epoch, "loss": round(loss.item(), 5)})
-    verifier = Verifier(net, mean, scale, 0.5)
+    verifier = Verifier(net, mean, scale, 0.5, classes)
     sweep = [scores(verifier, val, th) for th in np.linspace(0.05, 0.95, 19)]
     best = max(sweep, key=lambda s: (min(s["precision"], s["recall"]), s["precision"]))
-    verifier = Verifier(net, mean, scale, best["threshold"])
+    verifier = Verifier(net, mean, scale, best["threshold"], classes)
     record = {
         "config": dataclasses.asdict(cfg),
         "candidates": {"train": len(y), "positive": int(y.sum())},

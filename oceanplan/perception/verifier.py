@@ -7,7 +7,9 @@ place in the frame, colour evidence and the close model's cues (geometry.py) giv
 that it is the object, trained on simulator frames labelled from ground truth by `train_verifier.py`
 (random worlds only: neither the benchmark's worlds nor the missions' are seen). The probability
 becomes the detection's confidence. It is the default (`[vlm] verifier = "learnt"`); "rules" keeps the
-fixed thresholds, the perception benchmark's baseline.
+fixed thresholds, the perception benchmark's baseline. The classes it was trained on are the first of
+its features (a one-hot of the candidate's class), so it decides only those: a class added later (a
+knowledge entry with its references) is held to the fixed thresholds until the verifier is retrained.
 """
 
 from __future__ import annotations
@@ -23,13 +25,8 @@ import torch
 from torch import nn
 
 from oceanplan.errors import InputError, one_line
-from oceanplan.perception.colour import LABELS
 
-CLASSES = LABELS[:-1]
-FEATURES = (
-    "coral_reef",
-    "glider",
-    "warship",
+CUES = (
     "confidence",
     "log_area",
     "fill",
@@ -45,11 +42,14 @@ FEATURES = (
     "brightness",
     "contrast",
 )
+"""What a verifier reads of a candidate besides its class."""
 WEIGHTS, META = "verifier.pt", "verifier.json"
 MAX_HIDDEN = 1024
 """The widest hidden layer a verifier.json may ask for (the shipped one has 32): a hostile one must not
 build a network too big for memory."""
 MAX_FILE_BYTES = 16 * 1024 * 1024
+MAX_CLASSES = 256
+"""The most classes a verifier.json may name: its first layer grows with them."""
 
 
 @dataclass(frozen=True)
@@ -65,11 +65,12 @@ class Candidate:
     cues: np.ndarray
     """The close model's cues: log apparent size, log box size, saturation, brightness, contrast."""
 
-    def features(self) -> np.ndarray:
+    def features(self, classes: tuple[str, ...]) -> np.ndarray:
+        """Its class one-hot over `classes` (a verifier's), then the CUES."""
         x0, y0, x1, y1 = self.bbox
         w, h = self.frame
         bw, bh = x1 - x0 + 1, y1 - y0 + 1
-        onehot = [float(self.kind == c) for c in CLASSES]
+        onehot = [float(self.kind == c) for c in classes]
         return np.array(
             [
                 *onehot,
@@ -88,17 +89,24 @@ class Candidate:
         )
 
 
-def network(hidden: int) -> nn.Sequential:
+def features(classes: tuple[str, ...]) -> tuple[str, ...]:
+    """The input names of a verifier for `classes`."""
+    return (*classes, *CUES)
+
+
+def network(hidden: int, classes: int) -> nn.Sequential:
     return nn.Sequential(
-        nn.Linear(len(FEATURES), hidden), nn.ReLU(), nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, 1)
+        nn.Linear(classes + len(CUES), hidden), nn.ReLU(), nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, 1)
     )
 
 
 class Verifier:
-    """Feature scaling + the network + the acceptance threshold chosen on validation worlds."""
+    """Feature scaling + the network + the acceptance threshold chosen on validation worlds, for `classes`."""
 
-    def __init__(self, net: nn.Sequential, mean: np.ndarray, scale: np.ndarray, threshold: float) -> None:
-        self.net, self.threshold = net.eval(), float(threshold)
+    def __init__(
+        self, net: nn.Sequential, mean: np.ndarray, scale: np.ndarray, threshold: float, classes: tuple[str, ...]
+    ) -> None:
+        self.net, self.threshold, self.classes = net.eval(), float(threshold), classes
         self.mean, self.scale = mean.astype(np.float32), scale.astype(np.float32)
 
     def probabilities(self, rows: np.ndarray) -> np.ndarray:
@@ -108,14 +116,14 @@ class Verifier:
 
     def __call__(self, candidate: Candidate) -> float | None:
         """The detector's check: the candidate's probability when it reaches the threshold, else None."""
-        p = float(self.probabilities(candidate.features()[None])[0])
+        p = float(self.probabilities(candidate.features(self.classes)[None])[0])
         return p if p >= self.threshold else None
 
     def save(self, folder: Path, record: dict) -> None:
         """The weights and, beside them, the scaling, threshold and `record` (training config and figures)."""
         torch.save(self.net.state_dict(), folder / WEIGHTS)
         meta = {
-            "features": list(FEATURES),
+            "features": list(features(self.classes)),
             "hidden": self.net[0].out_features,
             "threshold": self.threshold,
             "mean": self.mean.tolist(),
@@ -134,7 +142,8 @@ class Verifier:
                 where="vlm.verifier",
             )
         meta = _meta(meta_path)
-        net = network(meta["hidden"])
+        classes = tuple(meta["features"][: -len(CUES)])
+        net = network(meta["hidden"], len(classes))
         try:
             if weights.stat().st_size > MAX_FILE_BYTES:
                 raise ValueError(f"larger than {MAX_FILE_BYTES} bytes")
@@ -147,12 +156,13 @@ class Verifier:
                 "train it again",
                 where="vlm.verifier",
             ) from None
-        return cls(net, np.array(meta["mean"]), np.array(meta["scale"]), meta["threshold"])
+        return cls(net, np.array(meta["mean"]), np.array(meta["scale"]), meta["threshold"], classes)
 
 
 def _meta(path: Path) -> dict[str, Any]:
-    """verifier.json, checked before a network is built from it: the features this version reads, a bounded
-    width, finite scaling (no zero scale) and a threshold in [0, 1]; else an InputError naming the file."""
+    """verifier.json, checked before a network is built from it: features that are class names then the CUES
+    this version reads, a bounded width, finite scaling (no zero scale) and a threshold in [0, 1]; else an
+    InputError naming the file."""
 
     def refuse(what: str) -> InputError:
         return InputError(f"{path}: {what}; train it again", where="vlm.verifier")
@@ -165,8 +175,18 @@ def _meta(path: Path) -> dict[str, Any]:
         raise refuse(f"not a readable verifier JSON ({one_line(exc)})") from None
     if not isinstance(meta, dict):
         raise refuse("expected a JSON object")
-    if meta.get("features") != list(FEATURES):
-        raise refuse(f"trained on features {meta.get('features')}, this version reads {list(FEATURES)}")
+    names = meta.get("features")
+    if not (
+        isinstance(names, list)
+        and len(CUES) < len(names) <= len(CUES) + MAX_CLASSES
+        and names[-len(CUES) :] == list(CUES)
+        and all(isinstance(n, str) and n.isidentifier() for n in names[: -len(CUES)])
+        and len(set(names)) == len(names)
+    ):
+        raise refuse(
+            f"trained on features {str(names)[:200]}, "
+            f"this version reads 1 to {MAX_CLASSES} class names then {list(CUES)}"
+        )
     hidden = meta.get("hidden")
     if isinstance(hidden, bool) or not isinstance(hidden, int) or not 1 <= hidden <= MAX_HIDDEN:
         raise refuse(f"'hidden' must be an integer from 1 to {MAX_HIDDEN}, got {hidden!r}")
@@ -174,13 +194,11 @@ def _meta(path: Path) -> dict[str, Any]:
         value = meta.get(key)
         if not (
             isinstance(value, list)
-            and len(value) == len(FEATURES)
+            and len(value) == len(names)
             and all(isinstance(v, int | float) and not isinstance(v, bool) and -1e30 < v < 1e30 for v in value)
             and (key == "mean" or all(v != 0 for v in value))
         ):
-            raise refuse(
-                f"{key!r} must be {len(FEATURES)} numbers within ±1e30" + (", none 0" if key == "scale" else "")
-            )
+            raise refuse(f"{key!r} must be {len(names)} numbers within ±1e30" + (", none 0" if key == "scale" else ""))
     threshold = meta.get("threshold")
     if isinstance(threshold, bool) or not isinstance(threshold, int | float) or not 0.0 <= threshold <= 1.0:
         raise refuse(f"'threshold' must be a number in [0, 1], got {threshold!r}")

@@ -25,16 +25,24 @@ from openai.types.chat import ChatCompletionContentPartParam, ChatCompletionMess
 
 from oceanplan.chat import MAX_JSON_DEPTH, check_answer_size, check_json_depth
 from oceanplan.errors import InputError
+from oceanplan.perception.classes import close_m, object_classes
 from oceanplan.perception.geometry import category
 from oceanplan.perception.landscape import KIND_WORDS, THIRDS
-from oceanplan.perception.references import CLASSES, References, ReferenceView
+from oceanplan.perception.references import References, ReferenceView
 from oceanplan.types import POSITIONS, LandscapeDescriptor, Observation, SceneDescription, object_name
 
-SYSTEM = (
-    "You are the vision module of an autonomous underwater vehicle. You look at one camera image and say "
-    f"which of these objects it shows: {', '.join(c.replace('_', ' ') for c in CLASSES)}; for each, its "
-    "position relative to the vehicle: 'close' if it is near (it fills a large part of the image), otherwise "
-    "'left-far', 'right-far', 'center-far', 'top-far' or 'bottom-far' by where it appears in the image. "
+
+def system(classes: tuple[str, ...]) -> str:
+    """The system prompt for a model that tells `classes` apart."""
+    return (
+        "You are the vision module of an autonomous underwater vehicle. You look at one camera image and say "
+        f"which of these objects it shows: {', '.join(c.replace('_', ' ') for c in classes)}; {_SYSTEM}"
+    )
+
+
+_SYSTEM = (
+    "for each, its position relative to the vehicle: 'close' if it is near (it fills a large part of the image), "
+    "otherwise 'left-far', 'right-far', 'center-far', 'top-far' or 'bottom-far' by where it appears in the image. "
     "Also describe the landscape in the left, front and right of the view as one of: "
     f"{', '.join(KIND_WORDS.values())}. "
     'Answer with JSON only: {"objects": [{"label": ..., "position": ..., "confidence": 0..1}], '
@@ -74,7 +82,7 @@ def _user(
 def reference_examples(refs: References, per_class: int = 2) -> list[ReferenceView]:
     """For each class its nearest and its farthest reference view on the plain (up to `per_class`)."""
     chosen = []
-    for kind in CLASSES:
+    for kind in refs.names:
         views = sorted((v for v in refs.of(kind) if v.landscape == "plain"), key=lambda v: v.distance_m)
         chosen += [views[0], views[-1]][:per_class]
     return chosen
@@ -85,13 +93,13 @@ def messages(
 ) -> list[ChatCompletionMessageParam]:
     """System prompt, one question-answer pair per reference example, then the question on `rgb` (and on its
     `seabed` frame, when given, for the landscapes)."""
-    out: list[ChatCompletionMessageParam] = [{"role": "system", "content": SYSTEM}]
+    out: list[ChatCompletionMessageParam] = [{"role": "system", "content": system(refs.names)}]
     for view in reference_examples(refs):
         answer = {
             "objects": [
                 {
                     "label": view.kind.replace("_", " "),
-                    "position": category(view.kind, view.bbox, refs.frame, view.distance_m),
+                    "position": category(close_m(refs.classes, view.kind), view.bbox, refs.frame, view.distance_m),
                     "confidence": 1.0,
                 }
             ],
@@ -155,15 +163,17 @@ _AREA_WORDS = {"left": "left", "right": "right", "front": "front", "ahead": "fro
 _PHRASE = dict(THIRDS)
 
 
-def parse_answer(text: str, heading_deg: float | None = None) -> SceneDescription:
-    """A validated SceneDescription from the model's answer; InputError names the first bad token."""
+def parse_answer(text: str, heading_deg: float | None = None, classes: tuple[str, ...] = ()) -> SceneDescription:
+    """A validated SceneDescription from the model's answer, whose labels are `classes` (empty: the shipped
+    knowledge file's targets); InputError names the first bad token."""
+    known = classes or tuple(c.name for c in object_classes())
     answer = _json_object(text)
     objects: dict[str, Observation] = {}
     for item in _items(answer, "objects"):
         label = object_name(str(item.get("label", "")))
-        if label not in CLASSES:
+        if label not in known:
             raise InputError(
-                f"unknown object label {item.get('label')!r}; expected one of: {', '.join(CLASSES)}",
+                f"unknown object label {item.get('label')!r}; expected one of: {', '.join(known)}",
                 where="vision answer",
             )
         position = str(item.get("position", "")).lower()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 from unified_planning.model import FNode, Object, Problem
 
@@ -24,6 +24,14 @@ def with_objects(base: Problem, type_name: str, names: Iterable[str], suffix: st
     problem.add_objects([o for o in base.all_objects if o.type != kind])
     problem.add_objects([Object(name, kind) for name in dict.fromkeys(names)])
     return problem
+
+
+def with_targets(base: Problem, names: Sequence[str]) -> Problem:
+    """`base` with `names` (the knowledge file's targets) as its `target` objects, no state and no goal; `base`
+    itself when they already are its targets, so the shipped problem runs as it is."""
+    if [o.name for o in base.all_objects if o.type.name == "target"] == list(names):
+        return base
+    return with_objects(base, "target", names, "targets")
 
 
 def atom(problem: Problem, literal: Literal) -> FNode:

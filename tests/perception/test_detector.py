@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from oceanplan.config import MotionConfig, VLMConfig
-from oceanplan.perception.geometry import CLOSE_M, category, sector
+from oceanplan.perception.classes import close_m, object_classes
+from oceanplan.perception.geometry import category, sector
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import GroundTruthPerception
 
@@ -31,7 +32,9 @@ def _frame(world, name, where, size=64):
     aim(world, target_point(world, name), rng, side, *OFFSETS[where], 1.0)
     truth = [v for v in world.objects_in_view(size, size) if v.name == name]
     assert truth, f"{name} not in view"
-    assert category(truth[0].kind, truth[0].bbox, (size, size), truth[0].distance_m) == where, "bad test view"
+    assert (
+        category(close_m(object_classes(), truth[0].kind), truth[0].bbox, (size, size), truth[0].distance_m) == where
+    ), "bad test view"
     return world.camera(size, size).rgb
 
 
@@ -117,7 +120,9 @@ def test_a_wreck_below_the_level_view_is_seen_in_the_seabed_frame_as_bottom_far(
     world, down = above_the_wreck, math.radians(MotionConfig().seabed_pitch_deg)
     assert not [v for v in world.objects_in_view(128, 128) if v.kind == "warship"]  # below the field of view
     (below,) = world.objects_in_view(128, 128, pitch_offset=down)
-    assert below.kind == "warship" and below.distance_m > CLOSE_M["warship"]  # far below: 15 m to its deck
+    assert below.kind == "warship" and below.distance_m > close_m(
+        object_classes(), "warship"
+    )  # far below: 15 m to its deck
     scene = embedded.describe(world.camera(128, 128).rgb, 90.0, seabed=world.camera(128, 128, pitch_offset=down).rgb)
     assert [(o.label, o.position, o.heading_deg) for o in scene.seen("warship")] == [("warship", "bottom-far", 90.0)]
     assert embedded.describe(world.camera(128, 128).rgb, 90.0).seen("warship") == ()

@@ -24,7 +24,8 @@ from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.perception.verifier import META, WEIGHTS, Verifier
 
 CONFIG = VLMConfig()
-KEY = fitted.digest(REFERENCE_DIR, CONFIG)
+REFS = load_references(REFERENCE_DIR)
+KEY = fitted.digest(REFERENCE_DIR, CONFIG, REFS)
 
 
 @pytest.fixture(scope="module")
@@ -125,12 +126,12 @@ def test_the_stored_data_reloads_to_identical_arrays(cache, fresh):
 def test_everything_the_fit_reads_is_in_the_key(tmp_path):
     folder = tmp_path / "refs"
     shutil.copytree(REFERENCE_DIR, folder)
-    key = fitted.digest(folder, CONFIG)
-    assert fitted.digest(folder, CONFIG) == key
-    assert fitted.digest(folder, dataclasses.replace(CONFIG, min_area=0.002)) != key
+    key = fitted.digest(folder, CONFIG, REFS)
+    assert fitted.digest(folder, CONFIG, REFS) == key
+    assert fitted.digest(folder, dataclasses.replace(CONFIG, min_area=0.002), REFS) != key
     weights = folder / "verifier.pt"
     weights.write_bytes(weights.read_bytes() + b"\0")
-    assert fitted.digest(folder, CONFIG) != key
+    assert fitted.digest(folder, CONFIG, REFS) != key
 
 
 def planted(where: str, marker: Path, fresh) -> dict | bytes:

@@ -9,6 +9,7 @@ import pytest
 from oceanplan.config import VLMConfig
 from oceanplan.errors import InputError
 from oceanplan.perception.backends import BACKENDS, make_perception
+from oceanplan.perception.classes import close_m, object_classes
 from oceanplan.perception.geometry import category
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.oracle import seabed_kinds
@@ -21,7 +22,7 @@ def test_oracle_reports_what_the_segmentation_shows(tiny):
     heading = math.degrees(tiny.ground_truth().pose[5])  # a frame straight ahead: the view's heading is the yaw
     scene = oracle.describe(tiny.camera(64, 64).rgb, heading_deg=heading)
     assert [(o.label, o.position) for o in scene.objects] == [
-        (v.kind, category(v.kind, v.bbox, (64, 64), v.distance_m)) for v in truth
+        (v.kind, category(close_m(object_classes(), v.kind), v.bbox, (64, 64), v.distance_m)) for v in truth
     ]
     assert scene.objects[0].position == "right-far"
     assert all(o.confidence == 1.0 and o.heading_deg == heading for o in scene.objects)

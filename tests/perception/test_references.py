@@ -11,18 +11,20 @@ import pytest
 
 from oceanplan.config import MotionConfig, VLMConfig, load_config
 from oceanplan.errors import InputError
+from oceanplan.llm.knowledge import default_knowledge_path
 from oceanplan.perception import make_references
+from oceanplan.perception.classes import close_m, object_classes
 from oceanplan.perception.embedded import EmbeddedPerception
-from oceanplan.perception.geometry import CLOSE_M
 from oceanplan.perception.landscape import SEABED_EDGE
-from oceanplan.perception.references import CLASSES, REFERENCE_DIR, load_references
+from oceanplan.perception.references import REFERENCE_DIR, load_references
+
+CLASSES = object_classes()
 
 
 def test_make_references_reproduces_the_shipped_glider_sheet(tmp_path):
-    for kind in CLASSES:  # the other sheets, unchanged, so the folder loads
-        shutil.copy(REFERENCE_DIR / f"{kind}.png", tmp_path)
-    record = make_references.write_references(tmp_path, classes=("glider",))
-    made = load_references(tmp_path)
+    glider = tuple(c for c in CLASSES if c.name == "glider")
+    record = make_references.write_references(tmp_path, classes=glider)
+    made = load_references(tmp_path, glider)
     shipped = load_references()
     assert [v.distance_m for v in made.of("glider")] == [v.distance_m for v in shipped.of("glider")]
     for a, b in zip(made.of("glider"), shipped.of("glider")):
@@ -38,10 +40,10 @@ def test_shipped_references_are_small_and_complete():
     refs = load_references()
     # about 0.86 MB of object and level landscape sheets, 0.34 MB of seabed views at 32 px
     assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_250_000
-    for kind in CLASSES:
-        views = refs.of(kind)
+    for kind in refs.names:
+        views, near = refs.of(kind), close_m(CLASSES, kind)
         assert len(views) >= 20 and all(v.mask.any() for v in views)
-        assert any(v.distance_m <= CLOSE_M[kind] for v in views) and any(v.distance_m > CLOSE_M[kind] for v in views)
+        assert any(v.distance_m <= near for v in views) and any(v.distance_m > near for v in views)
     assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
     assert Counter(kind for kind, _ in refs.seabed) == {
         kind: make_references.SEABED_VIEWS for kind in ("plain", "hill", "canyon")
@@ -56,12 +58,12 @@ def test_shipped_references_are_small_and_complete():
 def test_the_close_model_is_fitted_on_the_reference_views(embedded):
     refs = load_references()
     model = embedded.detector.close_model
-    for kind in CLASSES:  # it separates the reference views it was fitted on, nearly always
+    for kind in refs.names:  # it separates the reference views it was fitted on, nearly always
         right = total = 0
         for view in refs.of(kind):
             for d, cues in embedded.detector._found(view.rgb):
                 if d.label == kind:
-                    right += model.close(kind, cues) == (view.distance_m <= CLOSE_M[kind])
+                    right += model.close(kind, cues) == (view.distance_m <= close_m(CLASSES, kind))
                     total += 1
         assert total >= 0.8 * len(refs.of(kind)) and right >= 0.9 * total, (kind, right, total)
 
@@ -105,3 +107,22 @@ def test_a_corrupt_references_json_is_an_input_error_naming_the_folder(tmp_path,
     with pytest.raises(InputError) as err:
         load_references(tmp_path)
     assert str(err.value).startswith(f"{tmp_path}: ") and fragment in str(err.value)
+
+
+def test_a_class_without_reference_views_says_how_to_give_them(tmp_path):
+    path = tmp_path / "knowledge.xml"
+    path.write_text(
+        default_knowledge_path().read_text().replace("<landscape ", '<target name="frame"/>\n<landscape ', 1)
+    )
+    with pytest.raises(InputError, match=r"no reference views of 'frame'; give its knowledge entry <perception refer"):
+        load_references(REFERENCE_DIR, object_classes(str(path)))
+    (tmp_path / "refs").mkdir()
+    (tmp_path / "refs" / "references.json").write_text(json.dumps({"frame": [32, 32], "objects": []}))
+    own = tmp_path / "own.xml"  # another file: the classes of a path are read once
+    own.write_text(
+        path.read_text().replace(
+            '<target name="frame"/>', '<target name="frame"><perception references="refs"/></target>'
+        )
+    )
+    with pytest.raises(InputError, match=r"frame \[32, 32\] differs from the references folder's \[64, 64\]"):
+        load_references(REFERENCE_DIR, object_classes(str(own)))

@@ -16,7 +16,9 @@ from oceanplan.perception.embedded import EmbeddedPerception
 from oceanplan.perception.make_references import aim, target_point
 from oceanplan.perception.references import REFERENCE_DIR, load_references
 from oceanplan.perception.train_verifier import TrainConfig, main
-from oceanplan.perception.verifier import FEATURES, META, WEIGHTS, Candidate, Verifier
+from oceanplan.perception.verifier import CUES, META, WEIGHTS, Candidate, Verifier, features
+
+FEATURES = features(load_references(REFERENCE_DIR).names)
 
 
 def test_the_shipped_verifier_comes_with_the_config_and_figures_that_made_it():
@@ -37,7 +39,7 @@ def test_the_embedded_backend_uses_the_learnt_check_unless_rules_are_configured(
 def test_a_verifier_rejects_below_its_threshold_and_reports_its_probability():
     verifier = Verifier.load(REFERENCE_DIR)
     blob = Candidate("warship", 0.5, 40, (10, 50, 29, 53), (64, 64), np.array([1.0, 1.5, 0.1, 0.3, 0.05]))
-    p = float(verifier.probabilities(blob.features()[None])[0])
+    p = float(verifier.probabilities(blob.features(verifier.classes)[None])[0])
     assert 0.0 <= p <= 1.0
     assert verifier(blob) == (p if p >= verifier.threshold else None)
 
@@ -87,6 +89,7 @@ SHIPPED_META = json.loads((REFERENCE_DIR / META).read_text())
         ({"scale": [0.0] * len(FEATURES)}, None, "none 0"),
         ({"scale": [1e999] * len(FEATURES)}, None, "'scale' must be"),
         ({"threshold": "high"}, None, "'threshold' must be a number in [0, 1]"),
+        ({"features": [f"c{k}" for k in range(300)] + list(CUES)}, None, "reads 1 to 256 class names then"),
         ({"hidden": 8}, None, "verifier.pt: not the weights of the network verifier.json describes"),
         (None, b"not a checkpoint", "verifier.pt: not the weights of the network verifier.json describes"),
     ],
@@ -101,6 +104,7 @@ SHIPPED_META = json.loads((REFERENCE_DIR / META).read_text())
         "zero scale",
         "infinite scale",
         "string threshold",
+        "too many classes",
         "other width",
         "corrupt weights",
     ],

@@ -10,11 +10,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from oceanplan.errors import InputError
+from oceanplan.perception.classes import object_classes
 from oceanplan.perception.landscape import KIND_WORDS
-from oceanplan.perception.references import CLASSES
 from oceanplan.perception.vision_prompt import parse_answer
 from oceanplan.types import POSITIONS
 
+CLASSES = tuple(c.name for c in object_classes())
 FUZZ = settings(max_examples=200, deadline=5000, suppress_health_check=[HealthCheck.too_slow])
 WORDS = st.sampled_from(
     [*CLASSES, "coral reef", "whale", *POSITIONS, "ahead", "center", "up", *KIND_WORDS.values(), "lava", "left"]
