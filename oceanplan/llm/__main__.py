@@ -59,6 +59,7 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
     from oceanplan.config import load_config
     from oceanplan.llm.goals import ground_goals, split_goals
     from oceanplan.llm.grounding import make_grounder
+    from oceanplan.llm.knowledge import load_knowledge
     from oceanplan.llm.observations import parse_landscape, parse_seen
     from oceanplan.llm.planner import default_problem, find_backend, make_planner
     from oceanplan.llm.semantic_map import SemanticMap
@@ -80,7 +81,7 @@ def run(args: argparse.Namespace, closing: contextlib.ExitStack) -> dict:
             raise InputError(f"cannot open the log file: {exc.strerror}", where=str(args.log)) from None
         closing.callback(stream.close)
         log = functools.partial(print, file=stream, flush=True)
-    problem = default_problem()
+    problem = default_problem(load_knowledge(config.llm.knowledge or None))
     known = {o.name for o in problem.all_objects if o.type.name == "target"}
     for obs in scene.objects:
         if obs.label not in known:

@@ -40,6 +40,9 @@ class TargetKnowledge:
     size_m: float = 0.0
     """Its largest extent (a hull's length): a camera whose view holds part of it sees it, so a look rules
     it out over more ground than the footprint (0: a point)."""
+    perception: tuple[tuple[str, str], ...] = ()
+    """The attributes of its <perception> element, as written: the perception package reads them
+    (oceanplan/perception/classes.py)."""
 
 
 @dataclass(frozen=True)
@@ -95,6 +98,7 @@ def _attr(element: Element, name: str, where: str) -> str:
 def _target(element: Element, where: str) -> TargetKnowledge:
     name = _attr(element, "name", where)
     description, synonyms, hints = "", [], []
+    perception: tuple[tuple[str, str], ...] = ()
     for child in element:
         if child.tag == "description":
             description = _text(child, where)
@@ -102,9 +106,12 @@ def _target(element: Element, where: str) -> TargetKnowledge:
             synonyms.append(_text(child, where))
         elif child.tag == "hint":
             hints.append(Hint(_attr(child, "where", where), _text(child, where)))
+        elif child.tag == "perception":
+            perception = tuple(sorted(child.attrib.items()))
         else:
             raise InputError(
-                f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, hint", where=where
+                f"unexpected <{child.tag}> in <target name={name!r}>; expected description, synonym, hint, perception",
+                where=where,
             )
     label = element.get("label") or name.replace("_", " ")
     sonar = element.get("sonar_pd")
@@ -121,7 +128,7 @@ def _target(element: Element, where: str) -> TargetKnowledge:
         size_m = -1.0
     if not (math.isfinite(size_m) and size_m >= 0.0):
         raise InputError(f"<target name={name!r}> size_m={size!r}: expected a length in metres >= 0", where=where)
-    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd, size_m)
+    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd, size_m, perception)
 
 
 def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
@@ -158,6 +165,9 @@ def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
     names = [t.name for t in targets]
     if len(set(names)) != len(names):
         raise InputError(f"a target is listed twice: {', '.join(names)}", where=where)
+    # a file that makes a thing a target (a buoy) while still listing it among the others means the target
+    words = {w.lower() for t in targets for w in (t.name.replace("_", " "), t.label, *t.synonyms)}
+    others = [o for o in others if o.lower() not in words]
     return Knowledge(tuple(targets), tuple(landscapes), tuple(others), where)
 
 
