@@ -83,7 +83,6 @@ class BeliefSearch:
         self.ratio = setup.config.switch_ratio
         self.speed = setup.speed_mps
         self.current: tuple[float, float] | None = None
-        self.kind = "landscape"
 
     def places(self, state: SearchState) -> tuple[Place, ...]:
         found = list(candidates(state.belief, state.x, state.y, k=self.k, speed_mps=self.speed))
@@ -92,11 +91,6 @@ class BeliefSearch:
         if self.current is not None:  # the place being searched, or the candidate that took over its ground
             cx, cy = self.current
             near = [p for p in found if math.hypot(p.x - cx, p.y - cy) <= KEEP_M]
-            if not near and self.kind in ("frontier", "landscape") and not state.belief.explored(cx, cy, KEEP_M / 2):
-                # fallen out of the k best but not searched yet: weighed again, not dropped (a near-uniform
-                # prior reorders far places every phase, and chasing each one searches none)
-                near = [place_at(state.belief, cx, cy, state.x, state.y, self.kind, speed_mps=self.speed)]
-                found.append(near[0])
             kept = max(near, key=lambda p: p.score, default=None)
             if kept is not None and kept.score * self.ratio >= found[0].score:
                 found.remove(kept)
@@ -107,8 +101,8 @@ class BeliefSearch:
             if lead.score >= max((block_rate(p, pd, self.speed) for p in found if p.kind != "contact"), default=0.0):
                 found.remove(lead)
                 found.insert(0, lead)
-        self.current, self.kind = (found[0].x, found[0].y), found[0].kind
-        return tuple(found[: self.k])
+        self.current = (found[0].x, found[0].y)
+        return tuple(found)
 
 
 class PatternSearch:

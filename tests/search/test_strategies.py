@@ -93,30 +93,6 @@ def test_belief_search_goes_where_the_prior_puts_the_target_and_keeps_its_place(
     assert again[0].name == first[0].name  # hysteresis: no dithering on the way there
 
 
-def test_belief_search_keeps_a_place_that_fell_out_of_the_k_best_by_a_little():
-    """Ten equal patches in a ring 400 m out; the chosen one loses 10 % against all others (less than the
-    switch ratio): it drops below the k best offered, yet stays the goal, weighed again."""
-    belief = BeliefMap(3000.0)
-    prior = np.full((belief.n, belief.n), 1.0)
-    spots = [(1000.0 + 400.0 * math.cos(a), 1000.0 + 400.0 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 11)[:-1]]
-    for x, y in spots:
-        iy, ix = belief.cell(x, y)
-        prior[iy - 6 : iy + 6, ix - 6 : ix + 6] = 400.0
-    belief.set_prior_cells(prior)
-    strategy = make_strategy(_setup("belief"))
-    first = strategy.places(SearchState(belief, 1000.0, 1000.0, 0.0, 0.0))[0]
-    chosen = min(spots, key=lambda s: math.hypot(s[0] - first.x, s[1] - first.y))
-    for x, y in spots:
-        if (x, y) != chosen:
-            iy, ix = belief.cell(x, y)
-            prior[iy - 6 : iy + 6, ix - 6 : ix + 6] = 440.0
-    belief.set_prior_cells(prior)
-    offered = make_strategy(_setup("belief")).places(SearchState(belief, 1000.0, 1000.0, 0.0, 30.0))
-    assert math.hypot(offered[0].x - first.x, offered[0].y - first.y) > 75.0  # afresh, another patch leads
-    again = strategy.places(SearchState(belief, 1000.0, 1000.0, 0.0, 30.0))
-    assert again[0].name == first.name and len(again) == SearchConfig().candidates
-
-
 def _contact(belief: BeliefMap, x: float, y: float) -> None:
     """A sonar contact confirmed by two pings."""
     for t in (0.0, 1.0):
