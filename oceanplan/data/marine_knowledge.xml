@@ -10,8 +10,6 @@
   target/@sonar_pd is how often a downward multibeam passing over one marks it as standing off the
   seabed (measured on development worlds by benchmarks/bench_sonar.py): a wreck stands metres high,
   a reef's corals a metre or two, a glider is a slender body in the water column.
-  target/@size_m is its largest extent (a hull's length, a reef's span): a camera that has part of it in
-  view sees it, so a look rules it out a quarter of that beyond the ground the view covered.
   target/perception holds what the embedded detector and the reference renderer need of the class
   (oceanplan/perception/classes.py lists every attribute and its default): close_m, the distance within
   which it is 'close'; prior, how often a pixel shows it; smooth_px, neighbours its colour scores are
@@ -21,7 +19,7 @@
   its own reference images (relative to this file; default: the configured references folder).
 -->
 <marine_knowledge>
-  <target name="warship" label="warship" sonar_pd="0.85" size_m="36">
+  <target name="warship" label="warship" sonar_pd="0.85">
     <description>A naval ship that sank or was aborted; it lies still on the seabed as a wreck</description>
     <synonym>shipwreck</synonym>
     <synonym>wreck</synonym>
@@ -36,7 +34,7 @@
          the visibility range is never a speck and fills its box, while grey specks strewn over far seabed do not -->
     <perception close_m="10" prior="0.005" smooth_px="3" min_area="0.006" min_fill="0.12" view_range_m="12 34" aim_m="2.5"/>
   </target>
-  <target name="glider" label="glider" sonar_pd="0.1" size_m="2.4">
+  <target name="glider" label="glider" sonar_pd="0.1">
     <description>An underwater glider, a slender winged robot that drifts through the water column collecting data</description>
     <synonym>underwater glider</synonym>
     <synonym>AUV glider</synonym>
@@ -48,7 +46,7 @@
          and of a wreck only when mostly enclosed by it (Mission 2 shows one beside the warship); its origin is its axis -->
     <perception close_m="4" prior="0.15" part_of="coral_reef:0 warship:0.12" view_range_m="2.5 25" aim_m="0"/>
   </target>
-  <target name="coral_reef" label="coral reef" sonar_pd="0.3" size_m="11">
+  <target name="coral_reef" label="coral reef" sonar_pd="0.3">
     <description>A living reef built by corals, colourful and rough, rising from the seabed</description>
     <synonym>reef</synonym>
     <synonym>coral</synonym>

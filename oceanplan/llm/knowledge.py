@@ -6,7 +6,6 @@ rejected before anything expands; every error names the file.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -37,9 +36,6 @@ class TargetKnowledge:
     hints: tuple[Hint, ...]
     sonar_pd: float | None = None
     """How often a downward multibeam passing over one marks it as a contact (None: not known)."""
-    size_m: float = 0.0
-    """Its largest extent (a hull's length): a camera whose view holds part of it sees it, so a look rules
-    it out over more ground than the footprint (0: a point)."""
     perception: tuple[tuple[str, str], ...] = ()
     """The attributes of its <perception> element, as written: the perception package reads them
     (oceanplan/perception/classes.py)."""
@@ -121,14 +117,7 @@ def _target(element: Element, where: str) -> TargetKnowledge:
         sonar_pd = -1.0
     if sonar_pd is not None and not 0.0 < sonar_pd < 1.0:
         raise InputError(f"<target name={name!r}> sonar_pd={sonar!r}: expected a probability in (0, 1)", where=where)
-    size = element.get("size_m", "0")
-    try:
-        size_m = float(size)
-    except ValueError:
-        size_m = -1.0
-    if not (math.isfinite(size_m) and size_m >= 0.0):
-        raise InputError(f"<target name={name!r}> size_m={size!r}: expected a length in metres >= 0", where=where)
-    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd, size_m, perception)
+    return TargetKnowledge(name, label, description, tuple(synonyms), tuple(hints), sonar_pd, perception)
 
 
 def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:

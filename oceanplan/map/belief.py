@@ -18,7 +18,6 @@ import math
 from collections.abc import Hashable, Mapping
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from oceanplan.errors import InputError
@@ -86,7 +85,6 @@ class BeliefMap:
         level_m: float = 3.0,
         trend_scale_m: float = 1.5,
         prior_floor: float = 0.05,
-        target_reach_m: float = 0.0,
     ) -> None:
         if not (size_m > 0 and cell_m > 0 and cell_m <= size_m):
             raise InputError(f"a map of {size_m!r} m with {cell_m!r} m cells", where="belief map")
@@ -98,7 +96,6 @@ class BeliefMap:
         self.kinds = tuple(kinds)
         self.recovered_after_s = recovered_after_s
         self.prior_floor = prior_floor
-        self.target_reach_m = target_reach_m
         self.n = n = math.ceil(size_m / cell_m - 1e-9)
         self.centres = (np.arange(n) + 0.5) * cell_m
         """Cell centre coordinates along either axis (m)."""
@@ -140,21 +137,6 @@ class BeliefMap:
         self._prior = np.full((n, n), 1.0 / (n * n))
         self._posterior: np.ndarray | None = None
 
-    @property
-    def target_reach_m(self) -> float:
-        """How far beyond a footprint a target's centre may lie and part of it still be in view (a
-        quarter of its size: `TargetKnowledge.size_m` / 4); set per target, it widens what a look rules out."""
-        return self._reach_m
-
-    @target_reach_m.setter
-    def target_reach_m(self, reach_m: float) -> None:
-        if not (math.isfinite(reach_m) and reach_m >= 0.0):
-            raise InputError(f"target reach {reach_m!r} m; expected >= 0", where="belief map")
-        self._reach_m = float(reach_m)
-        k = round(reach_m / self.cell_m)
-        yy, xx = np.mgrid[-k : k + 1, -k : k + 1]
-        self._grow = (xx * xx + yy * yy <= k * k).astype(np.uint8)
-
     # ---- what the classes are ----------------------------------------------------------------------
     @property
     def classes(self) -> tuple[str, ...]:
@@ -183,17 +165,14 @@ class BeliefMap:
     ) -> int:
         """One camera frame's seabed footprint (the sector of half-angle fov/2 about `heading_rad`, ENU: 0 =
         east, counter-clockwise, from `near_m` out to the horizontal `range_m`) looked at, seeing nothing of
-        the target: nor of one centred within `target_reach_m` of the footprint, part of which was in view.
-        Frames with the same `sweep` key count one look per cell: overlapping views of one sweep are not
-        independent chances. `pd` overrides the map's detection probability for this look (a
+        the target. Frames with the same `sweep` key count one look per cell: overlapping views of one
+        sweep are not independent chances. `pd` overrides the map's detection probability for this look (a
         seabed near the edge of the visibility is seen worse). Returns the number of cells covered."""
         self.x, self.y, self.time_s = x, y, max(self.time_s, time_s)
         c, n = self.cell_m, self.n
         r = max(float(range_m), 0.0)
-        grow = self._grow.shape[0] // 2
-        pad = grow * c  # the window holds the footprint grown by the target's reach
-        ix0, ix1 = max(int((x - r - pad) // c), 0), min(int((x + r + pad) // c) + 1, n)
-        iy0, iy1 = max(int((y - r - pad) // c), 0), min(int((y + r + pad) // c) + 1, n)
+        ix0, ix1 = max(int((x - r) // c), 0), min(int((x + r) // c) + 1, n)
+        iy0, iy1 = max(int((y - r) // c), 0), min(int((y + r) // c) + 1, n)
         if ix0 >= ix1 or iy0 >= iy1:
             return 0
         dx = self.centres[ix0:ix1][None, :] - x
@@ -211,13 +190,12 @@ class BeliefMap:
         self.looks[win][mask] += 1
         self.camera_at[win][mask] = time_s
         self.echo[win][mask] = 1.0  # the camera's look replaces what the sonar's contact suggested
-        ruled = cv2.dilate(mask.view(np.uint8), self._grow) > 0 if grow else mask
-        miss = ruled
+        miss = mask
         if sweep is not None:
             sid = self._sweep_ids.setdefault(sweep, len(self._sweep_ids))
             seen = self._sweep[win]
-            miss = ruled & (seen != sid)
-            seen[ruled] = sid
+            miss = mask & (seen != sid)
+            seen[mask] = sid
         self._searched(win, mask, miss, time_s, self.pd if pd is None else pd)
         if landscape:
             self.landscape.add(win, mask, landscape)

@@ -126,8 +126,6 @@ class Mission:
                 config.search.pd,
             )
             search = config.search
-            if self.command_target:
-                self.belief.target_reach_m = knowledge.target(self.command_target).size_m / 4
             known = knowledge.target(self.command_target).sonar_pd if self.command_target else None
             self.sonar = (
                 SonarSettings(known or search.sonar_pd, search.contact_false_rate, search.contact_m)

@@ -39,8 +39,6 @@ def test_shipped_knowledge_matches_the_domain(knowledge, auv_problem):
         > knowledge.target("coral_reef").sonar_pd
         > knowledge.target("glider").sonar_pd
     )  # a sonar sees a wreck far better than a slender glider
-    sizes = [knowledge.target(t).size_m for t in ("warship", "coral_reef", "glider")]
-    assert sizes == sorted(sizes, reverse=True) and sizes[-1] > 0
 
 
 @pytest.mark.parametrize(
@@ -60,8 +58,6 @@ def test_shipped_knowledge_matches_the_domain(knowledge, auv_problem):
         ),
         ("<marine_knowledge><other>fish</other></marine_knowledge>", "no <target> elements"),
         ("<marine_knowledge><target name='warship' sonar_pd='high'/></marine_knowledge>", "expected a probability"),
-        ("<marine_knowledge><target name='warship' size_m='-3'/></marine_knowledge>", "expected a length in metres"),
-        ("<marine_knowledge><target name='warship' size_m='big'/></marine_knowledge>", "size_m='big'"),
     ],
 )
 def test_bad_xml_is_rejected_naming_the_file(tmp_path, text, fragment):

@@ -36,22 +36,6 @@ def test_look_lowers_footprint_by_one_minus_pd_and_raises_the_rest():
     assert bm.misses[inside].max() == 1
 
 
-def test_a_large_target_is_ruled_out_beyond_the_footprint_which_it_overlaps():
-    """A 36 m hull centred 8 m outside the view still has part of it in view: the look rules it out there
-    too, though the ground there stays uncovered."""
-    point, hull = BeliefMap(200.0, pd=0.8), BeliefMap(200.0, pd=0.8, target_reach_m=9.0)
-    for bm in (point, hull):
-        bm.look(100.0, 100.0, 0.0, 80.0, 25.0)
-    assert (point.looks == hull.looks).all() and (point.covered == hull.covered).all()
-    beside = cell(hull, 100.0 + 25.0 + 7.0, 100.0)  # 7 m beyond the footprint's far edge, straight ahead
-    assert point.survival[beside] == 1.0 and hull.survival[beside] == pytest.approx(0.2)
-    far = cell(hull, 100.0 + 25.0 + 20.0, 100.0)
-    assert hull.survival[far] == 1.0
-    assert (hull.survival < 1).sum() > 1.5 * (point.survival < 1).sum()
-    with pytest.raises(InputError, match="target reach -1"):
-        hull.target_reach_m = -1.0
-
-
 def test_footprint_is_a_sector_ahead():
     bm = BeliefMap(200.0)
     bm.look(100.0, 100.0, 0.0, 80.0, 25.0)  # heading east (ENU: 0 = east)
