@@ -14,7 +14,7 @@ import pytest
 
 from oceanplan.config import Config, LLMConfig, MissionConfig, VLMConfig
 from oceanplan.errors import InputError
-from oceanplan.llm.grounding import ground_command
+from oceanplan.llm.grounding import make_grounder
 from oceanplan.llm.knowledge import default_knowledge_path, load_knowledge
 from oceanplan.mission.__main__ import run_mission
 from oceanplan.perception import make_references
@@ -94,6 +94,11 @@ def added(tmp_path_factory) -> Path:
     record = json.loads((frame.references / "references.json").read_text())
     assert len(record["objects"]) >= 20 and {o["kind"] for o in record["objects"]} == {"instrument_frame"}
     return knowledge
+
+
+def ground_command(command: str, config: LLMConfig):
+    """The single-target grounding a mission does before it starts."""
+    return make_grounder(config).ground(command)
 
 
 def test_the_class_is_grounded_from_the_users_knowledge_file_only(added, tmp_path):
