@@ -36,7 +36,8 @@ from sim.objects import OBJECT_KINDS, ObjectSpec
 from sim.seeds import SEED_MAX
 from sim.sensors import NoiseSpec
 from sim.shapes import GEOMETRIES, PartSpec, ShapeSpec
-from sim.spec import Scenario, ScenarioError, Start, check, shown, start_heading, validate
+from sim.spec import Scenario, ScenarioError, Start, check, start_heading, validate
+from sim.tables import NUM, Table, is_number
 from sim.terrain import REGION_KINDS, RegionDisc
 from sim.vehicle import VehicleParams
 
@@ -57,85 +58,13 @@ __all__ = [
     "validate",
 ]
 
-_NUM = (int, float)
-_NAMES = {_NUM: "a number", int: "an integer", str: "a string", list: "a list"}
-_PAIR = "a list of two numbers [x, y]"
 
-
-def _number(value: Any) -> bool:
-    """A JSON/TOML number (true and false are not)."""
-    return isinstance(value, _NUM) and not isinstance(value, bool)
-
-
-class _Section:
-    """Typed access to one table of a scenario file; every read key is ticked off so leftovers can
-    be reported as unknown. Types are checked here, as they are read; ranges by :func:`validate`."""
-
-    def __init__(self, source: str, path: str, data: Any):
-        if not isinstance(data, dict):
-            what = f"'{path}' must be a table" if path else "the file must hold a table of keys"
-            raise ScenarioError(f"{source}: {what}, got {type(data).__name__}")
-        self.source, self.path, self.data = source, path, data
-        self.used: set[str] = set()
-
-    def _key(self, key: str) -> str:
-        return f"{self.path}.{key}" if self.path else key
-
-    def fail(self, key: str, expected: str, got: Any = None) -> ScenarioError:
-        tail = "" if got is None else f", got {shown(got)}"
-        return ScenarioError(f"{self.source}: key '{self._key(key)}': expected {expected}{tail}")
-
-    def get(self, key: str, types: Any, default: Any = ..., check: Any = None, expected: str = "") -> Any:
-        self.used.add(key)
-        if key not in self.data:
-            if default is ...:
-                raise ScenarioError(f"{self.source}: missing key '{self._key(key)}' ({expected or 'required'})")
-            return default
-        value = self.data[key]
-        wanted = types if isinstance(types, tuple) else (types,)
-        if (isinstance(value, bool) and bool not in wanted) or not isinstance(value, types):
-            raise self.fail(key, expected or _NAMES.get(types, str(types)), value)
-        if check is not None and not check(value):
-            raise self.fail(key, expected, value)
-        return self.number(key, value) if types is _NUM else value
-
-    def number(self, key: str, value: int | float) -> float:
-        try:
-            return float(value)
-        except OverflowError:  # a JSON integer of hundreds of digits
-            raise self.fail(key, "a finite number", value) from None
-
-    def _pair(self, key: str, value: Any) -> tuple[float, float]:
-        if not isinstance(value, list) or len(value) != 2 or not all(_number(a) for a in value):
-            raise self.fail(key, _PAIR, value)
-        return self.number(key, value[0]), self.number(key, value[1])
-
-    def section(self, key: str) -> _Section:
-        self.used.add(key)
-        return _Section(self.source, self._key(key), self.data.get(key, {}))
-
-    def point(self, key: str, default: list[float]) -> tuple[float, float]:
-        return self._pair(key, self.get(key, list, default, expected=_PAIR))
-
-    def points(self, key: str) -> tuple[tuple[float, float], ...]:
-        """A list of [x, y] waypoints, each checked: ``path = [[1, "a"]]`` names ``path[0]``."""
-        value = self.get(key, list, [], expected="a list of [x, y] waypoints")
-        return tuple(self._pair(f"{key}[{k}]", q) for k, q in enumerate(value))
-
-    def done(self) -> None:
-        extra = sorted(set(self.data) - self.used)
-        if extra:
-            raise ScenarioError(
-                f"{self.source}: unknown key '{self._key(extra[0])}' (allowed: {', '.join(sorted(self.used))})"
-            )
-
-
-def _trigger(sec: _Section) -> Trigger:
+def _trigger(sec: Table) -> Trigger:
     t = Trigger(
-        time_s=sec.get("time_s", _NUM, None),
-        x=sec.get("x", _NUM, None),
-        y=sec.get("y", _NUM, None),
-        radius_m=sec.get("radius_m", _NUM, 10.0),
+        time_s=sec.get("time_s", NUM, None),
+        x=sec.get("x", NUM, None),
+        y=sec.get("y", NUM, None),
+        radius_m=sec.get("radius_m", NUM, 10.0),
     )
     if (t.x is None) != (t.y is None):
         raise sec.fail("x", "both x and y for a place trigger")
@@ -143,34 +72,34 @@ def _trigger(sec: _Section) -> Trigger:
     return t
 
 
-def _fault(sec: _Section) -> Fault:
+def _fault(sec: Table) -> Fault:
     kind = sec.get("type", str, ..., lambda v: v in FAULT_TYPES, f"one of {sorted(FAULT_TYPES)}")
     trigger = _trigger(sec.section("trigger"))
     f: Fault
     if kind == "thruster_degradation":
-        f = ThrusterDegradation(factor=sec.get("factor", _NUM, 0.2), trigger=trigger)
+        f = ThrusterDegradation(factor=sec.get("factor", NUM, 0.2), trigger=trigger)
     elif kind == "lateral_gust":
         f = LateralGust(
-            speed_mps=sec.get("speed_mps", _NUM, 3.0),
+            speed_mps=sec.get("speed_mps", NUM, 3.0),
             side=sec.get("side", str, "left"),
-            ramp_s=sec.get("ramp_s", _NUM, 1.0),
-            duration_s=sec.get("duration_s", _NUM, 4.0),
+            ramp_s=sec.get("ramp_s", NUM, 1.0),
+            duration_s=sec.get("duration_s", NUM, 4.0),
             trigger=trigger,
         )
     else:
         f = MovingObstacle(
             name=sec.get("object", str, "glider"),
-            distance_m=sec.get("distance_m", _NUM, 8.0),
-            lateral_m=sec.get("lateral_m", _NUM, 3.0),
+            distance_m=sec.get("distance_m", NUM, 8.0),
+            lateral_m=sec.get("lateral_m", NUM, 3.0),
             side=sec.get("side", str, "left"),
-            speed_mps=sec.get("speed_mps", _NUM, 0.6),
+            speed_mps=sec.get("speed_mps", NUM, 0.6),
             trigger=trigger,
         )
     sec.done()
     return f
 
 
-def _start(st: _Section, size: float, seed: int) -> Start:
+def _start(st: Table, size: float, seed: int) -> Start:
     heading = st.get(
         "heading_deg",
         (int, float, str),
@@ -179,9 +108,9 @@ def _start(st: _Section, size: float, seed: int) -> Start:
         'a heading in degrees or "random"',
     )
     start = Start(
-        st.get("x", _NUM, size / 2),
-        st.get("y", _NUM, size / 2),
-        st.get("depth_m", _NUM, 8.0),
+        st.get("x", NUM, size / 2),
+        st.get("y", NUM, size / 2),
+        st.get("depth_m", NUM, 8.0),
         0.0 if heading == "random" else math.radians(st.number("heading_deg", heading)),
         heading == "random",
     )
@@ -189,23 +118,23 @@ def _start(st: _Section, size: float, seed: int) -> Start:
     return replace(start, heading=start_heading(start, seed)) if start.random_heading else start
 
 
-def _region(sec: _Section) -> RegionDisc:
+def _region(sec: Table) -> RegionDisc:
     region = RegionDisc(
         sec.get("kind", str, ..., expected=f"one of {list(REGION_KINDS)}"),
-        sec.get("x", _NUM),
-        sec.get("y", _NUM),
-        sec.get("radius_m", _NUM, ..., expected="a radius > 0 m"),
+        sec.get("x", NUM),
+        sec.get("y", NUM),
+        sec.get("radius_m", NUM, ..., expected="a radius > 0 m"),
     )
     sec.done()
     return region
 
 
-def _shape(sec: _Section) -> ShapeSpec:
+def _shape(sec: Table) -> ShapeSpec:
     """A ``[shapes.KIND]`` table (:mod:`sim.shapes`); the counts of each part's numbers are checked by validate."""
 
-    def numbers(part: _Section, key: str, default: Any = ...) -> tuple[float, ...]:
+    def numbers(part: Table, key: str, default: Any = ...) -> tuple[float, ...]:
         value = part.get(key, list, default, expected="a list of numbers")
-        if not all(_number(v) for v in value):
+        if not all(is_number(v) for v in value):
             raise part.fail(key, "a list of numbers", value)
         return tuple(part.number(key, v) for v in value)
 
@@ -218,45 +147,45 @@ def _shape(sec: _Section) -> ShapeSpec:
             raise part.fail("at" if len(at) != 3 else "rpy_deg", "a list of three numbers")
         parts.append(PartSpec(geometry, size, at, tuple(math.radians(a) for a in rpy), rgba))
         part.done()
-    shape = ShapeSpec(tuple(parts), sec.get("lift_m", _NUM, 0.0))
+    shape = ShapeSpec(tuple(parts), sec.get("lift_m", NUM, 0.0))
     sec.done()
     return shape
 
 
-def _object(sec: _Section, k: int, shapes: dict[str, ShapeSpec]) -> ObjectSpec:
+def _object(sec: Table, k: int, shapes: dict[str, ShapeSpec]) -> ObjectSpec:
     kind = sec.get("kind", str, ..., expected=f"one of {[*OBJECT_KINDS, *shapes]}")
     spec = ObjectSpec(
         kind,
         sec.get("name", str, f"{kind}{k}"),
-        sec.get("x", _NUM),
-        sec.get("y", _NUM),
-        sec.get("z", _NUM, None),
-        math.radians(sec.get("yaw_deg", _NUM, 0.0)),
+        sec.get("x", NUM),
+        sec.get("y", NUM),
+        sec.get("z", NUM, None),
+        math.radians(sec.get("yaw_deg", NUM, 0.0)),
         sec.points("path"),
-        sec.get("speed_mps", _NUM, 0.3),
+        sec.get("speed_mps", NUM, 0.3),
         shapes.get(kind),
     )
     sec.done()
     return spec
 
 
-def _tables(top: _Section, key: str, what: str) -> list[_Section]:
+def _tables(top: Table, key: str, what: str) -> list[Table]:
     """The tables of a list key (``[[objects]]``), each named by its index."""
     items = top.get(key, list, [], expected=f"a list of {what} tables")
-    return [_Section(top.source, f"{top._key(key)}[{k}]", item) for k, item in enumerate(items)]
+    return [Table(top.source, f"{top._key(key)}[{k}]", item) for k, item in enumerate(items)]
 
 
 def parse(data: Any, source: str = "<scenario>") -> Scenario:
     """Build a :class:`Scenario` from already-decoded TOML/JSON data: every key's type is checked as it is
     read (every element of a list too) and unknown keys are refused; :func:`validate` then checks every
     value (finite, in range, a known kind), so a file meets the checks any world meets."""
-    top = _Section(source, "", data)
+    top = Table(source, "", data)
     name = top.get("name", str, Path(source).stem)
     world = top.section("world")
-    size = world.get("size_m", _NUM, 2000.0)
-    tile_m = world.get("tile_m", _NUM, 48.0)
+    size = world.get("size_m", NUM, 2000.0)
+    tile_m = world.get("tile_m", NUM, 48.0)
     samples = world.get("tile_samples", int, 25)
-    visibility = world.get("visibility_m", _NUM, 25.0)
+    visibility = world.get("visibility_m", NUM, 25.0)
     world.done()
     # checked here too, not only by validate: a random start heading is drawn from it first
     seed = top.get("seed", int, 0, lambda v: 0 <= v <= SEED_MAX, f"an integer from 0 to {SEED_MAX}")
@@ -276,21 +205,19 @@ def parse(data: Any, source: str = "<scenario>") -> Scenario:
                 f"(one of {names_seen}), got {f.name!r}"
             )
     cur = top.section("current")
-    current = CurrentSpec(
-        cur.point("mean", [0.0, 0.0]), cur.get("eddy_mps", _NUM, 0.0), cur.get("scale_m", _NUM, 400.0)
-    )
+    current = CurrentSpec(cur.point("mean", [0.0, 0.0]), cur.get("eddy_mps", NUM, 0.0), cur.get("scale_m", NUM, 400.0))
     cur.done()
     veh = top.section("vehicle")
     vehicle = VehicleParams(
-        min_depth_m=veh.get("min_depth_m", _NUM, 0.0), buoyancy_rise_mps=veh.get("buoyancy_rise_mps", _NUM, 0.02)
+        min_depth_m=veh.get("min_depth_m", NUM, 0.0), buoyancy_rise_mps=veh.get("buoyancy_rise_mps", NUM, 0.02)
     )
     veh.done()
     cam = top.section("camera")
     size_px = (cam.get("width", int, 64), cam.get("height", int, 64))
-    fov = cam.get("fov_deg", _NUM, 80.0)
+    fov = cam.get("fov_deg", NUM, 80.0)
     cam.done()
     noise_sec = top.section("noise")
-    noise = NoiseSpec(**{k.name: noise_sec.get(k.name, _NUM, k.default) for k in dataclasses.fields(NoiseSpec)})
+    noise = NoiseSpec(**{k.name: noise_sec.get(k.name, NUM, k.default) for k in dataclasses.fields(NoiseSpec)})
     noise_sec.done()
     scen = Scenario(
         name=name,
