@@ -63,6 +63,11 @@ def _response(status: str, body: bytes, *headers: str) -> bytes:
     return ("\r\n".join(lines) + "\r\n\r\n").encode() + body
 
 
+KEEP_ALIVE = ("lie", "echo")
+"""Modes whose replies are whole: the connection then serves the client's next request, as HTTP/1.1 does
+(closing it instead would race a client that reuses it)."""
+
+
 class Hostile(socketserver.BaseRequestHandler):
     """One connection: read the request, then misbehave as `server.mode` says."""
 
@@ -71,11 +76,13 @@ class Hostile(socketserver.BaseRequestHandler):
     def handle(self) -> None:
         sock = self.request
         sock.settimeout(5.0)
+        self.server.connections += 1
         with contextlib.suppress(OSError):  # the client timed out, refused the reply and left
-            request = _read_request(sock)
-            if request is not None:
+            while (request := _read_request(sock)) is not None:
                 self.server.requests.append(request)
                 getattr(self, f"_{self.server.mode}")(sock, request)
+                if self.server.mode not in KEEP_ALIVE:
+                    break
 
     def _completion(self, request: dict) -> bytes:
         return completion(self.server.content, (request["body"] or {}).get("model", "hostile")).encode()
@@ -137,6 +144,7 @@ class HostileServer(socketserver.ThreadingTCPServer):
         super().__init__(("127.0.0.1", 0), Hostile)
         self.mode, self.content, self.interval, self.size = mode, content, interval, size
         self.requests: list[dict] = []
+        self.connections = 0
         self.sent = 0
         self.stopping = threading.Event()
 

@@ -84,6 +84,7 @@ def test_ordinary_replies_pass_through_and_connections_are_reused():
         with httpx2.Client(transport=transport) as client, transport.deadline(5.0):
             replies = [client.post(f"{server.url}/chat/completions", json={"model": "m"}) for _ in range(2)]
     assert [r.status_code for r in replies] == [200, 200] and len(server.requests) == 2
+    assert server.connections == 1  # the second request went over the first one's connection
     assert replies[1].json()["model"] == "m"
 
 
