@@ -83,15 +83,21 @@ def min_yield(htn: HierarchicalProblem) -> dict[str, int]:
     return best
 
 
+def copy_classical(source: Problem, target: Problem) -> None:
+    """Give `target` the fluents (with their defaults), objects, actions and initial state of `source`: the
+    classical part a flat problem and a hierarchical one share."""
+    for fluent in source.fluents:
+        target.add_fluent(fluent, default_initial_value=source.fluents_defaults.get(fluent))
+    target.add_objects(source.all_objects)
+    target.add_actions(source.actions)
+    for fluent_exp, value in source.explicit_initial_values.items():
+        target.set_initial_value(fluent_exp, value)
+
+
 def flat_copy(htn: HierarchicalProblem) -> Problem:
     """The classical problem under the hierarchy: its fluents, objects, actions, state and goal."""
     flat = Problem(f"{htn.name}-primitive", environment=htn.environment)
-    for fluent in htn.fluents:
-        flat.add_fluent(fluent, default_initial_value=htn.fluents_defaults.get(fluent))
-    flat.add_objects(htn.all_objects)
-    flat.add_actions(htn.actions)
-    for fluent_exp, value in htn.explicit_initial_values.items():
-        flat.set_initial_value(fluent_exp, value)
+    copy_classical(htn, flat)
     for goal in htn.goals:
         flat.add_goal(goal)
     return flat

@@ -38,6 +38,7 @@ from unified_planning.model import Problem
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 
 from oceanplan.errors import InputError
+from oceanplan.task.hierarchy import copy_classical
 from oceanplan.task.problem import goal_of
 from oceanplan.types import Literal
 
@@ -52,12 +53,7 @@ GOAL_TASKS = {
 
 def _hierarchical_copy(problem: Problem) -> HierarchicalProblem:
     htn = HierarchicalProblem(f"{problem.name}-htn", environment=problem.environment)
-    for fluent in problem.fluents:
-        htn.add_fluent(fluent, default_initial_value=problem.fluents_defaults.get(fluent))
-    htn.add_objects(problem.all_objects)
-    htn.add_actions(problem.actions)
-    for fluent_exp, value in problem.explicit_initial_values.items():
-        htn.set_initial_value(fluent_exp, value)
+    copy_classical(problem, htn)
     return htn
 
 
