@@ -10,9 +10,10 @@ Steps (the paper's "Generalized LLM Planner"):
    is the prior: `prior_weights` scores each class a map cell may have - a landscape kind, a depth
    trend - by its best cosine similarity to the knowledge hints' `where` phrases (the reference's, when
    the command names one: "near coral reef" says where to look); the heuristic quotes the hint the
-   chosen place's description matches best. A place where the map saw the target (with a reference:
-   the reference) before comes first, until the vehicle is there: a compound command's later target,
-   seen while the mission searched for an earlier one, is looked for there again;
+   chosen place's words match best (what it is, not how far: `Place.words`). A place where the map
+   saw the target (with a reference: the reference) before comes first, until the vehicle is there: a
+   compound command's later target, seen while the mission searched for an earlier one, is looked for
+   there again;
 4. the heuristic is structured into s_init/s_goal text and parsed through the domain's parser.
 """
 
@@ -118,8 +119,9 @@ class EmbeddedPlanner:
 
     def _explore(self, g: Grounding, scene: SceneDescription, semantic_map: SemanticMap, other: bool) -> Heuristic:
         """Nothing to survey in view: search the map's best place (most target probability per unit of travel
-        time, as the search strategy ranked them), explained by the hint its description matches best. A
-        place beyond an object seen close is passed over for the next: navigate would drive into it."""
+        time, as the search strategy ranked them), explained by the hint its words match best (they recur
+        from phase to phase, its distance and probability do not: the encoder has them cached). A place
+        beyond an object seen close is passed over for the next: navigate would drive into it."""
         places = semantic_map.unexplored() or semantic_map.places
         if not places:
             raise InputError("the semantic map offers no place to search", where="llm planner")
@@ -130,7 +132,7 @@ class EmbeddedPlanner:
             best = back
         total = sum(max(p.score, 0.0) for p in places) or 1.0
         ranked = tuple((f"{p.name}: {p.text}", max(p.score, 0.0) / total) for p in places)
-        score, hint = self._match([best.text], self._hints(g))[0]
+        score, hint = self._match([best.about], self._hints(g))[0]
         s_init, s_goal = explore_text(g.target, best.name, tuple(sorted(semantic_map.explored - {best.name})))
         label = self.labels[g.target]
         goal = f"the {'other ' if other else ''}{label}"

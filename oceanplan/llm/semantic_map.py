@@ -88,15 +88,23 @@ class SemanticMap:
         return tuple(p for p in self.places if p.name not in self.explored)
 
     def relations(self) -> tuple[str, ...]:
-        """'A glider is near the warship on the right': objects seen together in one area and phase."""
-        lines = []
-        for i, a in enumerate(self.sightings):
-            for b in self.sightings[i + 1 :]:
-                if a.kind == b.kind == "object" and a.phase == b.phase and a.area == b.area and a.name != b.name:
-                    lines.append(
-                        f"A {b.name.replace('_', ' ')} is near the {a.name.replace('_', ' ')} "
-                        f"{AREA_PHRASE[a.area]} (phase {a.phase})"
-                    )
+        """'A glider is near the warship on the right': objects seen together in one area and phase, each pair
+        once with the earlier sighting as the reference, in the order the sightings were made. Only sightings
+        of one (phase, area) are paired: a long mission holds thousands, one view a few."""
+        groups: dict[tuple[int, str], list[Sighting]] = {}
+        members: list[tuple[Sighting, list[Sighting], int]] = []  # a sighting, its group, its index there
+        for s in self.sightings:
+            if s.kind == "object":
+                group = groups.setdefault((s.phase, s.area), [])
+                members.append((s, group, len(group)))
+                group.append(s)
+        lines = [
+            f"A {b.name.replace('_', ' ')} is near the {a.name.replace('_', ' ')} "
+            f"{AREA_PHRASE[a.area]} (phase {a.phase})"
+            for a, group, at in members
+            for b in group[at + 1 :]
+            if b.name != a.name
+        ]
         return tuple(dict.fromkeys(lines))
 
     def __str__(self) -> str:

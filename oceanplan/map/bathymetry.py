@@ -97,7 +97,6 @@ class Bathymetry:
         if self._trend is not None and self._trend[0] == key:
             return self._trend[1]
         n, big_r = self.n, self.trend_radius_m
-        out = np.full((n, n, 3), 1.0 / 3.0, np.float32)
         s = self.soundings
         dx, dy = s[:, 0] - x, s[:, 1] - y
         r2 = dx * dx + dy * dy
@@ -119,5 +118,7 @@ class Bathymetry:
             out = np.stack(
                 [fade * p_deep + rest, fade * p_shallow + rest, fade * (1 - p_deep - p_shallow) + rest], axis=2
             )
+        else:  # too few soundings around: no opinion
+            out = np.full((n, n, 3), 1.0 / 3.0, np.float32)
         self._trend = (key, out)
         return out

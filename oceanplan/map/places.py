@@ -59,6 +59,15 @@ class Place:
     """pd * (mass of the block a visit searches) / (travel + look seconds): probability found per second."""
     label: str = ""
     """For a sighting: the class seen there."""
+    words: str = ""
+    """What the place is, without where it lies, its size or its probability ('an unexplored narrow
+    canyon on deepening seabed'): the same from phase to phase, so what is matched against it (the
+    knowledge hints) is encoded once. Empty: `text`."""
+
+    @property
+    def about(self) -> str:
+        """The place's `words`, or its `text` where it was given none."""
+        return self.words or self.text
 
 
 def name_of(bi: int, bj: int) -> str:
@@ -103,12 +112,12 @@ class Blocks:
         pad = nb * f - bm.n
 
         def total(a: np.ndarray) -> np.ndarray:
-            """Sums over blocks (cv2's area resampling is the mean over whole f x f squares)."""
+            """Sums over blocks (cv2's area resampling is the mean over whole f x f squares); the K planes of
+            an (n, n, K) array in one call, each resampled as on its own."""
             if pad:
                 a = np.pad(a, ((0, pad), (0, pad)) + ((0, 0),) * (a.ndim - 2))
-            planes = [a] if a.ndim == 2 else [np.ascontiguousarray(a[..., i]) for i in range(a.shape[2])]
-            means = [cv2.resize(p, (nb, nb), interpolation=cv2.INTER_AREA) for p in planes]
-            return (means[0] if a.ndim == 2 else np.stack(means, axis=2)).astype(np.float64) * (f * f)
+            means = cv2.resize(a, (nb, nb), interpolation=cv2.INTER_AREA).reshape(nb, nb, *a.shape[2:])
+            return means.astype(np.float64) * (f * f)
 
         self.cells = total(np.ones((bm.n, bm.n), np.float32))
         self.coverage = total(bm.covered.astype(np.float32)) / self.cells
@@ -159,17 +168,18 @@ def _make(
     blocks: Blocks, members: np.ndarray, kind: str, x: float, y: float, pd: float, speed_mps: float, look_s: float
 ) -> Place:
     """The place of a patch (boolean block mask): its best block to visit by rate, named by that block."""
-    mass = blocks.mass[members]
-    bj_all, bi_all = np.nonzero(members)
-    dist = np.hypot(blocks.vx[members] - x, blocks.vy[members] - y)
-    rate = pd * blocks.reach[members] / (dist / speed_mps + look_s)
+    at = np.nonzero(members)  # the blocks in the mask's order, found once for every array indexed
+    mass = blocks.mass[at]
+    dist = np.hypot(blocks.vx[at] - x, blocks.vy[at] - y)
+    rate = pd * blocks.reach[at] / (dist / speed_mps + look_s)
     best = int(rate.argmax())
-    bj, bi = int(bj_all[best]), int(bi_all[best])
+    bj, bi = int(at[0][best]), int(at[1][best])
     px, py, d = float(blocks.vx[bj, bi]), float(blocks.vy[bj, bi]), float(dist[best])
     b = bearing_deg(x, y, px, py)
-    area, held = float(blocks.area[members].sum()), float(mass.sum())
-    text = f"{blocks.words(bj, bi)} {where_words(d, b)}, {_ha(area)}, {100 * held:.2g} % of the target probability"
-    return Place(name_of(bi, bj), px, py, kind, area, held, d, b, text, float(rate[best]))
+    area, held = float(blocks.area[at].sum()), float(mass.sum())
+    words = blocks.words(bj, bi)
+    text = f"{words} {where_words(d, b)}, {_ha(area)}, {100 * held:.2g} % of the target probability"
+    return Place(name_of(bi, bj), px, py, kind, area, held, d, b, text, float(rate[best]), words=words)
 
 
 def _patches(mask: np.ndarray, octant: np.ndarray, key: np.ndarray | None = None) -> list[np.ndarray]:
@@ -317,9 +327,8 @@ def place_at(
     mass = float(blocks.mass[bj, bi])
     lead = text or blocks.words(bj, bi)
     rate = belief_map.pd * float(blocks.reach[bj, bi]) / (d / speed_mps + look_s)
-    return Place(
-        name_of(bi, bj), tx, ty, kind, float(blocks.area[bj, bi]), mass, d, b, f"{lead} {where_words(d, b)}", rate
-    )
+    area = float(blocks.area[bj, bi])
+    return Place(name_of(bi, bj), tx, ty, kind, area, mass, d, b, f"{lead} {where_words(d, b)}", rate, words=lead)
 
 
 def explored_blocks(

@@ -122,6 +122,25 @@ def test_the_best_place_is_searched_through_navigate_then_sense(embedded, sessio
     assert h.scores[0][0].startswith("region_4_2")
 
 
+def test_the_hint_is_matched_against_the_places_words_not_its_distance(embedded, monkeypatch):
+    """A place's text changes every phase (distance, probability); its words recur, so the encoder has them
+    cached: the match, and so the hint quoted, depend on the words only."""
+    words = "an unexplored narrow canyon on deepening seabed"
+    asked: list[list[str]] = []
+    similarity = embedded.encoder.similarity
+    monkeypatch.setattr(embedded.encoder, "similarity", lambda a, b: asked.append(list(a)) or similarity(a, b))
+    near, far = (
+        dataclasses.replace(PLACES[0], words=words, text=f"{words} about {d} m north-east, 2 ha, {pc} %")
+        for d, pc in ((80, 12), (310, 3.4))
+    )
+    first, second = (
+        embedded.plan("Search the aborted warship", Scene(), EMPTY.update(Scene(), (p,))) for p in (near, far)
+    )
+    assert [words] in asked and not any(p.text in subjects for p in (near, far) for subjects in asked)
+    assert first.text.split(": ", 1)[1] == second.text.split(": ", 1)[1] and "canyons" in first.text
+    assert first.explanation.split("(match ")[1] == second.explanation.split("(match ")[1]
+
+
 def test_explored_places_are_not_chosen_again(embedded):
     m = EMPTY.update(Scene(), PLACES, explored=["region_4_2"])
     h = embedded.plan("Search the aborted warship", Scene(), m)

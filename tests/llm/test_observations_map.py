@@ -8,7 +8,7 @@ from oceanplan.errors import InputError
 from oceanplan.llm.observations import parse_landscape, parse_seen
 from oceanplan.llm.semantic_map import SemanticMap
 from oceanplan.map.places import Place
-from oceanplan.types import LandscapeDescriptor, Observation, SceneDescription
+from oceanplan.types import AREA_PHRASE, LandscapeDescriptor, Observation, SceneDescription
 
 
 def test_parse_seen_and_landscape():
@@ -58,6 +58,49 @@ def test_map_update_records_sightings_relations_and_explored_areas():
     assert "A glider is near the warship on the right" in text
     assert "region_1_2: an unexplored narrow canyon" in text
     assert "region_2_2: a partly explored plain (explored)" in text
+
+
+def _all_pairs_relations(m: SemanticMap) -> tuple[str, ...]:
+    """The relations as every pair of sightings gives them: the reference `relations` must match."""
+    lines = []
+    for i, a in enumerate(m.sightings):
+        for b in m.sightings[i + 1 :]:
+            if a.kind == b.kind == "object" and a.phase == b.phase and a.area == b.area and a.name != b.name:
+                lines.append(
+                    f"A {b.name.replace('_', ' ')} is near the {a.name.replace('_', ' ')} "
+                    f"{AREA_PHRASE[a.area]} (phase {a.phase})"
+                )
+    return tuple(dict.fromkeys(lines))
+
+
+def test_relations_pair_objects_of_one_phase_and_area_in_sighting_order():
+    o = Observation
+    scenes = [
+        SceneDescription(  # areas interleaved, classes seen twice in one area (duplicate pairs), a landscape
+            (
+                o("warship", "right-far"),
+                o("glider", "center-far"),
+                o("glider", "right-far"),
+                o("warship", "right-far"),
+                o("glider", "right-far"),
+            ),
+            (LandscapeDescriptor("narrow canyon", "right"),),
+        ),
+        SceneDescription((o("coral_reef", "center-far"), o("glider", "center-far"), o("warship", "right-far"))),
+        SceneDescription((o("glider", "right-far"),)),  # alone in its area: no relation
+        SceneDescription((o("glider", "center-far"), o("coral_reef", "center-far"), o("glider", "center-far"))),
+    ]
+    m = SemanticMap()
+    for scene in scenes:
+        m = m.update(scene)
+    assert m.relations() == _all_pairs_relations(m)
+    assert m.relations() == (
+        "A glider is near the warship on the right (phase 1)",
+        "A warship is near the glider on the right (phase 1)",
+        "A glider is near the coral reef in front (phase 2)",
+        "A coral reef is near the glider in front (phase 4)",
+        "A glider is near the coral reef in front (phase 4)",
+    )
 
 
 def test_object_heading_overrides_the_scenes_even_when_zero():

@@ -7,7 +7,7 @@ import pytest
 
 from oceanplan.errors import InputError
 from oceanplan.map.belief import BeliefMap
-from oceanplan.map.places import BLOCK_M, candidates, explored_blocks, place, place_at
+from oceanplan.map.places import BLOCK_M, Place, candidates, explored_blocks, place, place_at
 
 NEIGHBOURS = {f"region_{i}_{j}" for i in (3, 4, 5) for j in (3, 4, 5)} - {"region_4_4"}
 
@@ -67,6 +67,25 @@ def test_words_name_the_landscape_and_depth_trend():
     assert "narrow canyon" in east.text and "deepening seabed" in east.text and "0.25 ha" in east.text
     west = place_at(bm, 75.0, 225.0, 225.0, 225.0, "waypoint")  # upslope of the median sounding (x = 175)
     assert "rising seabed" in west.text
+
+
+def test_words_say_what_a_place_is_and_stay_the_same_as_the_vehicle_moves():
+    bm = swept()
+    bm.sight("warship", 310.0, 310.0, 0.8, 5.0)
+    here, there = candidates(bm, 225.0, 225.0, k=20), candidates(bm, 240.0, 200.0, k=20)
+    assert {p.kind for p in here} == {"frontier", "landscape", "sighting"}
+    for p in here:
+        assert p.text.startswith(f"{p.words} about ") and p.about == p.words and "%" not in p.words
+    east = next(p for p in here if p.name == "region_5_4")
+    assert east.words == "a partly explored narrow canyon"
+    moved = {p.name: p for p in there}
+    same = [p for p in here if p.name in moved]
+    assert same and all(moved[p.name].words == p.words for p in same)
+    assert any(moved[p.name].text != p.text for p in same)  # the distances changed, the words did not
+    seen = next(p for p in here if p.kind == "sighting")
+    assert seen.words == "the warship seen (confidence 0.80)"
+    given = Place("region_1_1", 0.0, 0.0, "frontier", 0.0, 0.0, 0.0, 0.0, "an unexplored plain here")
+    assert given.about == given.text  # a place built without words is matched by its text
 
 
 def test_best_candidate_trades_mass_against_distance():
