@@ -5,7 +5,9 @@ and committed: per object class a sheet of 64x64 views (rows: plain, canyon, hil
 and veil vary with depth; columns: ranges and sides) whose alpha channel is the object's mask, found
 by rendering a twin world without the object; a sheet of bare landscapes; and a sheet of bare seabed
 views looking down as the sense action's seabed frames do, from near the seabed and from a cruise
-depth, which the landscape model learns from.
+depth, which the landscape model learns from: first in one-landscape worlds, then in procedural worlds
+(development seeds), whose plains sink by up to 8 m toward the canyons and would otherwise look, darker,
+like canyon rock.
 `references.json` records each view's true distance and box, the shape model the detector calibrates
 'close' from. Where each class's views are taken from (`view_range_m`, `aim_m`) is in its knowledge entry.
 
@@ -19,6 +21,7 @@ Only this script and the oracle touch the simulator; the embedded detector reads
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -34,10 +37,11 @@ from oceanplan.perception.landscape import SEABED_EDGE
 from oceanplan.perception.references import REFERENCE_DIR
 from sim import OceanWorld
 from sim.objects import ObjectSpec
+from sim.procedural import generate
 from sim.scenario import Scenario, Start, load
 from sim.sensors import NO_NOISE
 from sim.shapes import ShapeSpec
-from sim.terrain import RegionDisc
+from sim.terrain import REGION_KINDS, RegionDisc
 
 LANDSCAPES = ("plain", "canyon", "hill")
 FRAME = (64, 64)
@@ -199,6 +203,51 @@ def landscape_sheet(seabed_pitch_deg: float | None = None, views: int = LANDSCAP
     return sheet
 
 
+PROCEDURAL_SEABED = (("wreck", 2000), ("wreck", 2001), ("glider-reef", 2000), ("glider-reef", 2001))
+"""Procedural worlds (development seeds, those the verifier trains on) that add seabed views."""
+PROCEDURAL_SEABED_VIEWS = 48
+"""Seabed views per landscape from those worlds, spread evenly over them."""
+UNIFORM_M = 12.0
+"""A procedural view is kept only if the landscape is the same this far around the spot below: it labels
+the whole frame."""
+
+
+def procedural_seabed_sheet(views: int = PROCEDURAL_SEABED_VIEWS) -> np.ndarray:
+    """RGB sheet (rows: LANDSCAPES) of seabed frames in PROCEDURAL_SEABED's worlds without their objects,
+    half from 1-10 m above the seabed and half from the worlds' cruise depth, at seeded spots whose landscape
+    (the terrain's own region) is uniform within UNIFORM_M."""
+    w, h = FRAME
+    sheet = np.zeros((h * len(LANDSCAPES), w * views, 3), np.uint8)
+    filled = dict.fromkeys(LANDSCAPES, 0)
+    ring = UNIFORM_M * np.exp(1j * np.linspace(0.0, 2 * math.pi, 8, endpoint=False))
+    for k, (family, seed) in enumerate(PROCEDURAL_SEABED):
+        scen = generate(family, seed)
+        world = OceanWorld(
+            dataclasses.replace(scen, objects=(), noise=NO_NOISE, camera_size=FRAME, camera_fov_deg=FOV_DEG), seed
+        )
+        rng, quota = np.random.default_rng([seed, k]), views * (k + 1) // len(PROCEDURAL_SEABED)
+        try:
+            while any(n < quota for n in filled.values()):
+                x, y = rng.uniform(100.0, scen.size_m - 100.0, 2)
+                kinds = world.terrain.region(np.r_[x, x + ring.real], np.r_[y, y + ring.imag])
+                landscape = REGION_KINDS[int(kinds[0])]
+                col = filled[landscape]
+                if (kinds != kinds[0]).any() or col >= quota:
+                    continue
+                ground = world.heights.height_at(x, y)
+                z = min(ground + rng.uniform(1.0, 10.0), -1.0) if col % 2 else -scen.start.depth_m
+                if z - ground < MIN_ALTITUDE_M:
+                    continue
+                world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), 0.0)
+                row = LANDSCAPES.index(landscape)
+                rgb = world.camera(pitch_offset=math.radians(SEABED_PITCH_DEG)).rgb
+                sheet[row * h : (row + 1) * h, col * w : (col + 1) * w] = rgb
+                filled[landscape] += 1
+        finally:
+            world.close()
+    return sheet
+
+
 def _spot(world: OceanWorld, rng: np.random.Generator, cruise: bool) -> tuple[float, float, float]:
     """A seeded camera spot 1-10 m above the seabed, or (`cruise`) at a cruise depth at least
     MIN_ALTITUDE_M above it."""
@@ -236,7 +285,7 @@ def write_references(out: Path = REFERENCE_DIR, classes: tuple[ObjectClass, ...]
     record = _write_sheets(out, object_classes() if classes is None else classes)
     record |= {"landscapes": list(LANDSCAPES), "seabed_pitch_deg": SEABED_PITCH_DEG}
     cv2.imwrite(str(out / "landscapes.png"), cv2.cvtColor(landscape_sheet(), cv2.COLOR_RGB2BGR), _PNG)
-    seabed = landscape_sheet(SEABED_PITCH_DEG, SEABED_VIEWS)
+    seabed = np.hstack([landscape_sheet(SEABED_PITCH_DEG, SEABED_VIEWS), procedural_seabed_sheet()])
     seabed = cv2.resize(
         seabed,
         (seabed.shape[1] * SEABED_EDGE // FRAME[0], seabed.shape[0] * SEABED_EDGE // FRAME[1]),
