@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import Counter
 
@@ -12,8 +13,9 @@ import pytest
 from oceanplan.config import MotionConfig
 from oceanplan.perception.landscape import KIND_WORDS
 from sim import OceanWorld
+from sim.procedural import generate
 from sim.scenario import Scenario, Start
-from sim.terrain import RegionDisc
+from sim.terrain import REGION_KINDS, RegionDisc
 
 
 def _frames(kind: str, seed: int = 32, count: int = 8):
@@ -132,3 +134,34 @@ def test_descriptors_cover_left_front_right_with_the_papers_phrasing(embedded, t
         "a bright plain on the right",
     ]
     assert all(0.0 < d.confidence <= 1.0 for d in scene.landscapes)
+
+
+def _procedural_cruise_frames(kind: str, slope_at_least: float, seed: int = 2003, count: int = 12):
+    """Seabed frames from the missions' 9 m cruise depth over one landscape of a procedural wreck world (a
+    development seed the references do not use), at spots the terrain's slope toward a canyon axis has
+    sunk by at least `slope_at_least` of its 8 m, and whose landscape is the same 12 m around."""
+    scen = generate("wreck", seed)
+    world = OceanWorld(dataclasses.replace(scen, objects=()), seed)
+    rng, ring = np.random.default_rng(seed), 12.0 * np.exp(1j * np.linspace(0, 2 * math.pi, 8, endpoint=False))
+    try:
+        k = 0
+        while k < count:
+            x, y = rng.uniform(100, scen.size_m - 100, 2)
+            kinds = world.terrain.region(np.r_[x, x + ring.real], np.r_[y, y + ring.imag])
+            if (kinds != REGION_KINDS.index(kind)).any() or world.terrain.slope(np.r_[x], np.r_[y])[0] < slope_at_least:
+                continue
+            if not 3.0 <= -9.0 - world.heights.height_at(x, y) <= 25.0:
+                continue
+            world.set_pose(x, y, -9.0, rng.uniform(-3, 3), 0.0)
+            yield world.camera(64, 64, pitch_offset=SEABED_PITCH).rgb
+            k += 1
+    finally:
+        world.close()
+
+
+@pytest.mark.parametrize(("kind", "slope"), [("plain", 0.7), ("canyon", 0.0)])
+def test_a_plain_sunk_beside_a_canyon_is_still_a_plain(embedded, kind, slope):
+    """On the procedural continental slope a plain 100-300 m from a canyon axis lies 6-8 m deeper and darker
+    than elsewhere; the seabed references include such worlds, so it is not taken for canyon rock."""
+    said = [d.kind for rgb in _procedural_cruise_frames(kind, slope) for d in embedded.seabed.describe(rgb)]
+    assert said.count(KIND_WORDS[kind]) >= 0.8 * len(said), Counter(said)

@@ -38,15 +38,15 @@ def test_make_references_reproduces_the_shipped_glider_sheet(tmp_path):
 
 def test_shipped_references_are_small_and_complete():
     refs = load_references()
-    # about 0.86 MB of object and level landscape sheets, 0.34 MB of seabed views at 32 px
-    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_250_000
+    # about 0.86 MB of object and level landscape sheets, 0.5 MB of seabed views at 32 px
+    assert sum(f.stat().st_size for f in REFERENCE_DIR.iterdir()) < 1_450_000
     for kind in refs.names:
         views, near = refs.of(kind), close_m(CLASSES, kind)
         assert len(views) >= 20 and all(v.mask.any() for v in views)
         assert any(v.distance_m <= near for v in views) and any(v.distance_m > near for v in views)
     assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
     assert Counter(kind for kind, _ in refs.seabed) == {
-        kind: make_references.SEABED_VIEWS for kind in ("plain", "hill", "canyon")
+        kind: make_references.SEABED_VIEWS + make_references.PROCEDURAL_SEABED_VIEWS for kind in ("plain", "hill", "canyon")
     }
     assert all(img.shape == (SEABED_EDGE, SEABED_EDGE, 3) for _, img in refs.seabed)
     assert (
