@@ -46,7 +46,8 @@ def test_shipped_references_are_small_and_complete():
         assert any(v.distance_m <= near for v in views) and any(v.distance_m > near for v in views)
     assert {kind for kind, _ in refs.landscapes} == {"plain", "hill", "canyon"}
     assert Counter(kind for kind, _ in refs.seabed) == {
-        kind: make_references.SEABED_VIEWS + make_references.PROCEDURAL_SEABED_VIEWS for kind in ("plain", "hill", "canyon")
+        kind: make_references.SEABED_VIEWS + make_references.PROCEDURAL_SEABED_VIEWS
+        for kind in ("plain", "hill", "canyon")
     }
     assert all(img.shape == (SEABED_EDGE, SEABED_EDGE, 3) for _, img in refs.seabed)
     assert (
