@@ -81,6 +81,7 @@ class BeliefMap:
         recovered_after_s: float = 120.0,
         landscape_spread_m: float = 60.0,
         trend_radius_m: float = 400.0,
+        trend_reach_m: float = 150.0,
         level_m: float = 3.0,
         trend_scale_m: float = 1.5,
         prior_floor: float = 0.05,
@@ -121,6 +122,7 @@ class BeliefMap:
             n,
             cell_m,
             trend_radius_m=trend_radius_m,
+            trend_reach_m=trend_reach_m,
             level_m=level_m,
             trend_scale_m=trend_scale_m,
         )
@@ -310,7 +312,7 @@ class BeliefMap:
 
     def sound(self, x: float, y: float, seabed_z: float) -> None:
         """A seabed depth sample under the vehicle (seabed_z = -(depth + altitude)); it marks where the
-        vehicle is."""
+        vehicle is, around which the depth trend is fitted."""
         self.x, self.y = x, y
         self.bathymetry.sound(x, y, seabed_z)
 
@@ -343,8 +345,8 @@ class BeliefMap:
 
     def depth_belief(self) -> np.ndarray:
         """(n, n, 3) P(deeper, shallower, level seabed | cell) than the seabed the vehicle has crossed, from
-        the soundings near each cell (:meth:`Bathymetry.trend`)."""
-        return self.bathymetry.trend()
+        the soundings around it (:meth:`Bathymetry.trend`)."""
+        return self.bathymetry.trend(self.x, self.y)
 
     def set_prior(self, weights: Mapping[str, float]) -> None:
         """The target prior from the language model's weight per class (landscape kinds, depth trends):

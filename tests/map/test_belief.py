@@ -86,7 +86,7 @@ def test_depth_trend_marks_downslope_deeper():
     # against the median sounding (x = 500): a reference that does not move with the vehicle
     assert d[cell(bm, 500.0, 500.0)].argmax() == level
     assert d[cell(bm, 700.0, 500.0)][deep] > d[cell(bm, 600.0, 500.0)][deep] > 0.5  # downslope, and further
-    assert np.allclose(d[cell(bm, 50.0, 50.0)], 1 / 3, atol=0.1)  # 570 m from every sounding: no opinion
+    assert np.allclose(d[cell(bm, 600.0, 950.0)], 1 / 3, atol=0.1)  # far beyond the trend's reach: no opinion
     assert d[cell(bm, 400.0, 500.0)].argmax() == shallow
     across, under = d[cell(bm, 600.0, 620.0)], d[cell(bm, 600.0, 500.0)]
     assert np.allclose(across, under, atol=0.05)  # across the track: the track fixes no slope there
