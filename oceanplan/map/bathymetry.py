@@ -5,9 +5,7 @@ multibeam's swath beside it are averaged per map cell, so a fan of beams over th
 after ping, adds no weight to one spot.
 On the continental slope the seabed deepens toward canyon axes over hundreds of metres: a plane
 fitted through the soundings around the vehicle says which way is deeper long before a camera or a
-sonar sees the canyon. The regional slope is read off smooth sediment, as a hydrographer reads it: rocky
-ground's relief (metres over tens of metres) says nothing of the slope and would swamp it, so each track
-sounding is weighted down by the rugosity of the track around it.
+sonar sees the canyon.
 """
 
 from __future__ import annotations
@@ -16,26 +14,13 @@ import math
 
 import numpy as np
 
-ROUGH_M = 0.45
-"""Rugosity (m, RMS of the track's curvature over `ROUGH_SPAN` soundings either side) at which a track
-sounding counts half toward the trend: between the simulated sediment plains' (median 0.15 m) and the
-rocky hills' (median 1.4 m)."""
-ROUGH_SPAN = 6
-"""Soundings either side (kept at least half a cell apart) over which the rugosity is measured."""
 RIDGE_M = 40.0
 """The depth plane's slope is shrunk unless the soundings spread well beyond this (a straight track
-fixes no slope across it); the shrinkage counts every sounding, so rough ones, which weigh little in
-the fit, leave the slope near none."""
+fixes no slope across it)."""
 
 
 def _sigmoid(z: np.ndarray) -> np.ndarray:
     return 0.5 * (1 + np.tanh(0.5 * z))
-
-
-def _weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
-    order = np.argsort(values)
-    cum = np.cumsum(weights[order])
-    return float(values[order][np.searchsorted(cum, 0.5 * cum[-1])])
 
 
 class Bathymetry:
@@ -101,28 +86,10 @@ class Bathymetry:
         iy, ix = np.nonzero(self.count)
         return np.concatenate([self._track[: self._n_track], self.total[iy, ix] / self.count[iy, ix, None]])
 
-    def smoothness(self) -> np.ndarray:
-        """(m,) weight in (0, 1] of each sounding (rows of :attr:`soundings`) for the trend: 1 / (1 + (r /
-        ROUGH_M)^2), r the RMS along-track curvature z_i - (z_{i-k} + z_{i+k}) / 2 (k = ROUGH_SPAN) over the
-        2k + 1 soundings around it. Swath cells and tracks too short to judge count fully."""
-        z = self._track[: self._n_track, 2]
-        m, k = len(z), ROUGH_SPAN
-        rough = np.zeros(m)
-        if m > 2 * k:
-            curve = np.zeros(m)
-            curve[k:-k] = z[k:-k] - 0.5 * (z[: -2 * k] + z[2 * k :])
-            curve[:k], curve[-k:] = curve[k], curve[-k - 1]
-            sq = np.concatenate([[0.0], np.cumsum(curve * curve)])
-            lo, hi = np.clip(np.arange(m) - k, 0, m), np.clip(np.arange(m) + k + 1, 0, m)
-            rough = np.sqrt((sq[hi] - sq[lo]) / (hi - lo))
-        track = 1.0 / (1.0 + (rough / ROUGH_M) ** 2)
-        return np.concatenate([track, np.ones(int(np.count_nonzero(self.count)))])
-
     def trend(self, x: float, y: float) -> np.ndarray:
         """(n, n, 3) P(deeper, shallower, level seabed | cell) than the median of all soundings so far (a
         reference that moves slowly, so a place does not turn "deeper" because the vehicle climbed), from a
-        weighted least-squares plane through the soundings within `trend_radius_m` of (x, y), both weighted
-        by :meth:`smoothness` (no opinion where only rough ground was sounded); logistic in the
+        weighted least-squares plane through the soundings within `trend_radius_m` of (x, y); logistic in the
         predicted depth difference (`level_m` either side counts as level, `trend_scale_m` wide), fading to
         no opinion beyond `trend_reach_m` of (x, y): a plane extrapolated far would put the deepest place
         always at the edge of its reach, a goal that recedes as the vehicle moves."""
@@ -130,19 +97,18 @@ class Bathymetry:
         if self._trend is not None and self._trend[0] == key:
             return self._trend[1]
         n, big_r = self.n, self.trend_radius_m
-        s, smooth = self.soundings, self.smoothness()
+        s = self.soundings
         dx, dy = s[:, 0] - x, s[:, 1] - y
         r2 = dx * dx + dy * dy
         near = r2 <= big_r * big_r
-        if smooth[near].sum() >= 3:  # rough ground alone says nothing of the slope
-            g = np.exp(-r2[near] / (2 * (0.5 * big_r) ** 2))
-            w = smooth[near] * g
+        if near.sum() >= 3:
+            w = np.exp(-r2[near] / (2 * (0.5 * big_r) ** 2))
             a = np.stack([np.ones_like(w), dx[near], dy[near]], axis=1)
-            normal = (a * w[:, None]).T @ a + np.diag([0.0, 1.0, 1.0]) * g.sum() * RIDGE_M**2
+            normal = (a * w[:, None]).T @ a + np.diag([0.0, 1.0, 1.0]) * w.sum() * RIDGE_M**2
             z0, gx, gy = np.linalg.solve(normal + 1e-9 * np.eye(3), (a * w[:, None]).T @ s[near, 2])
             c = self.centres.astype(np.float32)
             cx, cy = c[None, :] - np.float32(x), c[:, None] - np.float32(y)
-            below = np.float32(_weighted_median(s[:, 2], smooth) - z0)  # how much deeper than the median it is here
+            below = np.float32(np.median(s[:, 2]) - z0)  # how much deeper than the median the seabed is here
             deeper = below - (np.float32(gx) * cx + np.float32(gy) * cy)  # seabed_z falls as it deepens
             sc, lv = np.float32(self.trend_scale_m), np.float32(self.level_m)
             reach = np.float32(self.trend_reach_m)
