@@ -5,8 +5,6 @@
   target/@name is a `target` object of the PDDL domain; synonym lists the words people use for it;
   hint/@where is the kind of place the hint points to, matched against what perception describes;
   landscape lists the seabed kinds the vehicle may see (their mean match is the prior of an unseen area);
-  landscape/@rugged="true" marks rocky relief: its depth is its own and says nothing of the regional
-  slope, so soundings over it do not count toward the depth trend;
   other lists things found in the ocean that are not targets, so a command about them is not
   mistaken for the nearest target.
   target/@sonar_pd is how often a downward multibeam passing over one marks it as standing off the
@@ -60,7 +58,7 @@
   </target>
 
   <landscape kind="bright plain">a flat sandy seabed in shallow, sunlit water</landscape>
-  <landscape kind="dark rocky hill" rugged="true">a rocky rise of the seabed in dim water</landscape>
+  <landscape kind="dark rocky hill">a rocky rise of the seabed in dim water</landscape>
   <landscape kind="narrow canyon">a deep cut in the seabed with steep dark walls</landscape>
 
   <other>submarine</other>

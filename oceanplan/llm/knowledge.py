@@ -47,9 +47,6 @@ class Knowledge:
     landscapes: tuple[tuple[str, str], ...]  # (kind, description)
     others: tuple[str, ...]
     source: str
-    rugged: tuple[str, ...] = ()
-    """Landscape kinds marked `rugged="true"`: rocky relief, whose depth is its own and says nothing of
-    the regional slope the depth trend reads (oceanplan/map/bathymetry.py)."""
 
     def target(self, name: str) -> TargetKnowledge:
         for t in self.targets:
@@ -92,14 +89,6 @@ def _attr(element: Element, name: str, where: str) -> str:
     if not value:
         raise InputError(f"<{element.tag}> needs a non-empty {name!r} attribute", where=where)
     return value
-
-
-def _flag(element: Element, name: str, where: str) -> bool:
-    """An optional true/false attribute (absent: false)."""
-    value = element.get(name, "false").strip().lower()
-    if value not in ("true", "false"):
-        raise InputError(f"<{element.tag}> {name}={value!r}; expected 'true' or 'false'", where=where)
-    return value == "true"
 
 
 def _target(element: Element, where: str) -> TargetKnowledge:
@@ -150,14 +139,12 @@ def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
         raise InputError(f"not well-formed XML: {exc}", where=f"{where}:{line}:{col}") from None
     if root.tag != "marine_knowledge":
         raise InputError(f"root element is <{root.tag}>, expected <marine_knowledge>", where=where)
-    targets, landscapes, others, rugged = [], [], [], []
+    targets, landscapes, others = [], [], []
     for child in root:
         if child.tag == "target":
             targets.append(_target(child, where))
         elif child.tag == "landscape":
             landscapes.append((_attr(child, "kind", where), _text(child, where)))
-            if _flag(child, "rugged", where):
-                rugged.append(landscapes[-1][0])
         elif child.tag == "other":
             others.append(_text(child, where))
         else:
@@ -170,7 +157,7 @@ def parse_knowledge(data: bytes | str, where: str = "knowledge") -> Knowledge:
     # a file that makes a thing a target (a buoy) while still listing it among the others means the target
     words = {w.lower() for t in targets for w in (t.name.replace("_", " "), t.label, *t.synonyms)}
     others = [o for o in others if o.lower() not in words]
-    return Knowledge(tuple(targets), tuple(landscapes), tuple(others), where, tuple(rugged))
+    return Knowledge(tuple(targets), tuple(landscapes), tuple(others), where)
 
 
 def load_knowledge(path: Path | str | None = None) -> Knowledge:

@@ -23,12 +23,6 @@ def _sigmoid(z: np.ndarray) -> np.ndarray:
     return 0.5 * (1 + np.tanh(0.5 * z))
 
 
-def _weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
-    order = np.argsort(values)
-    cum = np.cumsum(weights[order])
-    return float(values[order][np.searchsorted(cum, 0.5 * cum[-1])])
-
-
 class Bathymetry:
     """Mean seabed height (z, m, negative down) per cell of a square grid, and its depth trend."""
 
@@ -92,36 +86,29 @@ class Bathymetry:
         iy, ix = np.nonzero(self.count)
         return np.concatenate([self._track[: self._n_track], self.total[iy, ix] / self.count[iy, ix, None]])
 
-    def trend(self, x: float, y: float, weights: np.ndarray | None = None) -> np.ndarray:
+    def trend(self, x: float, y: float) -> np.ndarray:
         """(n, n, 3) P(deeper, shallower, level seabed | cell) than the median of all soundings so far (a
         reference that moves slowly, so a place does not turn "deeper" because the vehicle climbed), from a
         weighted least-squares plane through the soundings within `trend_radius_m` of (x, y); logistic in the
         predicted depth difference (`level_m` either side counts as level, `trend_scale_m` wide), fading to
         no opinion beyond `trend_reach_m` of (x, y): a plane extrapolated far would put the deepest place
-        always at the edge of its reach, a goal that recedes as the vehicle moves.
-        `weights` (one in [0, 1] per row of :attr:`soundings`; default all 1) say how much each sounding tells
-        of the regional slope: a sounding over rocky relief tells little, and the ridge still counts it, so
-        rocky ground alone leaves the plane level."""
-        s = self.soundings
-        w_all = np.ones(len(s)) if weights is None else np.clip(np.asarray(weights, float), 0.0, 1.0)
-        if w_all.shape != (len(s),):
-            raise ValueError(f"{w_all.shape} sounding weights for {len(s)} soundings")
-        key = (x, y, self.version, hash(w_all.tobytes()))
+        always at the edge of its reach, a goal that recedes as the vehicle moves."""
+        key = (x, y, self.version)
         if self._trend is not None and self._trend[0] == key:
             return self._trend[1]
         n, big_r = self.n, self.trend_radius_m
+        s = self.soundings
         dx, dy = s[:, 0] - x, s[:, 1] - y
         r2 = dx * dx + dy * dy
         near = r2 <= big_r * big_r
-        if w_all[near].sum() >= 3:
-            g = np.exp(-r2[near] / (2 * (0.5 * big_r) ** 2))
-            w = w_all[near] * g
+        if near.sum() >= 3:
+            w = np.exp(-r2[near] / (2 * (0.5 * big_r) ** 2))
             a = np.stack([np.ones_like(w), dx[near], dy[near]], axis=1)
-            normal = (a * w[:, None]).T @ a + np.diag([0.0, 1.0, 1.0]) * g.sum() * RIDGE_M**2
+            normal = (a * w[:, None]).T @ a + np.diag([0.0, 1.0, 1.0]) * w.sum() * RIDGE_M**2
             z0, gx, gy = np.linalg.solve(normal + 1e-9 * np.eye(3), (a * w[:, None]).T @ s[near, 2])
             c = self.centres.astype(np.float32)
             cx, cy = c[None, :] - np.float32(x), c[:, None] - np.float32(y)
-            below = np.float32(_weighted_median(s[:, 2], w_all) - z0)  # how much deeper than the median it is here
+            below = np.float32(np.median(s[:, 2]) - z0)  # how much deeper than the median the seabed is here
             deeper = below - (np.float32(gx) * cx + np.float32(gy) * cy)  # seabed_z falls as it deepens
             sc, lv = np.float32(self.trend_scale_m), np.float32(self.level_m)
             reach = np.float32(self.trend_reach_m)
@@ -131,7 +118,7 @@ class Bathymetry:
             out = np.stack(
                 [fade * p_deep + rest, fade * p_shallow + rest, fade * (1 - p_deep - p_shallow) + rest], axis=2
             )
-        else:  # too few soundings around (or rocky ground alone): no opinion
+        else:  # too few soundings around: no opinion
             out = np.full((n, n, 3), 1.0 / 3.0, np.float32)
         self._trend = (key, out)
         return out

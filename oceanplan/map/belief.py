@@ -85,7 +85,6 @@ class BeliefMap:
         level_m: float = 3.0,
         trend_scale_m: float = 1.5,
         prior_floor: float = 0.05,
-        rugged: tuple[str, ...] = (),
     ) -> None:
         if not (size_m > 0 and cell_m > 0 and cell_m <= size_m):
             raise InputError(f"a map of {size_m!r} m with {cell_m!r} m cells", where="belief map")
@@ -95,11 +94,6 @@ class BeliefMap:
             raise InputError(f"landscape kinds {kinds!r} must be distinct and at least one", where="belief map")
         self.size_m, self.cell_m, self.pd = float(size_m), float(cell_m), float(pd)
         self.kinds = tuple(kinds)
-        unknown = sorted(set(rugged) - set(self.kinds))
-        if unknown:
-            raise InputError(f"rugged kind {unknown[0]!r} is not a landscape kind {self.kinds}", where="belief map")
-        self.rugged = [self.kinds.index(k) for k in rugged]
-        """Indices of the landscape kinds whose depth is rocky relief (knowledge `rugged="true"`)."""
         self.recovered_after_s = recovered_after_s
         self.prior_floor = prior_floor
         self.n = n = math.ceil(size_m / cell_m - 1e-9)
@@ -351,15 +345,8 @@ class BeliefMap:
 
     def depth_belief(self) -> np.ndarray:
         """(n, n, 3) P(deeper, shallower, level seabed | cell) than the seabed the vehicle has crossed, from
-        the soundings around it (:meth:`Bathymetry.trend`), each weighted by how likely its cell is not rocky
-        relief: a rugged kind's depth says nothing of the regional slope."""
-        if not self.rugged:
-            return self.bathymetry.trend(self.x, self.y)
-        s = self.bathymetry.soundings
-        ix = np.clip((s[:, 0] // self.cell_m).astype(int), 0, self.n - 1)
-        iy = np.clip((s[:, 1] // self.cell_m).astype(int), 0, self.n - 1)
-        rocky = self.landscape_belief()[iy, ix][:, self.rugged].sum(axis=1)
-        return self.bathymetry.trend(self.x, self.y, 1.0 - rocky)
+        the soundings around it (:meth:`Bathymetry.trend`)."""
+        return self.bathymetry.trend(self.x, self.y)
 
     def set_prior(self, weights: Mapping[str, float]) -> None:
         """The target prior from the language model's weight per class (landscape kinds, depth trends):

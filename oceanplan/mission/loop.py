@@ -124,7 +124,6 @@ class Mission:
                 config.search.cell_m,
                 tuple(kind for kind, _ in knowledge.landscapes),
                 config.search.pd,
-                rugged=knowledge.rugged,
             )
             search = config.search
             known = knowledge.target(self.command_target).sonar_pd if self.command_target else None

@@ -58,11 +58,6 @@ def test_shipped_knowledge_matches_the_domain(knowledge, auv_problem):
         ),
         ("<marine_knowledge><other>fish</other></marine_knowledge>", "no <target> elements"),
         ("<marine_knowledge><target name='warship' sonar_pd='high'/></marine_knowledge>", "expected a probability"),
-        (
-            "<marine_knowledge><target name='warship'/><landscape kind='hill' rugged='yes'>rock</landscape>"
-            "</marine_knowledge>",
-            "rugged='yes'; expected 'true' or 'false'",
-        ),
     ],
 )
 def test_bad_xml_is_rejected_naming_the_file(tmp_path, text, fragment):
@@ -142,12 +137,3 @@ def test_deep_nesting_and_a_binary_file_are_input_errors(tmp_path):
         load_knowledge(path)
     with pytest.raises(InputError, match="cannot read the knowledge file"):
         load_knowledge(tmp_path)
-
-
-def test_rugged_landscapes_are_those_marked_so(knowledge):
-    """The shipped file marks its rocky hills rugged: their depth says nothing of the regional slope."""
-    assert knowledge.rugged == ("dark rocky hill",)
-    plain = parse_knowledge(
-        "<marine_knowledge><target name='warship'/><landscape kind='sand'>flat</landscape></marine_knowledge>", "test"
-    )
-    assert plain.rugged == ()

@@ -174,25 +174,3 @@ def test_sightings_and_state():
     assert state["sightings"] == 1 and state["track_m"] == 10.0
     assert 0.1 < state["covered_ha"] < 0.25  # a 25 m disc: 0.196 ha
     assert 0 < state["pod"] < 1 and state["max_probability"] > 1.0 / bm.n**2
-
-
-def test_soundings_over_a_rugged_landscape_do_not_make_a_trend():
-    """A track over rocky hills 25 m deeper than the plain before it: counted, the hills would read as
-    'deeper seabed' all around; with the hill kind rugged, the trend comes from the plain alone (level)."""
-    hill = {"dark rocky hill": 0.95}
-    maps = {rugged: BeliefMap(1000.0, rugged=rugged) for rugged in ((), ("dark rocky hill",))}
-    for bm in maps.values():
-        for x in np.arange(300.0, 500.0, 3.0):
-            bm.look(x - 10.0, 500.0, 0.0, 80.0, 20.0, {"bright plain": 0.95})  # the ground around x
-            bm.sound(x, 500.0, -15.0)
-        for x in np.arange(500.0, 600.0, 3.0):
-            bm.look(x - 10.0, 500.0, 0.0, 80.0, 20.0, hill)
-            bm.sound(x, 500.0, -40.0 + 3.0 * math.sin(x / 7.0))
-    deep, level = DEPTH_TRENDS.index("deeper seabed"), DEPTH_TRENDS.index("level seabed")
-    counted, rugged = (bm.depth_belief()[cell(bm, 650.0, 500.0)] for bm in maps.values())
-    assert counted[deep] > 0.5 > rugged[deep] and rugged[level] > counted[level]
-
-
-def test_a_rugged_kind_must_be_a_landscape_kind():
-    with pytest.raises(InputError, match="rugged kind 'reef'"):
-        BeliefMap(1000.0, rugged=("reef",))
