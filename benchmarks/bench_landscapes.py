@@ -25,6 +25,7 @@ import numpy as np
 from oceanplan.config import MotionConfig, VLMConfig
 from oceanplan.perception.embedded import EmbeddedPerception
 from oceanplan.perception.landscape import KIND_WORDS
+from oceanplan.perception.make_references import one_landscape
 from sim import OceanWorld
 from sim.procedural import generate
 from sim.terrain import REGION_KINDS
@@ -38,7 +39,6 @@ def labelled(families: list[str], seeds: range, count: int) -> list[tuple[np.nda
     """(seabed frame, true landscape, how far the slope has sunk the spot (0-1 of its 8 m)): per world up to
     `count` // 3 of each landscape, at seeded spots."""
     out = []
-    ring = 12.0 * np.exp(1j * np.linspace(0.0, 2 * math.pi, 8, endpoint=False))
     quota = max(1, count // len(REGION_KINDS))
     for family in families:
         for seed in seeds:
@@ -51,9 +51,8 @@ def labelled(families: list[str], seeds: range, count: int) -> list[tuple[np.nda
                     if min(taken.values()) >= quota:
                         break
                     x, y = rng.uniform(100.0, scen.size_m - 100.0, 2)
-                    kinds = world.terrain.region(np.r_[x, x + ring.real], np.r_[y, y + ring.imag])
-                    kind = REGION_KINDS[int(kinds[0])]
-                    if (kinds != kinds[0]).any() or taken[kind] >= quota:
+                    kind = one_landscape(world, x, y)
+                    if kind is None or taken[kind] >= quota:
                         continue
                     if not 3.0 <= depth - world.heights.height_at(x, y) <= 25.0:
                         continue

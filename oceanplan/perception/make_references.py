@@ -212,6 +212,14 @@ UNIFORM_M = 12.0
 the whole frame."""
 
 
+def one_landscape(world: OceanWorld, x: float, y: float, radius_m: float = UNIFORM_M) -> str | None:
+    """The terrain's landscape (a REGION_KINDS name) at (x, y) if it is the same on a ring of `radius_m`
+    around, else None: a frame looking down there shows that landscape alone."""
+    ring = radius_m * np.exp(1j * np.linspace(0.0, 2 * math.pi, 8, endpoint=False))
+    kinds = world.terrain.region(np.r_[x, x + ring.real], np.r_[y, y + ring.imag])
+    return None if (kinds != kinds[0]).any() else REGION_KINDS[int(kinds[0])]
+
+
 def procedural_seabed_sheet(views: int = PROCEDURAL_SEABED_VIEWS) -> np.ndarray:
     """RGB sheet (rows: LANDSCAPES) of seabed frames in PROCEDURAL_SEABED's worlds without their objects,
     half from 1-10 m above the seabed and half from the worlds' cruise depth, at seeded spots whose landscape
@@ -219,7 +227,6 @@ def procedural_seabed_sheet(views: int = PROCEDURAL_SEABED_VIEWS) -> np.ndarray:
     w, h = FRAME
     sheet = np.zeros((h * len(LANDSCAPES), w * views, 3), np.uint8)
     filled = dict.fromkeys(LANDSCAPES, 0)
-    ring = UNIFORM_M * np.exp(1j * np.linspace(0.0, 2 * math.pi, 8, endpoint=False))
     for k, (family, seed) in enumerate(PROCEDURAL_SEABED):
         scen = generate(family, seed)
         world = OceanWorld(
@@ -229,11 +236,10 @@ def procedural_seabed_sheet(views: int = PROCEDURAL_SEABED_VIEWS) -> np.ndarray:
         try:
             while any(n < quota for n in filled.values()):
                 x, y = rng.uniform(100.0, scen.size_m - 100.0, 2)
-                kinds = world.terrain.region(np.r_[x, x + ring.real], np.r_[y, y + ring.imag])
-                landscape = REGION_KINDS[int(kinds[0])]
-                col = filled[landscape]
-                if (kinds != kinds[0]).any() or col >= quota:
+                landscape = one_landscape(world, x, y)
+                if landscape is None or filled[landscape] >= quota:
                     continue
+                col = filled[landscape]
                 ground = world.heights.height_at(x, y)
                 z = min(ground + rng.uniform(1.0, 10.0), -1.0) if col % 2 else -scen.start.depth_m
                 if z - ground < MIN_ALTITUDE_M:

@@ -12,10 +12,11 @@ import pytest
 
 from oceanplan.config import MotionConfig
 from oceanplan.perception.landscape import KIND_WORDS
+from oceanplan.perception.make_references import one_landscape
 from sim import OceanWorld
 from sim.procedural import generate
 from sim.scenario import Scenario, Start
-from sim.terrain import REGION_KINDS, RegionDisc
+from sim.terrain import RegionDisc
 
 
 def _frames(kind: str, seed: int = 32, count: int = 8):
@@ -142,13 +143,12 @@ def _procedural_cruise_frames(kind: str, slope_at_least: float, seed: int = 2003
     sunk by at least `slope_at_least` of its 8 m, and whose landscape is the same 12 m around."""
     scen = generate("wreck", seed)
     world = OceanWorld(dataclasses.replace(scen, objects=()), seed)
-    rng, ring = np.random.default_rng(seed), 12.0 * np.exp(1j * np.linspace(0, 2 * math.pi, 8, endpoint=False))
+    rng = np.random.default_rng(seed)
     try:
         k = 0
         while k < count:
             x, y = rng.uniform(100, scen.size_m - 100, 2)
-            kinds = world.terrain.region(np.r_[x, x + ring.real], np.r_[y, y + ring.imag])
-            if (kinds != REGION_KINDS.index(kind)).any() or world.terrain.slope(np.r_[x], np.r_[y])[0] < slope_at_least:
+            if one_landscape(world, x, y) != kind or world.terrain.slope(np.r_[x], np.r_[y])[0] < slope_at_least:
                 continue
             if not 3.0 <= -9.0 - world.heights.height_at(x, y) <= 25.0:
                 continue
