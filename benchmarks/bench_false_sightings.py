@@ -20,18 +20,20 @@ from __future__ import annotations
 
 import argparse
 from collections import Counter
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from oceanplan.config import VLMConfig
+from oceanplan.experiments.__main__ import seed_range
 from oceanplan.perception.embedded import EmbeddedPerception
 from oceanplan.perception.samples import anywhere, frames
 
 Labelled = tuple[np.ndarray, set[str], set[str]]
 
 
-def labelled(families: list[str], seeds: range, count: int) -> tuple[list[Labelled], list[Labelled]]:
+def labelled(families: list[str], seeds: Sequence[int], count: int) -> tuple[list[Labelled], list[Labelled]]:
     """(frames from random places, frames around objects), each with visible and ignored kinds."""
     rng = np.random.default_rng(3)
     bare: list[Labelled] = []
@@ -72,11 +74,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", type=Path, help="a references folder to compare with (e.g. an earlier verifier)")
     ap.add_argument("--families", default="wreck,glider-reef")
-    ap.add_argument("--seeds", default="9000-9003", help="A-B, development seeds")
+    ap.add_argument("--seeds", default="9000-9003", help="A-B or a,b,c: development seeds")
     ap.add_argument("--frames", type=int, default=120, help="frames from random places per world")
     args = ap.parse_args()
-    first, last = (int(x) for x in args.seeds.split("-"))
-    bare, near = labelled(args.families.split(","), range(first, last + 1), args.frames)
+    bare, near = labelled(args.families.split(","), seed_range(args.seeds), args.frames)
     print(f"{len(bare)} frames from random places, {len(near)} around objects, worlds {args.seeds}")
     rows = {"shipped": score(EmbeddedPerception(VLMConfig()), bare, near)}
     if args.baseline:

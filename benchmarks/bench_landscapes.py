@@ -18,11 +18,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from oceanplan.config import MotionConfig, VLMConfig
+from oceanplan.experiments.__main__ import seed_range
 from oceanplan.perception.embedded import EmbeddedPerception
 from oceanplan.perception.landscape import KIND_WORDS
 from oceanplan.perception.make_references import one_landscape
@@ -35,7 +37,7 @@ SUNK = 0.6
 """Plains the slope has sunk by at least this share of its 8 m (those beside a canyon) are also scored apart."""
 
 
-def labelled(families: list[str], seeds: range, count: int) -> list[tuple[np.ndarray, str, float]]:
+def labelled(families: list[str], seeds: Sequence[int], count: int) -> list[tuple[np.ndarray, str, float]]:
     """(seabed frame, true landscape, how far the slope has sunk the spot (0-1 of its 8 m)): per world up to
     `count` // 3 of each landscape, at seeded spots."""
     out = []
@@ -78,11 +80,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", type=Path, help="a references folder to compare with (e.g. an earlier one)")
     ap.add_argument("--families", default="wreck,glider-reef")
-    ap.add_argument("--seeds", default="9000-9003", help="A-B, development seeds")
+    ap.add_argument("--seeds", default="9000-9003", help="A-B or a,b,c: development seeds")
     ap.add_argument("--frames", type=int, default=90, help="seabed frames per world")
     args = ap.parse_args()
-    first, last = (int(x) for x in args.seeds.split("-"))
-    frames = labelled(args.families.split(","), range(first, last + 1), args.frames)
+    frames = labelled(args.families.split(","), seed_range(args.seeds), args.frames)
     print(f"{len(frames)} seabed frames from cruise depth, worlds {args.families} {args.seeds}")
     rows = {"shipped": VLMConfig()}
     if args.baseline:

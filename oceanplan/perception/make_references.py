@@ -207,6 +207,8 @@ PROCEDURAL_SEABED = (("wreck", 2000), ("wreck", 2001), ("glider-reef", 2000), ("
 """Procedural worlds (development seeds, those the verifier trains on) that add seabed views."""
 PROCEDURAL_SEABED_VIEWS = 48
 """Seabed views per landscape from those worlds, spread evenly over them."""
+SPOT_TRIES = 400
+"""Random spots tried per view wanted before a world is judged to hold too little of a landscape."""
 UNIFORM_M = 12.0
 """A procedural view is kept only if the landscape is the same this far around the spot below: it labels
 the whole frame."""
@@ -234,7 +236,9 @@ def procedural_seabed_sheet(views: int = PROCEDURAL_SEABED_VIEWS) -> np.ndarray:
         )
         rng, quota = np.random.default_rng([seed, k]), views * (k + 1) // len(PROCEDURAL_SEABED)
         try:
-            while any(n < quota for n in filled.values()):
+            for _ in range(SPOT_TRIES * views):
+                if all(n >= quota for n in filled.values()):
+                    break
                 x, y = rng.uniform(100.0, scen.size_m - 100.0, 2)
                 landscape = one_landscape(world, x, y)
                 if landscape is None or filled[landscape] >= quota:
@@ -249,6 +253,9 @@ def procedural_seabed_sheet(views: int = PROCEDURAL_SEABED_VIEWS) -> np.ndarray:
                 rgb = world.camera(pitch_offset=math.radians(SEABED_PITCH_DEG)).rgb
                 sheet[row * h : (row + 1) * h, col * w : (col + 1) * w] = rgb
                 filled[landscape] += 1
+            else:
+                short = ", ".join(kind for kind, n in filled.items() if n < quota)
+                raise RuntimeError(f"{family} world {seed} holds too little {short} for its seabed views")
         finally:
             world.close()
     return sheet
