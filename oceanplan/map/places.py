@@ -7,9 +7,7 @@ patches (unexplored blocks at the edge of seen ground, grouped by connectivity a
 landscape patches (unexplored ground whose believed landscape is clear, beyond the frontier), the
 blocks holding the most target probability anywhere (so a far, rich place can win), and sightings;
 each scored by the probability a visit finds per second spent (search theory's rate):
-pd * mass / (distance / speed + look_s + area / sweep rate), where mass is what the ground around the
-place's block holds and the last term the time the sensors take to sweep that ground: the trip to a
-region richer than the ground at hand pays once sweeping either is counted.
+pd * mass / (distance / speed + look_s), where mass is what the place's block holds.
 """
 
 from __future__ import annotations
@@ -23,12 +21,9 @@ import numpy as np
 
 from oceanplan.errors import InputError
 from oceanplan.map.belief import CONTACT_RADIUS_M, DEPTH_TRENDS, BeliefMap, Sighting
-from oceanplan.map.observe import MIN_REACH_M
 
 LOOK_S = 30.0
-"""What a visit costs beyond the travel and the sweep: a phase's sense sweep, planning and its shortest leg."""
-SWATH_M = 2 * MIN_REACH_M
-"""The cameras' swath (m) when the strategy gives none: what a sense sweep sees across its track."""
+"""What searching a place costs beyond the travel: a phase's sweep, planning and its shortest leg."""
 BLOCK_M = 50.0
 """Edge of a named block (m): about the sense sweep's footprint across."""
 EXPLORED_AT = 0.6
@@ -107,12 +102,12 @@ def where_words(distance_m: float, bearing: float) -> str:
 class Blocks:
     """Per-block summaries of the map: coverage share, target mass, mean landscape and depth belief."""
 
-    def __init__(self, bm: BeliefMap, block_m: float = BLOCK_M, swath_m: float = SWATH_M) -> None:
+    def __init__(self, bm: BeliefMap, block_m: float = BLOCK_M) -> None:
         f = block_m / bm.cell_m
         if abs(f - round(f)) > 1e-6 or f < 1:
             raise InputError(f"block {block_m!r} m is not a whole number of {bm.cell_m:g} m cells", where="places")
         self.f = f = round(f)
-        self.bm, self.block_m, self.swath_m = bm, block_m, swath_m
+        self.bm, self.block_m = bm, block_m
         self.nb = nb = -(-bm.n // f)
         pad = nb * f - bm.n
 
@@ -124,23 +119,13 @@ class Blocks:
             means = cv2.resize(a, (nb, nb), interpolation=cv2.INTER_AREA).reshape(nb, nb, *a.shape[2:])
             return means.astype(np.float64) * (f * f)
 
-        def box(a: np.ndarray) -> np.ndarray:
-            """Sums over each block and its eight neighbours."""
-            return cv2.boxFilter(a, -1, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
-
         self.cells = total(np.ones((bm.n, bm.n), np.float32))
         self.coverage = total(bm.covered.astype(np.float32)) / self.cells
         prob = bm.probability
         self.mass = total(prob)
         # what a visit is worth: the mass of the block and its neighbours (~150 m), the ground a search
         # there goes on to cover, so a big unexplored region beats a sliver left between two sweeps
-        self.reach = box(self.mass)
-        fresh = ~bm.covered
-        self.ground = box(self.cells) * bm.cell_m**2
-        """Square metres of that ground (inside the map): what sweeping all of it takes."""
-        self.fresh_reach = box(total(prob * fresh))
-        self.fresh_ground = box(total(fresh.astype(np.float32))) * bm.cell_m**2
-        """The same for the part of it no sensor covered yet: a search may sweep that alone."""
+        self.reach = cv2.boxFilter(self.mass, -1, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
         self.landscape = total(bm.landscape_belief()) / self.cells[..., None]
         self.depth = total(bm.depth_belief()) / self.cells[..., None]
         self.area = self.cells * bm.cell_m**2
@@ -151,16 +136,6 @@ class Blocks:
         held = np.maximum(self.mass, 1e-300)
         self.vx = np.where(self.mass > 0, total(prob * bm.centres[None, :]) / held, self.cx[None, :])
         self.vy = np.where(self.mass > 0, total(prob * bm.centres[:, None]) / held, self.cx[:, None])
-
-    def rate(self, pd: float, dist: np.ndarray | float, speed_mps: float, look_s: float, at=np.s_[:, :]) -> np.ndarray:
-        """Probability found per second by a visit to blocks `at`, `dist` m away: the ground around them
-        swept at the swath's width, all of it or only its unseen part, whichever finds more per second
-        (seen ground takes as long to look at again as fresh ground)."""
-        sweep = self.swath_m * speed_mps
-        travel = dist / speed_mps + look_s
-        every = self.reach[at] / (travel + self.ground[at] / sweep)
-        fresh = self.fresh_reach[at] / (travel + self.fresh_ground[at] / sweep)
-        return pd * np.maximum(every, fresh)
 
     @property
     def explored(self) -> np.ndarray:
@@ -196,7 +171,7 @@ def _make(
     at = np.nonzero(members)  # the blocks in the mask's order, found once for every array indexed
     mass = blocks.mass[at]
     dist = np.hypot(blocks.vx[at] - x, blocks.vy[at] - y)
-    rate = blocks.rate(pd, dist, speed_mps, look_s, at)
+    rate = pd * blocks.reach[at] / (dist / speed_mps + look_s)
     best = int(rate.argmax())
     bj, bi = int(at[0][best]), int(at[1][best])
     px, py, d = float(blocks.vx[bj, bi]), float(blocks.vy[bj, bi]), float(dist[best])
@@ -228,12 +203,10 @@ def candidates(
     look_s: float = LOOK_S,
     revisit: bool = False,
     block_m: float = BLOCK_M,
-    swath_m: float = SWATH_M,
 ) -> tuple[Place, ...]:
-    """Up to k places, best first by probability found per second (the unseen ground swept `swath_m`
-    wide). Explored blocks are offered only with `revisit` (everything seen: look again where the target
-    is still most probable)."""
-    blocks = Blocks(belief_map, block_m, swath_m)
+    """Up to k places, best first by probability found per second. Explored blocks are offered only
+    with `revisit` (everything seen: look again where the target is still most probable)."""
+    blocks = Blocks(belief_map, block_m)
     pd, nb = belief_map.pd, blocks.nb
     bx, by = np.meshgrid(blocks.cx, blocks.cx)
     octant = (((90.0 - np.degrees(np.arctan2(by - y, bx - x))) % 360.0 + 22.5) // 45).astype(int) % 8
@@ -248,7 +221,7 @@ def candidates(
     taken = frontier | sure
     open_ = ~taken if revisit else ~taken & ~blocks.explored
     dist = np.hypot(blocks.vx - x, blocks.vy - y)
-    rate = np.where(open_, blocks.rate(pd, dist, speed_mps, look_s), -1.0)
+    rate = np.where(open_, pd * blocks.reach / (dist / speed_mps + look_s), -1.0)
     richest = np.argsort(np.where(open_, blocks.mass, -1.0), axis=None)[::-1][:k]
     for flat in dict.fromkeys([*richest.tolist(), *np.argsort(rate, axis=None)[::-1][:k].tolist()]):
         bj, bi = divmod(int(flat), nb)
@@ -353,7 +326,7 @@ def place_at(
     d, b = math.hypot(tx - x, ty - y), bearing_deg(x, y, tx, ty)
     mass = float(blocks.mass[bj, bi])
     lead = text or blocks.words(bj, bi)
-    rate = float(blocks.rate(belief_map.pd, np.float64(d), speed_mps, look_s, (bj, bi)))
+    rate = belief_map.pd * float(blocks.reach[bj, bi]) / (d / speed_mps + look_s)
     area = float(blocks.area[bj, bi])
     return Place(name_of(bi, bj), tx, ty, kind, area, mass, d, b, f"{lead} {where_words(d, b)}", rate, words=lead)
 

@@ -81,26 +81,20 @@ class BeliefSearch:
     def __init__(self, setup: SearchSetup) -> None:
         self.k = setup.config.candidates
         self.ratio = setup.config.switch_ratio
-        self.speed, self.swath = setup.speed_mps, setup.swath_m
+        self.speed = setup.speed_mps
         self.current: tuple[float, float] | None = None
 
     def places(self, state: SearchState) -> tuple[Place, ...]:
-        found = list(self._candidates(state, revisit=False))
+        found = list(candidates(state.belief, state.x, state.y, k=self.k, speed_mps=self.speed))
         if not found:  # everything covered: look again where the target is still most probable
-            found = list(self._candidates(state, revisit=True))
+            found = list(candidates(state.belief, state.x, state.y, k=self.k, speed_mps=self.speed, revisit=True))
         if self.current is not None:  # the place being searched, or the candidate that took over its ground
             cx, cy = self.current
             near = [p for p in found if math.hypot(p.x - cx, p.y - cy) <= KEEP_M]
             kept = max(near, key=lambda p: p.score, default=None)
-            # on the way there the trip is finished: the prior's depth trend moves with the vehicle, and
-            # a far place's score with it, so comparing scores mid-trip sends it back and forth
-            on_the_way = math.hypot(cx - state.x, cy - state.y) > ARRIVE_M
-            if kept is None and on_the_way and not state.belief.explored(cx, cy, KEEP_M / 3):
-                kept = place_at(state.belief, cx, cy, state.x, state.y, "landscape")
-            if kept is not None and (on_the_way or kept.score * self.ratio >= found[0].score):
-                if kept in found:
-                    found.remove(kept)
-                found = [kept, *found][: self.k]
+            if kept is not None and kept.score * self.ratio >= found[0].score:
+                found.remove(kept)
+                found.insert(0, kept)
         leads = [p for p in found if p.kind == "contact"]
         if leads:  # a contact worth more than a visit to any patch is looked at first
             lead, pd = leads[0], state.belief.pd
@@ -109,11 +103,6 @@ class BeliefSearch:
                 found.insert(0, lead)
         self.current = (found[0].x, found[0].y)
         return tuple(found)
-
-    def _candidates(self, state: SearchState, revisit: bool) -> tuple[Place, ...]:
-        return candidates(
-            state.belief, state.x, state.y, k=self.k, speed_mps=self.speed, revisit=revisit, swath_m=self.swath
-        )
 
 
 class PatternSearch:

@@ -32,7 +32,7 @@ def test_place_names_resolve_to_block_centres():
 def test_frontier_detection():
     bm = swept()
     assert explored_blocks(bm) == ("region_4_4",)
-    found = candidates(bm, 225.0, 225.0, k=100)
+    found = candidates(bm, 225.0, 225.0, k=20)
     frontier = {p.name for p in found if p.kind == "frontier"}
     assert frontier == NEIGHBOURS  # each neighbour in its own compass octant
     assert "region_4_4" not in {p.name for p in found}
@@ -53,7 +53,7 @@ def test_names_are_stable_across_calls_and_phases():
             assert place_at(bm, p.x, p.y, 225.0, 225.0, "waypoint").name == p.name
     bm.set_prior({"narrow canyon": 1.0})
     bm.look(400.0, 400.0, 0.0, 360.0, 20.0, None, 50.0)  # a later phase elsewhere
-    again = {p.name: p for p in candidates(bm, 225.0, 225.0, k=100)}
+    again = {p.name: p for p in candidates(bm, 225.0, 225.0, k=20)}
     for p in first:
         if p.name in again:
             assert (again[p.name].x, again[p.name].y) == pytest.approx((p.x, p.y), abs=5.0)  # follows the posterior
@@ -63,7 +63,7 @@ def test_words_name_the_landscape_and_depth_trend():
     bm = swept()
     for x in np.arange(125.0, 226.0, 3.0):  # the seabed deepens 10 cm per metre eastward
         bm.sound(x, 225.0, -40.0 - 0.1 * (x - 125.0))
-    east = next(p for p in candidates(bm, 225.0, 225.0, k=100) if p.name == "region_5_4")
+    east = next(p for p in candidates(bm, 225.0, 225.0, k=20) if p.name == "region_5_4")
     assert "narrow canyon" in east.text and "deepening seabed" in east.text and "0.25 ha" in east.text
     west = place_at(bm, 75.0, 225.0, 225.0, 225.0, "waypoint")  # upslope of the median sounding (x = 175)
     assert "rising seabed" in west.text
@@ -72,7 +72,7 @@ def test_words_name_the_landscape_and_depth_trend():
 def test_words_say_what_a_place_is_and_stay_the_same_as_the_vehicle_moves():
     bm = swept()
     bm.sight("warship", 310.0, 310.0, 0.8, 5.0)
-    here, there = candidates(bm, 225.0, 225.0, k=100), candidates(bm, 240.0, 200.0, k=100)
+    here, there = candidates(bm, 225.0, 225.0, k=20), candidates(bm, 240.0, 200.0, k=20)
     assert {p.kind for p in here} == {"frontier", "landscape", "sighting"}
     for p in here:
         assert p.text.startswith(f"{p.words} about ") and p.about == p.words and "%" not in p.words
@@ -108,24 +108,6 @@ def test_best_candidate_trades_mass_against_distance():
     assert [p.score for p in found] == sorted((p.score for p in found), reverse=True)
     assert all(p.score > 0 for p in found)
     assert near_block(best(100.0)[0], 125.0, 125.0)  # toward region_2_2: far, but rich enough to be worth the trip
-
-
-def test_a_visit_costs_the_time_to_sweep_what_it_counts():
-    """The ground around the vehicle, partly swept, against unseen ground twice as rich 500 m away: the
-    far region is worth its trip once the time to sweep each is counted, not when sweeping were free."""
-
-    def best(swath_m: float) -> Place:
-        bm = BeliefMap(1000.0)
-        for x in range(465, 600, 30):
-            bm.look(float(x), 475.0, 0.0, 360.0, 30.0, None, 0.0)
-        prior = np.full((bm.n, bm.n), 0.01)
-        prior[90:120, 90:120] = 1.0  # 450-600 m, where the looks were
-        prior[10:40, 10:40] = 2.0  # 50-200 m
-        bm.set_prior_cells(prior)
-        return candidates(bm, 500.0, 475.0, k=6, swath_m=swath_m)[0]
-
-    assert best(40.0).name == "region_2_2"
-    assert best(1e9).name == "region_10_10"
 
 
 def test_explored_ground_only_on_revisit():

@@ -93,28 +93,6 @@ def test_belief_search_goes_where_the_prior_puts_the_target_and_keeps_its_place(
     assert again[0].name == first[0].name  # hysteresis: no dithering on the way there
 
 
-def test_belief_search_finishes_its_trip_before_weighing_the_places_again():
-    """The prior moves with the vehicle (the depth trend is fitted around it): a far place that turns
-    richer mid-trip would send it back and forth between two far places; on arrival it may switch."""
-    belief = BeliefMap(3000.0)
-
-    def patches(east: float, west: float) -> None:
-        prior = np.full((belief.n, belief.n), 1.0)
-        for x, weight in ((1400.0, east), (600.0, west)):
-            iy, ix = belief.cell(x, 1000.0)
-            prior[iy - 10 : iy + 10, ix - 10 : ix + 10] = weight
-        belief.set_prior_cells(prior)
-
-    strategy = make_strategy(_setup("belief"))
-    patches(400.0, 100.0)
-    east = strategy.places(SearchState(belief, 1000.0, 1000.0, 0.0, 0.0))[0]
-    assert east.x > 1200.0
-    patches(400.0, 1600.0)  # the west patch is now four times richer
-    assert strategy.places(SearchState(belief, 1036.0, 1000.0, 0.0, 30.0))[0].name == east.name
-    there = strategy.places(SearchState(belief, east.x, east.y, 0.0, 300.0))[0]
-    assert there.x < 800.0  # arrived: the richer place wins
-
-
 def _contact(belief: BeliefMap, x: float, y: float) -> None:
     """A sonar contact confirmed by two pings."""
     for t in (0.0, 1.0):
