@@ -23,8 +23,6 @@ from sim.procedural import generate
 from sim.terrain import REGION_KINDS
 
 DISTANCES_M = (25, 50, 75, 100, 150, 200, 300)
-KINDS = dict(zip(REGION_KINDS, LANDSCAPE_KINDS))
-"""The terrain's region names and the knowledge file's words for them, in the same order."""
 
 
 def world_reach(families: list[str], seeds: list[int], pairs: int) -> tuple[np.ndarray, np.ndarray]:
@@ -73,8 +71,8 @@ def main() -> None:
     model = map_reach()
     print(f"{', '.join(families)}, seeds {args.seeds}, {args.pairs} points per world")
     print("d (m)".ljust(30) + "".join(f"{d:>7d}" for d in DISTANCES_M))
-    for k, region in enumerate(REGION_KINDS):
-        print(f"{region}: base rate {base[k]:.3f}")
+    for k, (region, words) in enumerate(zip(REGION_KINDS, LANDSCAPE_KINDS, strict=True)):
+        print(f"{region} ({words}): base rate {base[k]:.3f}")
         print("  worlds: same landscape".ljust(30) + "".join(f"{v:7.3f}" for v in worlds[k]))
         print("  belief map after one sweep".ljust(30) + "".join(f"{v:7.3f}" for v in model[k]))
 
