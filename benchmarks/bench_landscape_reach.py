@@ -28,24 +28,21 @@ DISTANCES_M = (25, 50, 75, 100, 150, 200, 300)
 def world_reach(families: list[str], seeds: list[int], pairs: int) -> tuple[np.ndarray, np.ndarray]:
     """(kinds, distances) P(same landscape d away | this landscape here), and the (kinds,) base rates."""
     rng = np.random.default_rng(0)
-    same = np.zeros((len(REGION_KINDS), len(DISTANCES_M)))
-    seen = np.zeros_like(same)
-    counts = np.zeros(len(REGION_KINDS))
+    kinds = len(REGION_KINDS)
+    same = np.zeros((kinds, len(DISTANCES_M)))
+    counts = np.zeros(kinds)
     for family in families:
         for seed in seeds:
             terrain = generate(family, seed).terrain
             margin = max(DISTANCES_M) + 10.0
             x, y = rng.uniform(margin, terrain.size_m - margin, (2, pairs))
             here = terrain.region(x, y)
-            counts += np.bincount(here, minlength=len(REGION_KINDS))
+            counts += np.bincount(here, minlength=kinds)
             for j, d in enumerate(DISTANCES_M):
                 a = rng.uniform(0.0, 2 * math.pi, pairs)
                 there = terrain.region(x + d * np.cos(a), y + d * np.sin(a))
-                for k in range(len(REGION_KINDS)):
-                    at = here == k
-                    same[k, j] += (there[at] == k).sum()
-                    seen[k, j] += at.sum()
-    return same / np.maximum(seen, 1), counts / counts.sum()
+                same[:, j] += np.bincount(here[there == here], minlength=kinds)
+    return same / np.maximum(counts, 1)[:, None], counts / counts.sum()
 
 
 def map_reach() -> np.ndarray:
