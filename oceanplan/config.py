@@ -219,6 +219,14 @@ class MotionConfig:
     """Dead-reckoned distance along the area's direction at which navigate has reached it (a course length)."""
     navigate_max_steps: int = field(default=30, metadata=at_least(1))
     """Control inputs navigate may spend (the paper's limit of 30)."""
+    survey_altitude_m: float = field(default=0.0, metadata=at_least(0.0))
+    """Altitude (m) navigate holds above the seabed (DVL), as survey AUVs fly, never shallower than the launch
+    depth: from a fixed depth a canyon floor lies near the visibility limit, seen in a narrow footprint and
+    with half the detection chance. 0 (the default, as the paper's vehicle): hold the launch depth; 12 m
+    did not find more wrecks on development worlds (docs/results.md) and lost Mission 2's seeds."""
+    survey_max_dive_m: float = field(default=8.0, metadata=at_least(0.0))
+    """How far below the launch depth the survey altitude may take the vehicle: a canyon's wall must stay
+    low enough to climb over once the forward laser sees it (20 m out, climbing at 20 degrees)."""
     sense_views: int = field(default=8, metadata=at_least(1))
     """Camera frames in the sense sweep, evenly around the vehicle."""
     seabed_pitch_deg: float = field(default=-60.0, metadata=within(-90.0, 0.0))

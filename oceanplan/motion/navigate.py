@@ -13,10 +13,11 @@ when the way ahead is clear (measured: without this it wandered off on 6 of 8 op
 line-of-sight guidance onto the leg's line, so swerves leave no lasting sideways offset.
 The policy only ever climbs ("up"), so each leg would end shallower than it began and a mission would
 drift to the surface, where nothing on the seabed is in view: like an AUV's depth autopilot, the
-executor pitches back down towards the cruise depth (the launch depth) while the laser is clear and
-the DVL altitude allows (measured on Mission 1: without it the vehicle surfaced within 15 legs).
-Below the cruise depth - after approach dived to what it photographed - it climbs back, so the next
-leg does not skim the seabed into what stands on it.
+executor pitches back down while the laser is clear and the DVL altitude allows (measured on Mission
+1: without it the vehicle surfaced within 15 legs), to ``survey_altitude_m`` above the seabed as
+survey AUVs fly, never shallower than the cruise depth (the launch depth). Below that depth - after
+approach dived to what it photographed - it climbs back, so the next leg does not skim the seabed
+into what stands on it.
 The area counts as **reached** when dead reckoning has carried the vehicle ``navigate_distance_m``
 along that direction (36 m, the length of a training course), or to a nearer place; FAILURE when the
 policy's step budget is spent first. A far place takes several legs, each ending in a sense sweep:
@@ -50,6 +51,8 @@ MAX_DIVE_RAD = math.radians(20.0)
 """... at most this steep ..."""
 MIN_DIVE_ALTITUDE_M = 3.0
 """... and down only while the seabed is farther below than this."""
+WALL_CLIMB_BELOW_M = 2.0
+"""Holding a survey altitude this far below the cruise depth, something on the laser is the ground rising."""
 MIN_LEG_M = 12.0
 """A place closer than this is still a leg this long away: a sweep from a few metres on sees new ground."""
 
@@ -132,17 +135,32 @@ class NavigateExecutor(Executor):
         angle = math.atan2(-self.cross_track(), LOOKAHEAD_M)
         return max(-MAX_OFFSET_TURNS, min(MAX_OFFSET_TURNS, round(angle / TURN_RAD)))
 
+    def target_z(self) -> float | None:
+        """The depth to hold: ``survey_altitude_m`` above the seabed the DVL measures, never shallower than
+        the cruise depth nor more than ``survey_max_dive_m`` below it (the cruise depth itself with no
+        survey altitude)."""
+        cruise, cfg = self.ctx.cruise_z, self.ctx.config
+        if cruise is None or cfg.survey_altitude_m <= 0:
+            return cruise
+        seabed_z = self.ctx.estimator.z - self.ctx.world.dvl().altitude_m
+        return max(min(cruise, seabed_z + cfg.survey_altitude_m), cruise - cfg.survey_max_dive_m)
+
     def _depth_hold(self) -> float:
-        """Pitch towards the cruise depth: up when below it, down when above it and the way ahead and
-        below is clear, else level."""
-        cruise, world = self.ctx.cruise_z, self.ctx.world
-        above = 0.0 if cruise is None else self.ctx.estimator.z - cruise
+        """Pitch towards the held depth: up when below it, down when above it and the way ahead and
+        below is clear, else level. Well below the cruise depth at a survey altitude, it also climbs
+        while the laser sees something ahead: the DVL reads the ground below only, and a canyon's wall comes
+        up faster than that reading does."""
+        world, target = self.ctx.world, self.target_z()
+        above = 0.0 if target is None else self.ctx.estimator.z - target
+        laser = world.laser()
+        blocked = laser.hit and laser.range_m < CLEAR_M
+        cruise = self.ctx.cruise_z
+        deep = cruise is not None and self.ctx.estimator.z < cruise - WALL_CLIMB_BELOW_M
+        if blocked and deep and self.ctx.config.survey_altitude_m > 0:
+            return MAX_DIVE_RAD
         if above < -0.5:
             return min(MAX_DIVE_RAD, -DEPTH_GAIN * above)
-        if above < 0.5:
-            return 0.0
-        laser = world.laser()
-        if (laser.hit and laser.range_m < CLEAR_M) or world.dvl().altitude_m < MIN_DIVE_ALTITUDE_M:
+        if above < 0.5 or blocked or world.dvl().altitude_m < MIN_DIVE_ALTITUDE_M:
             return 0.0
         return -min(MAX_DIVE_RAD, DEPTH_GAIN * above)
 

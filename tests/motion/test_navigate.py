@@ -10,6 +10,7 @@ import pytest
 from oceanplan.config import MotionConfig
 from oceanplan.errors import InputError
 from oceanplan.motion import EXECUTORS, Status, make_context
+from sim import OceanWorld
 from tests.motion.detectors import GroundTruthDetector
 
 
@@ -85,6 +86,26 @@ def test_navigate_climbs_back_to_the_cruise_depth_after_a_dive(context, tiny):
     assert status is Status.SUCCESS
     assert -9.5 < tiny.ground_truth().pose[2] < -8.0
     assert tiny.ground_truth().collisions == 0
+
+
+@pytest.mark.parametrize("altitude", [12.0, 0.0])
+def test_navigate_holds_the_survey_altitude_over_deep_seabed(tmp_path, altitude):
+    """Mission 2 launches at 9 m over a canyon floor some 28 m down: navigate dives to hold the survey
+    altitude above it (and with none, keeps the launch depth)."""
+    world = OceanWorld("mission2")
+    try:
+        config = MotionConfig(policy="scripted", survey_altitude_m=altitude)
+        ctx = make_context(world, GroundTruthDetector(world), tmp_path, config)
+        for _ in range(3):
+            _, status = navigate(ctx, "front")
+            assert status is Status.SUCCESS
+        gt = world.ground_truth()
+        seabed = float(world.heights.height_at(gt.pose[0], gt.pose[1]))
+        want = seabed + altitude if altitude else -9.0
+        assert abs(gt.pose[2] - want) < 2.0
+        assert gt.collisions == 0
+    finally:
+        world.close()
 
 
 def test_without_a_cruise_depth_navigate_holds_its_depth(tiny, tmp_path):
