@@ -89,12 +89,10 @@ def sense_views(
     rng: np.random.Generator,
     scenarios: tuple[str, ...] = SCENARIOS[:2],
     generated: str = "random",
-    altitude_m: float = 0.0,
 ):
     """Yield (level frame, its seabed frame, kinds visible in each) for `count` views of a sense sweep taken
-    level at the missions' cruise depth (9 m) or, with `altitude_m`, that far above the seabed where it lies
-    deeper (the navigate executor's survey altitude), within 25 m across of an object or, one in three,
-    40-120 m away: what the missions detect from. The mission worlds with objects on canyon floors come first."""
+    level at the missions' cruise depth (9 m), within 25 m across of an object or, one in three, 40-120 m
+    away: what the missions detect from. The mission worlds with objects on canyon floors come first."""
     names = [(name, None) for name in scenarios] + [(generated, s) for s in seeds]
     per_world = [count // len(names) + (i < count % len(names)) for i in range(len(names))]
     for (name, seed), quota in zip(names, per_world):
@@ -105,11 +103,9 @@ def sense_views(
                 o = objects[k % len(objects)]
                 r, a = (rng.uniform(0, 25) if k % 3 != 2 else rng.uniform(40, 120)), rng.uniform(-math.pi, math.pi)
                 x, y = o.x + r * math.cos(a), o.y + r * math.sin(a)
-                seabed = float(world.heights.height_at(x, y))
-                if seabed + CRUISE_MIN_ALTITUDE_M > -CRUISE_Z_M:
+                if float(world.heights.height_at(x, y)) + CRUISE_MIN_ALTITUDE_M > -CRUISE_Z_M:
                     continue
-                z = min(-CRUISE_Z_M, seabed + altitude_m) if altitude_m > 0 else -CRUISE_Z_M
-                world.set_pose(x, y, z, rng.uniform(-math.pi, math.pi), 0.0)
+                world.set_pose(x, y, -CRUISE_Z_M, rng.uniform(-math.pi, math.pi), 0.0)
                 size = SIZES[k % len(SIZES)]
                 least = max(3, round(VLMConfig().min_area * size * size))
                 level, below = (

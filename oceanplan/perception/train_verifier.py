@@ -62,14 +62,9 @@ class TrainConfig:
     procedural_frames: int = 400
     """Level frames around objects per family (as `frames` places them)."""
     procedural_views: int = 120
-    """Sense views per family, half at the cruise depth and half at `survey_altitude_m`."""
-    survey_altitude_m: float = 12.0
-    """Altitude above a seabed deeper than the cruise depth the search's sense views are taken from
-    (`motion.survey_altitude_m`): close over the hills' floors, which a cruise depth never saw."""
-    anywhere: int = 240
-    """Frames from random places of each procedural world (`samples.anywhere`): the bare ground a search
-    crosses at its survey altitude, where the detector must not see targets (80 let it see warships in
-    the hills' blocky rock from 8 m)."""
+    """Sense views per family."""
+    anywhere: int = 80
+    """Frames from random places of each procedural world (`samples.anywhere`)."""
     placement_seed: int = 1
     """Seed of the camera placements (the benchmark uses 2)."""
     hidden: int = 32
@@ -143,16 +138,10 @@ def collect(cfg: TrainConfig) -> list[Frame]:
             for _, rgb, seen, far, *_ in frames(n_frames, one, rng, scenarios=(), generated=generated):
                 least = max(3, round(config.min_area * rgb.shape[0] * rgb.shape[1]))
                 add(world, rgb, {v.kind for v in seen if v.pixels >= least}, {v.kind for v in seen} | far)
-            procedural = generated.startswith("procedural:")
-            heights = (0.0, cfg.survey_altitude_m) if procedural else (0.0,)
-            for k, altitude in enumerate(heights):
-                share = n_views // len(heights) + (k < n_views % len(heights))
-                for rgb, seabed, level, below in sense_views(
-                    share, one, rng, scenarios=(), generated=generated, altitude_m=altitude
-                ):
-                    add(world, rgb, level, set())
-                    add(world, seabed, below, set())
-            if procedural:
+            for rgb, seabed, level, below in sense_views(n_views, one, rng, scenarios=(), generated=generated):
+                add(world, rgb, level, set())
+                add(world, seabed, below, set())
+            if generated.startswith("procedural:"):
                 for rgb, visible, ignored in anywhere(cfg.anywhere, generated, seed, rng):
                     add(world, rgb, visible, ignored)
 
