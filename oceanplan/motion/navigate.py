@@ -14,8 +14,9 @@ line-of-sight guidance onto the leg's line, so swerves leave no lasting sideways
 The policy only ever climbs ("up"), so each leg would end shallower than it began and a mission would
 drift to the surface, where nothing on the seabed is in view: like an AUV's depth autopilot, the
 executor pitches back down while the laser is clear and the DVL altitude allows (measured on Mission
-1: without it the vehicle surfaced within 15 legs), to ``survey_altitude_m`` above the seabed as
-survey AUVs fly, never shallower than the cruise depth (the launch depth). Below that depth - after
+1: without it the vehicle surfaced within 15 legs), to the cruise depth (the launch depth) or, with
+``survey_altitude_m`` set, that far above the seabed as survey AUVs fly, never shallower than the
+cruise depth nor more than ``survey_max_dive_m`` below it. Below the held depth - after
 approach dived to what it photographed - it climbs back, so the next leg does not skim the seabed
 into what stands on it.
 The area counts as **reached** when dead reckoning has carried the vehicle ``navigate_distance_m``
@@ -148,8 +149,8 @@ class NavigateExecutor(Executor):
     def _depth_hold(self) -> float:
         """Pitch towards the held depth: up when below it, down when above it and the way ahead and
         below is clear, else level. Well below the cruise depth at a survey altitude, it also climbs
-        while the laser sees something ahead: the DVL reads the ground below only, and a canyon's wall comes
-        up faster than that reading does."""
+        while the laser sees something ahead: the DVL reads the ground below only, and a canyon's wall
+        comes up faster than that reading does."""
         world, target = self.ctx.world, self.target_z()
         above = 0.0 if target is None else self.ctx.estimator.z - target
         laser = world.laser()

@@ -11,6 +11,7 @@ from oceanplan.config import MotionConfig
 from oceanplan.errors import InputError
 from oceanplan.motion import EXECUTORS, Status, make_context
 from sim import OceanWorld
+from sim.sensors import LaserReading
 from tests.motion.detectors import GroundTruthDetector
 
 
@@ -104,6 +105,30 @@ def test_navigate_holds_the_survey_altitude_over_deep_seabed(tmp_path, altitude)
         want = seabed + altitude if altitude else -9.0
         assert abs(gt.pose[2] - want) < 2.0
         assert gt.collisions == 0
+    finally:
+        world.close()
+
+
+def test_the_survey_altitude_dives_at_most_its_limit_and_climbs_at_a_wall(tmp_path, monkeypatch):
+    """South of Mission 2's plain the canyon floor lies 55 m down: the held depth stops 8 m below the
+    launch depth, and down there something on the laser is a wall to climb, whatever the DVL says."""
+    world = OceanWorld("mission2")
+    try:
+        config = MotionConfig(policy="scripted", survey_altitude_m=12.0)
+        ctx = make_context(world, GroundTruthDetector(world), tmp_path, config)
+        world.set_pose(900.0, 570.0, -17.0, math.pi / 2)
+        ctx.sense_motion()
+        ex = EXECUTORS["navigate"](("auv", "front"))
+        ex.start(ctx)
+        assert world.heights.height_at(900.0, 570.0) < -50.0
+        assert ex.target_z() == pytest.approx(-9.0 - config.survey_max_dive_m)
+        assert ex._depth_hold() == 0.0  # at the held depth, nothing ahead
+        monkeypatch.setattr(world, "laser", lambda: LaserReading(10.0, 20.0, True))
+        assert ex._depth_hold() > 0.3  # climbing
+        level = dataclasses.replace(ctx, config=MotionConfig(policy="scripted"))
+        ex = EXECUTORS["navigate"](("auv", "front"))
+        ex.start(level)
+        assert ex.target_z() == -9.0 and ex._depth_hold() > 0  # no survey altitude: back up to the launch depth
     finally:
         world.close()
 
