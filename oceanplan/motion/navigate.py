@@ -151,19 +151,25 @@ class NavigateExecutor(Executor):
         below is clear, else level. Well below the cruise depth at a survey altitude, it also climbs
         while the laser sees something ahead: the DVL reads the ground below only, and a canyon's wall
         comes up faster than that reading does."""
-        world, target = self.ctx.world, self.target_z()
+        world, target, cruise = self.ctx.world, self.target_z(), self.ctx.cruise_z
         above = 0.0 if target is None else self.ctx.estimator.z - target
-        laser = world.laser()
-        blocked = laser.hit and laser.range_m < CLEAR_M
-        cruise = self.ctx.cruise_z
-        deep = cruise is not None and self.ctx.estimator.z < cruise - WALL_CLIMB_BELOW_M
-        if blocked and deep and self.ctx.config.survey_altitude_m > 0:
+        deep = (
+            self.ctx.config.survey_altitude_m > 0
+            and cruise is not None
+            and self.ctx.estimator.z < cruise - WALL_CLIMB_BELOW_M
+        )
+        if deep and self._blocked():
             return MAX_DIVE_RAD
         if above < -0.5:
             return min(MAX_DIVE_RAD, -DEPTH_GAIN * above)
-        if above < 0.5 or blocked or world.dvl().altitude_m < MIN_DIVE_ALTITUDE_M:
-            return 0.0
+        if above < 0.5 or (not deep and self._blocked()) or world.dvl().altitude_m < MIN_DIVE_ALTITUDE_M:
+            return 0.0  # (deep, the laser was read above: clear)
         return -min(MAX_DIVE_RAD, DEPTH_GAIN * above)
+
+    def _blocked(self) -> bool:
+        """Something on the forward laser within CLEAR_M."""
+        laser = self.ctx.world.laser()
+        return laser.hit and laser.range_m < CLEAR_M
 
     def _tick(self) -> Status:
         cfg = self.ctx.config
